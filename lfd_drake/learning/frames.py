@@ -1,0 +1,47 @@
+"""Tangential–normal frames of a 2-D path (thesis 3.18–3.19, 4.7–4.8; SPEC §3).
+
+``R(θ) = [[cos θ, sin θ], [−sin θ, cos θ]]`` maps world vectors to T–N: ``v_TN = R v``.
+Where the path is at rest the tangent is undefined, so the last well-defined frame is kept.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from lfd_drake.learning.validation import as_finite_array
+
+
+def rotation(theta: ArrayLike) -> NDArray[np.float64]:
+    """R(θ) (3.19): ``(2, 2)`` for a scalar θ, ``(N, 2, 2)`` for an array."""
+    theta = np.asarray(theta, dtype=np.float64)
+    c, s = np.cos(theta), np.sin(theta)
+    return np.stack([np.stack([c, s], -1), np.stack([-s, c], -1)], -2)
+
+
+def tangent_angles(velocities: ArrayLike, rest_speed: float) -> NDArray[np.float64]:
+    """θ_i = atan2(v₂, v₁) along a path ``(N, 2)``, holding the last frame where ``‖v‖ ≤ rest_speed``.
+
+    Samples at rest before the first moving one take that first frame; a path that never
+    moves gets θ = 0 (T along x₁).
+    """
+    velocities = as_finite_array(velocities, "velocities", ndim=2)
+    if velocities.shape[1] != 2:
+        raise ValueError(f"velocities must have shape (N, 2), got {velocities.shape}")
+    if not rest_speed >= 0.0:
+        raise ValueError(f"rest_speed must be ≥ 0, got {rest_speed}")
+    moving = np.linalg.norm(velocities, axis=1) > rest_speed
+    theta = np.arctan2(velocities[:, 1], velocities[:, 0])
+    if not moving.any():
+        return np.zeros(len(velocities))
+    # Index of the last moving sample at or before i (the first moving one for leading rest).
+    last_moving = np.maximum.accumulate(np.where(moving, np.arange(len(moving)), -1))
+    last_moving[last_moving < 0] = int(np.argmax(moving))
+    return theta[last_moving]
+
+
+def hold_tangent_angle(previous: float, velocity: NDArray[np.float64], rest_speed: float) -> float:
+    """One step of :func:`tangent_angles` for on-line use: a new θ only while the path moves."""
+    if velocity[0] * velocity[0] + velocity[1] * velocity[1] > rest_speed * rest_speed:
+        return float(np.arctan2(velocity[1], velocity[0]))
+    return previous

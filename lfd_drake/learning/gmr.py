@@ -1,0 +1,123 @@
+"""Gaussian mixture regression of position on time (thesis 3.12–3.17, 4.4; SPEC §2).
+
+The last dimension of the mixture is the input (time); the others are the output.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.special import logsumexp
+
+from lfd_drake.learning.validation import as_finite_array
+
+CovarianceMethod = Literal["exact", "thesis"]
+
+
+class Gmr:
+    """Condition a GMM over ``ξ = [x; t]`` on ``t`` (the last dimension).
+
+    ``weights (K,)``, ``means (K, D)``, ``covariances (K, D, D)``; the outputs have
+    ``n = D − 1`` dimensions. Every query accepts a scalar time (result ``(n,)`` or
+    ``(n, n)``) or an array of times ``(N,)`` (result ``(N, n)`` or ``(N, n, n)``).
+    Conditioning is plain at any t; holding end values is the trajectory's job.
+    """
+
+    def __init__(self, weights: ArrayLike, means: ArrayLike, covariances: ArrayLike) -> None:
+        weights = as_finite_array(weights, "weights", ndim=1)
+        means = as_finite_array(means, "means", ndim=2)
+        covariances = as_finite_array(covariances, "covariances", ndim=3)
+        k, d = means.shape
+        if weights.shape != (k,):
+            raise ValueError(f"weights must have shape ({k},) to match means {means.shape}")
+        if covariances.shape != (k, d, d):
+            raise ValueError(
+                f"covariances must have shape ({k}, {d}, {d}), got {covariances.shape}"
+            )
+        if d < 2:
+            raise ValueError(f"means need at least 2 columns (outputs and time), got {d}")
+        if np.any(weights <= 0.0) or abs(weights.sum() - 1.0) > 1e-6:
+            raise ValueError(f"weights must be positive and sum to 1, got {weights}")
+        if not np.allclose(covariances, np.swapaxes(covariances, 1, 2), rtol=1e-9, atol=1e-12):
+            raise ValueError("covariances must be symmetric")
+        for i, covariance in enumerate(covariances):
+            try:
+                np.linalg.cholesky(covariance)
+            except np.linalg.LinAlgError:
+                raise ValueError(f"covariance {i} is not positive definite") from None
+
+        self.weights = weights
+        self.means = means
+        self.covariances = covariances
+        self.n_outputs = d - 1
+        self._mean_t = means[:, -1]  # (K,)
+        self._var_t = covariances[:, -1, -1]  # (K,)
+        # Regression gain Σ_xt Σ_tt⁻¹ (3.12), (K, n).
+        self._gain = covariances[:, :-1, -1] / self._var_t[:, None]
+        # Conditional covariance Σ_xx − Σ_xt Σ_tt⁻¹ Σ_tx (SPEC §2 fixes the sign of 3.13), (K, n, n).
+        self._conditional_covariance = covariances[:, :-1, :-1] - np.einsum(
+            "ki,kj->kij", self._gain, covariances[:, :-1, -1]
+        )
+        self._log_prior = np.log(weights) - 0.5 * np.log(2.0 * np.pi * self._var_t)
+
+    def _times(self, t: ArrayLike) -> tuple[NDArray[np.float64], bool]:
+        times = np.asarray(t, dtype=np.float64)
+        scalar = times.ndim == 0
+        times = np.atleast_1d(times)
+        if times.ndim != 1:
+            raise ValueError(f"t must be a scalar or a 1-D array of times, got shape {times.shape}")
+        if not np.all(np.isfinite(times)):
+            raise ValueError("t must be finite (got NaN or inf)")
+        return times, scalar
+
+    def _components(self, times: NDArray[np.float64]):
+        """Responsibilities h (N, K) (3.14, log space), a_i (N, K), component means (N, K, n)."""
+        offset = times[:, None] - self._mean_t[None, :]
+        log_h = self._log_prior - 0.5 * offset**2 / self._var_t
+        h = np.exp(log_h - logsumexp(log_h, axis=1, keepdims=True))
+        component_means = self.means[None, :, :-1] + offset[:, :, None] * self._gain[None]
+        return h, -offset / self._var_t, component_means
+
+    def responsibilities(self, t: ArrayLike) -> NDArray[np.float64]:
+        """h_i(t) (3.14): ``(K,)`` for a scalar t, ``(N, K)`` for an array."""
+        times, scalar = self._times(t)
+        h = self._components(times)[0]
+        return h[0] if scalar else h
+
+    def mean(self, t: ArrayLike) -> NDArray[np.float64]:
+        """μ̂(t) = Σ h_i μ_i(t) (3.16)."""
+        times, scalar = self._times(t)
+        h, _, component_means = self._components(times)
+        mean = np.einsum("nk,nki->ni", h, component_means)
+        return mean[0] if scalar else mean
+
+    def mean_derivative(self, t: ArrayLike) -> NDArray[np.float64]:
+        """dμ̂/dt in closed form: Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), dh_i/dt = h_i (a_i − Σ h_j a_j)."""
+        times, scalar = self._times(t)
+        h, a, component_means = self._components(times)
+        dh = h * (a - np.sum(h * a, axis=1, keepdims=True))
+        derivative = np.einsum("nk,nki->ni", dh, component_means) + h @ self._gain
+        return derivative[0] if scalar else derivative
+
+    def covariance(self, t: ArrayLike, method: CovarianceMethod = "exact") -> NDArray[np.float64]:
+        """Σ̂(t): ``"exact"`` by the law of total covariance, ``"thesis"`` as Σ h_i² Σ_i (3.16)."""
+        times, scalar = self._times(t)
+        h, _, component_means = self._components(times)
+        if method == "exact":
+            mean = np.einsum("nk,nki->ni", h, component_means)
+            spread = component_means - mean[:, None, :]
+            covariance = np.einsum("nk,kij->nij", h, self._conditional_covariance) + np.einsum(
+                "nk,nki,nkj->nij", h, spread, spread
+            )
+        elif method == "thesis":
+            covariance = np.einsum("nk,kij->nij", h**2, self._conditional_covariance)
+        else:
+            raise ValueError(f"method must be 'exact' or 'thesis', got {method!r}")
+        return covariance[0] if scalar else covariance
+
+    @classmethod
+    def from_gmm(cls, gmm) -> Gmr:
+        """Build from a fitted :class:`~lfd_drake.learning.gmm.Gmm`."""
+        return cls(gmm.weights, gmm.means, gmm.covariances)
