@@ -1,0 +1,87 @@
+"""A moving target from GMR: μ̂(t), dμ̂/dt, Σ̂(t) and the T–N frame (thesis 3.16–3.19, 4.4, 4.7–4.8).
+
+Outside the demonstrated time range the target holds its end values (SPEC §2); where the
+mean path is at rest the frame is held (SPEC §3).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
+from lfd_drake.learning.gmr import CovarianceMethod
+
+_GRID_POINTS = 2001
+
+
+class GmrTrajectorySource(LeafSystem):
+    """Outputs ``target`` (2), ``target_derivative`` (2), ``covariance`` (4, row-major) and
+    ``frame`` = [cos θ, sin θ], refreshed by a periodic update (1 kHz by default).
+
+    ``rest_fraction`` sets the rest speed below which the frame is held, as a fraction of the
+    mean path's peak speed over ``time_range``.
+    """
+
+    def __init__(
+        self,
+        gmr: Gmr,
+        time_range: tuple[float, float],
+        period: float = 1e-3,
+        covariance_method: CovarianceMethod = "exact",
+        rest_fraction: float = 0.05,
+    ) -> None:
+        super().__init__()
+        if gmr.n_outputs != 2:
+            raise ValueError(f"GmrTrajectorySource needs a 2-D GMR, got {gmr.n_outputs} outputs")
+        start, end = (float(t) for t in time_range)
+        if not (np.isfinite(start) and np.isfinite(end) and start < end):
+            raise ValueError(f"time_range must be finite with start < end, got {time_range}")
+        if not 0.0 <= rest_fraction < 1.0:
+            raise ValueError(f"rest_fraction must be in [0, 1), got {rest_fraction}")
+        self._gmr = gmr
+        self._time_range = (start, end)
+        self._covariance_method = covariance_method
+        grid = np.linspace(start, end, _GRID_POINTS)
+        grid_derivative = gmr.mean_derivative(grid)
+        self._rest_speed = rest_fraction * float(np.max(np.linalg.norm(grid_derivative, axis=1)))
+        initial_angle = tangent_angles(grid_derivative, self._rest_speed)[0]
+        # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ].
+        self._state = self.DeclareDiscreteState(self._values(start, initial_angle))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        for name, indices in (
+            ("target", slice(0, 2)),
+            ("target_derivative", slice(2, 4)),
+            ("covariance", slice(4, 8)),
+        ):
+            self.DeclareVectorOutputPort(
+                name,
+                indices.stop - indices.start,
+                lambda context, output, s=indices: output.SetFromVector(
+                    context.get_discrete_state(self._state).value()[s]
+                ),
+                prerequisites_of_calc={self.xd_ticket()},
+            )
+        self.DeclareVectorOutputPort(
+            "frame", 2, self._calc_frame, prerequisites_of_calc={self.xd_ticket()}
+        )
+
+    @property
+    def time_range(self) -> tuple[float, float]:
+        return self._time_range
+
+    def _values(self, t: float, previous_angle: float) -> np.ndarray:
+        start, end = self._time_range
+        held = min(max(t, start), end)
+        derivative = self._gmr.mean_derivative(held) if start < t < end else np.zeros(2)
+        angle = hold_tangent_angle(previous_angle, derivative, self._rest_speed)
+        covariance = self._gmr.covariance(held, self._covariance_method).ravel()
+        return np.concatenate([self._gmr.mean(held), derivative, covariance, [angle]])
+
+    def _update(self, context, discrete_state) -> None:
+        previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)
+        discrete_state.set_value(self._state, self._values(context.get_time(), previous_angle))
+
+    def _calc_frame(self, context, output: BasicVector) -> None:
+        angle = context.get_discrete_state(self._state).GetAtIndex(8)
+        output.SetFromVector([np.cos(angle), np.sin(angle)])

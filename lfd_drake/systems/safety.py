@@ -1,0 +1,52 @@
+"""Command limits shared by every system that commands the robot.
+
+A command (a force, or a desired position) is clamped to configurable limits that are on by
+default; a non-finite input is a fault: the system outputs its safe value and raises its
+``fault`` output instead of passing NaN on to the plant.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+
+@dataclass(frozen=True)
+class ForceLimit:
+    """Largest norm (N) of a task-space force command."""
+
+    max_norm: float = 40.0
+
+    def __post_init__(self) -> None:
+        if not self.max_norm > 0.0:
+            raise ValueError(f"ForceLimit.max_norm must be > 0, got {self.max_norm}")
+
+    def clamp(self, force: NDArray[np.float64]) -> NDArray[np.float64]:
+        norm = float(np.sqrt(force @ force))
+        return force * (self.max_norm / norm) if norm > self.max_norm else force
+
+
+@dataclass(frozen=True)
+class WorkspaceBox:
+    """Axis-aligned box (m) that a desired position is clamped into."""
+
+    lower: tuple[float, ...] = (-0.25, -0.15)
+    upper: tuple[float, ...] = (0.25, 0.15)
+
+    def __post_init__(self) -> None:
+        lower, upper = np.asarray(self.lower, float), np.asarray(self.upper, float)
+        if lower.shape != upper.shape or not np.all(lower < upper):
+            raise ValueError(f"WorkspaceBox needs lower < upper per axis, got {self.lower}, {self.upper}")
+
+    def clamp(self, position):
+        """Clamp element-wise; works for float and AutoDiffXd arrays (away from the faces)."""
+        return np.array(
+            [min(max(p, lo), hi) for p, lo, hi in zip(position, self.lower, self.upper, strict=True)]
+        )
+
+
+def is_finite(values) -> bool:
+    """True when every entry is finite; AutoDiffXd entries are judged by their value."""
+    return all(np.isfinite(v.value() if hasattr(v, "value") else v) for v in values)

@@ -1,0 +1,94 @@
+"""Tangential–normal varying impedance controller, TNVIC (thesis 4.5–4.13; SPEC §5).
+
+Per T–N axis a spring–damper ``c_ς(t) ẋ̃_ς + k_ς(t) x̃_ς = F_pa,ς`` (first order: SPEC fixes
+the ``c ẍ̃`` typo of 4.5–4.6), with k_ς(t), c_ς(t) from the GMR covariance by
+:func:`~lfd_drake.learning.tnvic_schedule`; ``x_des = μ̂ + Rᵀ x̃`` (4.13). Each step is the exact
+zero-order-hold solution, x̃⁺ = a x̃ + (1 − a) F/k with a = exp(−Δt k/c).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem
+
+from lfd_drake.learning import TnvicParameters, tnvic_schedule
+from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.safety import WorkspaceBox, is_finite
+from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
+
+
+class Tnvic(LeafSystem):
+    """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
+    ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
+    [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
+    ``stiffness`` k_TN (2) and ``fault`` (1).
+
+    A non-finite input holds the last good desired position (zero desired velocity) and
+    sets ``fault``; the desired position is clamped to ``workspace``.
+    """
+
+    def __init__(
+        self,
+        parameters: TnvicParameters = TnvicParameters(),
+        period: float = 1e-3,
+        workspace: WorkspaceBox = WorkspaceBox(),
+    ) -> None:
+        super().__init__()
+        if not period > 0.0:
+            raise ValueError(f"period must be > 0, got {period}")
+        self.parameters = parameters
+        self.period = period
+        self.workspace = workspace
+        self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
+        self.target_port = self.DeclareVectorInputPort("target", 2)
+        self.frame_port = self.DeclareVectorInputPort("frame", 2)
+        self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
+        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault.
+        self._state = self.DeclareDiscreteState(11)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        for name, indices in (
+            ("deviation", slice(0, 2)),
+            ("desired_position", slice(2, 4)),
+            ("desired_state", slice(2, 6)),
+            ("standard_deviation", slice(6, 8)),
+            ("stiffness", slice(8, 10)),
+            ("fault", slice(10, 11)),
+        ):
+            setattr(self, f"{name}_port", declare_state_slice_output(self, name, self._state, indices))
+
+    def set_initial_position(self, context, position) -> None:
+        """Start with the desired position at ``position`` (no deviation)."""
+        state = np.zeros(11)
+        state[2:4] = position
+        context.SetDiscreteState(self._state, state)
+
+    def _update(self, context, discrete_state) -> None:
+        force = self.patient_force_port.Eval(context)
+        target = self.target_port.Eval(context)
+        cos, sin = self.frame_port.Eval(context)
+        covariance = self.covariance_port.Eval(context)
+        state = context.get_discrete_state(self._state).CopyToVector()
+        if not (is_finite(force) and is_finite(target) and is_finite(covariance) and is_finite([cos, sin])):
+            state[4:6] = 0.0
+            state[10] = 1.0
+            discrete_state.set_value(self._state, state)
+            return
+        frame = np.array([[cos, sin], [-sin, cos]])
+        schedule = tnvic_schedule(covariance.reshape(2, 2), frame, self.parameters)
+        stiffness, damping = schedule.stiffness, schedule.damping
+        decay = np.exp(-self.period * stiffness / damping)
+        deviation = decay * state[0:2] + (1.0 - decay) * to_tangential_normal(force, cos, sin) / stiffness
+        desired = self.workspace.clamp(target + to_world(deviation, cos, sin))
+        discrete_state.set_value(
+            self._state,
+            np.concatenate(
+                [
+                    deviation,
+                    desired,
+                    (desired - state[2:4]) / self.period,
+                    schedule.standard_deviation,
+                    stiffness,
+                    [0.0],
+                ]
+            ),
+        )
