@@ -15,6 +15,29 @@ from lfd_drake.learning.gmr import CovarianceMethod
 _GRID_POINTS = 2001
 
 
+def rest_speed_and_first_angle(
+    gmr: Gmr, time_range: tuple[float, float], rest_fraction: float
+) -> tuple[float, float]:
+    """The speed below which the frame is held (a fraction of the peak speed of μ̂ over
+    ``time_range``) and the first well-defined tangent angle."""
+    grid_derivative = gmr.mean_derivative(np.linspace(*time_range, _GRID_POINTS))
+    rest_speed = rest_fraction * float(np.max(np.linalg.norm(grid_derivative, axis=1)))
+    return rest_speed, float(tangent_angles(grid_derivative, rest_speed)[0])
+
+
+def held_tangent_angles(
+    gmr: Gmr, time_range: tuple[float, float], times, rest_fraction: float = 0.05
+) -> np.ndarray:
+    """The frame angles :class:`GmrTrajectorySource` outputs at increasing ``times (N,)``."""
+    rest_speed, first = rest_speed_and_first_angle(gmr, time_range, rest_fraction)
+    times = np.asarray(times, dtype=float)
+    derivative = gmr.mean_derivative(np.clip(times, *time_range))
+    derivative[(times <= time_range[0]) | (times >= time_range[1])] = 0.0
+    # A first row that moves along the first frame seeds the hold for leading rest.
+    seeded = np.vstack([(1.0 + rest_speed) * np.array([np.cos(first), np.sin(first)]), derivative])
+    return tangent_angles(seeded, rest_speed)[1:]
+
+
 class GmrTrajectorySource(LeafSystem):
     """Outputs ``target`` (2), ``target_derivative`` (2), ``covariance`` (4, row-major) and
     ``frame`` = [cos θ, sin θ], refreshed by a periodic update (1 kHz by default).
@@ -42,10 +65,9 @@ class GmrTrajectorySource(LeafSystem):
         self._gmr = gmr
         self._time_range = (start, end)
         self._covariance_method = covariance_method
-        grid = np.linspace(start, end, _GRID_POINTS)
-        grid_derivative = gmr.mean_derivative(grid)
-        self._rest_speed = rest_fraction * float(np.max(np.linalg.norm(grid_derivative, axis=1)))
-        initial_angle = tangent_angles(grid_derivative, self._rest_speed)[0]
+        self._rest_speed, initial_angle = rest_speed_and_first_angle(
+            gmr, self._time_range, rest_fraction
+        )
         # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ].
         self._state = self.DeclareDiscreteState(self._values(start, initial_angle))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)

@@ -1,0 +1,489 @@
+"""Chapter 4 experiment in simulation: the TNVIC gap game (thesis §4.3, figs. 4.7–4.10).
+
+(1) the TENS patient alone, (2) cooperative demonstrations with a therapist, (3) GMM/GMR
+learning, (4) TNVIC-assisted trials, (5) the worst case: F_P,max along the four T–N diagonals.
+Parameters live in ``diagrams/ch4_tnvic_gaps.yaml``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput
+
+from lfd_drake.learning import Gmr, TnvicParameters, fit_gmm, rotation
+from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
+from lfd_drake.scenarios.visualization import TrialVisualizer
+from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
+from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, held_tangent_angles
+from lfd_drake.systems.humans import SampledReference, TensPatient, Therapist, Tremor, WorstCasePatient
+from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
+from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
+from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.tnvic import Tnvic
+
+# ----------------------------------------------------------------------------- configuration
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    time_step: float = 1e-3  # plant and controllers (1 kHz, as on the hardware)
+    integrator: str = "explicit_euler"  # for the PID's integral state
+    trial_duration: float = 14.0
+
+
+@dataclass(frozen=True)
+class GapConfig:
+    centre: tuple[float, float]
+    wall_angle_deg: float
+    width: float
+    wall_length: float = 0.06
+
+
+@dataclass(frozen=True)
+class GameConfig:
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    gaps: dict[str, GapConfig]
+    path_waypoints: tuple[tuple[float, float], ...]
+    goal_radius: float = 0.01
+    cursor_radius: float = 0.005
+
+    def game(self) -> GapGame:
+        gaps = tuple(
+            Gap(g.centre, np.deg2rad(g.wall_angle_deg), g.width, g.wall_length)
+            for g in self.gaps.values()
+        )
+        return GapGame(self.start, self.goal, gaps, self.goal_radius, self.cursor_radius)
+
+
+@dataclass(frozen=True)
+class TremorConfig:
+    amplitude: float = 2.0
+    frequency: float = 4.0
+    frequency_spread: float = 0.1  # relative, per trial
+    direction: tuple[float, float] = (0.0, 1.0)
+
+
+@dataclass(frozen=True)
+class PatientConfig:
+    wrong_goal: tuple[float, float]
+    intent_gain: float = 60.0
+    max_intent_force: float = 6.0
+    arm_damping: float = 8.0
+    muscle_stiffness: float = 0.0
+    max_force: float = 10.0
+    tremor: TremorConfig = field(default_factory=TremorConfig)
+
+
+@dataclass(frozen=True)
+class VariabilityConfig:
+    """Standard deviation (m) of the therapist's normal offset from the corrective path."""
+
+    free: float = 0.012
+    gaps: float = 0.0015
+    after_last_gap: float = 0.002
+    gap_width: float = 0.025  # arc length (m) over which the therapist is careful at a gap
+    timing: float = 0.05  # relative spread of the therapist's speed
+
+
+@dataclass(frozen=True)
+class TherapistConfig:
+    stiffness: float = 2500.0
+    damping: float = 100.0
+    max_force: float = 40.0
+    cruise_speed: float = 0.06
+    gap_speed_ratio: float = 0.4
+    variability: VariabilityConfig = field(default_factory=VariabilityConfig)
+
+
+@dataclass(frozen=True)
+class LearningConfig:
+    sample_period: float = 0.01
+    k_min: int = 1
+    k_max: int = 12
+    covariance: str = "exact"
+
+
+@dataclass(frozen=True)
+class TnvicConfig:
+    time_constant: float = 0.15
+    max_stiffness: float = 1800.0
+    max_patient_force: float = 10.0
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    pid: PidGains = field(default_factory=PidGains)
+    max_force: float = 40.0
+    workspace_lower: tuple[float, float] = (-0.25, -0.15)
+    workspace_upper: tuple[float, float] = (0.25, 0.15)
+
+
+@dataclass(frozen=True)
+class CriteriaConfig:
+    patient_alone_fails: bool = True
+    assisted_all_succeed: bool = True
+    worst_case_max_total_wall_contacts: int = 1
+
+
+@dataclass(frozen=True)
+class Ch4Config:
+    experiment: str
+    game: GameConfig
+    patient: PatientConfig
+    seed: int = 0
+    demonstrations: int = 5
+    assisted_trials: int = 3
+    worst_case_force: float = 10.0
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    therapist: TherapistConfig = field(default_factory=TherapistConfig)
+    learning: LearningConfig = field(default_factory=LearningConfig)
+    tnvic: TnvicConfig = field(default_factory=TnvicConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+
+    def __post_init__(self) -> None:
+        if self.experiment != "ch4_tnvic_gaps":
+            raise ValueError(f"experiment must be 'ch4_tnvic_gaps', got {self.experiment!r}")
+        if self.demonstrations < 2:
+            raise ValueError("demonstrations must be ≥ 2 (variability needs several trials)")
+        if self.learning.covariance not in ("exact", "thesis"):
+            raise ValueError("learning.covariance must be 'exact' or 'thesis'")
+
+
+# ----------------------------------------------------------------------------- trials
+
+
+@dataclass
+class TrialLog:
+    """What one simulated trial recorded (1 kHz samples)."""
+
+    name: str
+    kind: str
+    times: NDArray[np.float64]
+    position: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    patient_force: NDArray[np.float64]
+    outcome: dict
+    faults: int = 0
+    desired: NDArray[np.float64] | None = None
+    stiffness: NDArray[np.float64] | None = None
+    replay_html: str | None = None
+
+
+def _tens_patient(config: Ch4Config, rng: np.random.Generator) -> TensPatient:
+    p, tremor = config.patient, config.patient.tremor
+    return TensPatient(
+        goal=p.wrong_goal,
+        intent_gain=p.intent_gain,
+        max_intent_force=p.max_intent_force,
+        arm_damping=p.arm_damping,
+        muscle_stiffness=p.muscle_stiffness,
+        rest_position=config.game.start,
+        tremor=Tremor(
+            amplitude=tremor.amplitude,
+            frequency=tremor.frequency * (1.0 + tremor.frequency_spread * rng.uniform(-1, 1)),
+            phase=rng.uniform(0.0, 2.0 * np.pi),
+            direction=tremor.direction,
+        ),
+        max_force=p.max_force,
+    )
+
+
+def therapist_reference(
+    config: Ch4Config, path: SmoothPath, rng: np.random.Generator
+) -> SampledReference:
+    """One trial's corrective reference: slower and less variable at the gaps and after the last."""
+    therapist, variability = config.therapist, config.therapist.variability
+    gap_s = [path.nearest_arc_length(np.asarray(g.centre)) for g in config.game.gaps.values()]
+    speed_scale = 1.0 + variability.timing * rng.standard_normal()
+
+    def speed(s):
+        slow = bump(np.atleast_1d(s), gap_s, variability.gap_width)[0]
+        return therapist.cruise_speed * speed_scale * (1.0 - (1.0 - therapist.gap_speed_ratio) * slow)
+
+    times, s = walk(path.length, speed, config.simulation.time_step)
+    last_gap = max(gap_s) if gap_s else path.length
+    base = variability.free + (variability.after_last_gap - variability.free) * 0.5 * (
+        1.0 + np.tanh((s - last_gap) / variability.gap_width)
+    )
+    sigma = variability.gaps + (base - variability.gaps) * (1.0 - bump(s, gap_s, variability.gap_width))
+    modes = np.arange(1, 4)
+    shape = np.sin(np.outer(s / path.length, modes) * np.pi) @ (rng.standard_normal(3) / np.sqrt(1.5))
+    return SampledReference(times, path.at(s, sigma * shape))
+
+
+def simulate_trial(
+    config: Ch4Config,
+    name: str,
+    kind: str,
+    rng: np.random.Generator,
+    *,
+    reference: SampledReference | None = None,
+    gmr_source: tuple[Gmr, tuple[float, float]] | None = None,
+    worst_case_force_tn: NDArray[np.float64] | None = None,
+    visualizer: TrialVisualizer | None = None,
+) -> TrialLog:
+    """Build the trial's Diagram, simulate it for ``simulation.trial_duration`` and log it.
+
+    ``kind``: "patient_alone" (passive robot), "demonstration" (patient and therapist on a
+    passive robot), "assisted" (TENS patient, TNVIC) or "worst_case" (constant T–N force, TNVIC).
+    """
+    sim = config.simulation
+    builder = DiagramBuilder()
+    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=sim.time_step)
+    robot = QuanserRehabRobot.add_to(plant)
+    plant.Finalize()
+    game = config.game.game()
+
+    end_effector = builder.AddNamedSystem("end_effector", EndEffectorState(plant, robot.end_effector))
+    builder.Connect(plant.get_state_output_port(), end_effector.plant_state_port)
+    human_torque = builder.AddNamedSystem(
+        "human_torque", CartesianForceToJointTorque(plant, robot.end_effector, limit=None)
+    )
+    builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
+    builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
+
+    controlled = kind in ("assisted", "worst_case")
+    source = tnvic = None
+    if controlled:
+        gmr, time_range = gmr_source
+        source = builder.AddNamedSystem(
+            "gmr_source",
+            GmrTrajectorySource(gmr, time_range, sim.time_step, config.learning.covariance),
+        )
+    if kind == "worst_case":
+        patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
+        builder.Connect(source.GetOutputPort("frame"), patient.frame_port)
+    else:
+        patient = builder.AddNamedSystem("patient", _tens_patient(config, rng))
+        builder.Connect(end_effector.state_port, patient.end_effector_state_port)
+
+    if kind == "demonstration":
+        therapist = builder.AddNamedSystem(
+            "therapist",
+            Therapist(
+                reference,
+                config.therapist.stiffness,
+                config.therapist.damping,
+                config.therapist.max_force,
+            ),
+        )
+        builder.Connect(end_effector.state_port, therapist.end_effector_state_port)
+        humans = builder.AddNamedSystem("humans", Adder(2, 2))
+        builder.Connect(patient.force_port, humans.get_input_port(0))
+        builder.Connect(therapist.force_port, humans.get_input_port(1))
+        builder.Connect(humans.get_output_port(), human_torque.force_port)
+    else:
+        builder.Connect(patient.force_port, human_torque.force_port)
+
+    loggers = {
+        "state": LogVectorOutput(end_effector.state_port, builder, sim.time_step),
+        "patient_force": LogVectorOutput(patient.force_port, builder, sim.time_step),
+    }
+    if controlled:
+        c = config.controller
+        tnvic = builder.AddNamedSystem(
+            "tnvic",
+            Tnvic(
+                TnvicParameters(**asdict(config.tnvic)),
+                sim.time_step,
+                WorkspaceBox(c.workspace_lower, c.workspace_upper),
+            ),
+        )
+        builder.Connect(patient.force_port, tnvic.patient_force_port)
+        for name_ in ("target", "frame", "covariance"):
+            builder.Connect(source.GetOutputPort(name_), tnvic.GetInputPort(name_))
+        controller = builder.AddNamedSystem(
+            "position_controller",
+            TaskSpacePositionController(plant, robot.end_effector, c.pid, ForceLimit(c.max_force)),
+        )
+        builder.Connect(plant.get_state_output_port(), controller.GetInputPort("plant_state"))
+        builder.Connect(tnvic.desired_state_port, controller.GetInputPort("desired_state"))
+        builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port())
+        loggers["desired"] = LogVectorOutput(tnvic.desired_position_port, builder, sim.time_step)
+        loggers["stiffness"] = LogVectorOutput(tnvic.stiffness_port, builder, sim.time_step)
+        loggers["tnvic_fault"] = LogVectorOutput(tnvic.fault_port, builder, sim.time_step)
+        loggers["controller_fault"] = LogVectorOutput(
+            controller.GetOutputPort("fault"), builder, sim.time_step
+        )
+    else:
+        zero = builder.AddNamedSystem("passive", ConstantVectorSource(np.zeros(plant.num_actuators())))
+        builder.Connect(zero.get_output_port(), plant.get_actuation_input_port())
+
+    monitor = builder.AddNamedSystem("gap_monitor", GapGameMonitor(game, sim.time_step))
+    builder.Connect(end_effector.state_port, monitor.end_effector_state_port)
+    if visualizer is not None:
+        visualizer.add_to(builder, scene_graph, game, config.patient.wrong_goal)
+    diagram = builder.Build()
+
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(
+        SimulatorConfig(
+            integration_scheme=sim.integrator,
+            max_step_size=sim.time_step,
+            publish_every_time_step=False,
+        ),
+        simulator,
+    )
+    context = simulator.get_mutable_context()
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, robot.joint_positions_for(np.asarray(game.start)))
+    if tnvic is not None:
+        tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(context), game.start)
+    if visualizer is not None:
+        visualizer.start()
+    simulator.Initialize()
+    simulator.AdvanceTo(sim.trial_duration)
+
+    logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+    states = logs["state"].data().T
+    faults = sum(
+        int(np.count_nonzero(logs[key].data())) for key in ("tnvic_fault", "controller_fault") if key in logs
+    )
+    outcome = monitor.outcome(monitor.GetMyContextFromRoot(context), states[-1, :2])
+    return TrialLog(
+        name=name,
+        kind=kind,
+        times=logs["state"].sample_times(),
+        position=states[:, :2],
+        velocity=states[:, 2:],
+        patient_force=logs["patient_force"].data().T,
+        outcome=outcome,
+        faults=faults,
+        desired=logs["desired"].data().T if "desired" in logs else None,
+        stiffness=logs["stiffness"].data().T if "stiffness" in logs else None,
+        replay_html=visualizer.finish(name) if visualizer is not None else None,
+    )
+
+
+# ----------------------------------------------------------------------------- learning & metrics
+
+
+def demonstration_data(demos: list[TrialLog], sample_period: float) -> NDArray[np.float64]:
+    """Stack ξ = [x; t] (4.1) of every demonstration, down-sampled to ``sample_period``."""
+    rows = []
+    for demo in demos:
+        step = max(1, int(round(sample_period / (demo.times[1] - demo.times[0]))))
+        rows.append(np.column_stack([demo.position[::step], demo.times[::step]]))
+    return np.vstack(rows)
+
+
+def deviations_from_target(
+    gmr: Gmr, time_range: tuple[float, float], times: NDArray[np.float64], positions: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """R(t) (x − μ̂(t)) in the trajectory source's held frame, ``(N, 2)`` columns [T, N]."""
+    theta = held_tangent_angles(gmr, time_range, times)
+    return np.einsum("nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range)))
+
+
+def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal) -> dict:
+    """The per-trial keys of ``result.json``; deviations are from the learned target."""
+    deviation = deviations_from_target(gmr, time_range, log.times, log.position)
+    return {
+        "name": log.name,
+        "kind": log.kind,
+        "success": bool(log.outcome["success"]),
+        "reached_goal": bool(log.outcome["reached_goal"]),
+        "wall_contacts": int(log.outcome["wall_contacts"]),
+        "min_wall_clearance_m": float(log.outcome["min_clearance_m"]),
+        "final_distance_to_goal_m": float(np.linalg.norm(log.position[-1] - np.asarray(goal))),
+        "max_tangential_deviation_m": float(np.max(np.abs(deviation[:, 0]))),
+        "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),
+        "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
+        "faults": int(log.faults),
+    }
+
+
+def worst_case_directions(force: float) -> list[NDArray[np.float64]]:
+    """F_P,max along the four T–N diagonals: (±F/√2, ±F/√2) (fig. 4.10; SPEC: 7.07 N, not 7.14)."""
+    component = force / np.sqrt(2.0)
+    return [component * np.array(signs) for signs in ((1, 1), (1, -1), (-1, 1), (-1, -1))]
+
+
+@dataclass
+class Ch4Result:
+    """Everything the experiment produced: trial logs, the learned model and the summary."""
+
+    summary: dict
+    logs: dict[str, TrialLog]
+    gmm: object
+    gmr: Gmr
+    time_range: tuple[float, float]
+    demonstration_data: NDArray[np.float64]
+
+
+def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=None) -> Ch4Result:
+    """Run the five phases; ``progress(message)`` is told as each trial starts.
+
+    Seeds: one child of ``SeedSequence(config.seed)`` per trial, in a fixed order, so each
+    trial's randomness depends only on the seed and its place in the experiment.
+    """
+    say = progress or (lambda message: None)
+    seeds = iter(np.random.SeedSequence(config.seed).spawn(1 + 2 * config.demonstrations + config.assisted_trials))
+    path = SmoothPath.through(config.game.path_waypoints)
+    logs: dict[str, TrialLog] = {}
+
+    def trial(name, kind, **kwargs):
+        say(name)
+        rng = np.random.default_rng(next(seeds)) if kind != "worst_case" else np.random.default_rng(0)
+        logs[name] = simulate_trial(config, name, kind, rng, visualizer=visualizer, **kwargs)
+        return logs[name]
+
+    trial("patient_alone", "patient_alone")
+    demos = []
+    for j in range(config.demonstrations):
+        reference_rng = np.random.default_rng(next(seeds))
+        demos.append(
+            trial(f"demonstration_{j + 1}", "demonstration", reference=therapist_reference(config, path, reference_rng))
+        )
+
+    say("learning")
+    data = demonstration_data(demos, config.learning.sample_period)
+    gmm = fit_gmm(data, k_range=range(config.learning.k_min, config.learning.k_max + 1), random_state=config.seed)
+    gmr = Gmr.from_gmm(gmm)
+    time_range = (0.0, float(min(d.times[-1] for d in demos)))
+
+    for j in range(config.assisted_trials):
+        trial(f"assisted_{j + 1}", "assisted", gmr_source=(gmr, time_range))
+    for force in worst_case_directions(config.worst_case_force):
+        trial(
+            f"worst_case_T{force[0]:+.2f}_N{force[1]:+.2f}",
+            "worst_case",
+            gmr_source=(gmr, time_range),
+            worst_case_force_tn=force,
+        )
+
+    trials = [trial_summary(log, gmr, time_range, config.game.goal) for log in logs.values()]
+    by_kind = lambda kind: [t for t in trials if t["kind"] == kind]  # noqa: E731
+    criteria = config.criteria
+    checks = {}
+    if criteria.patient_alone_fails:
+        checks["patient_alone_fails"] = not by_kind("patient_alone")[0]["success"]
+    if criteria.assisted_all_succeed:
+        checks["assisted_all_succeed"] = all(t["success"] for t in by_kind("assisted"))
+    worst_contacts = sum(t["wall_contacts"] for t in by_kind("worst_case"))
+    checks["worst_case_total_wall_contacts_within_limit"] = (
+        worst_contacts <= criteria.worst_case_max_total_wall_contacts
+    )
+    checks["no_faults"] = all(t["faults"] == 0 for t in trials)
+    summary = {
+        "experiment": config.experiment,
+        "seed": config.seed,
+        "chosen_k": gmm.n_components,
+        "bic": {str(k): v for k, v in gmm.bic.items()},
+        "demonstration_samples": int(len(data)),
+        "time_range_s": list(time_range),
+        "worst_case_total_wall_contacts": worst_contacts,
+        "criteria": checks,
+        "passed": all(checks.values()),
+        "trials": trials,
+    }
+    return Ch4Result(summary, logs, gmm, gmr, time_range, data)

@@ -1,0 +1,157 @@
+"""Simulated humans acting on the robot's end-effector (SPEC §7).
+
+Each outputs ``force`` (2, world): the force the human applies to the robot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from lfd_drake.systems.tangential_normal import to_world
+
+
+def _saturate(force: NDArray[np.float64], max_norm: float) -> NDArray[np.float64]:
+    norm = float(np.hypot(force[0], force[1]))
+    return force * (max_norm / norm) if norm > max_norm else force
+
+
+class _Human(LeafSystem):
+    """Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+
+    def _calc_force(self, context, output: BasicVector) -> None:
+        state = self.end_effector_state_port.Eval(context)
+        output.SetFromVector(self.force(context.get_time(), state[:2], state[2:]))
+
+    def force(self, t: float, position, velocity) -> NDArray[np.float64]:
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Tremor:
+    """Sinusoidal involuntary force A sin(2π f t + φ) along a fixed world direction."""
+
+    amplitude: float = 2.0
+    frequency: float = 4.0
+    phase: float = 0.0
+    direction: tuple[float, float] = (0.0, 1.0)
+
+    def force(self, t: float) -> NDArray[np.float64]:
+        direction = np.asarray(self.direction, dtype=float)
+        direction = direction / np.linalg.norm(direction)
+        return self.amplitude * np.sin(2.0 * np.pi * self.frequency * t + self.phase) * direction
+
+
+class TensPatient(_Human):
+    """A patient with poor coordination and tremor (thesis §4.3.1, TENS-induced symptoms).
+
+    Intent force towards ``goal`` (a wrong goal B' models poor coordination), saturated at
+    ``max_intent_force``, plus the arm's viscosity ``−b ẋ``, muscle stiffness towards
+    ``rest_position`` and a tremor; the total is limited to ``max_force`` (F_P,max).
+    """
+
+    def __init__(
+        self,
+        goal,
+        intent_gain: float = 60.0,
+        max_intent_force: float = 6.0,
+        arm_damping: float = 8.0,
+        muscle_stiffness: float = 0.0,
+        rest_position=(0.0, 0.0),
+        tremor: Tremor = Tremor(),
+        max_force: float = 10.0,
+    ) -> None:
+        super().__init__()
+        self.goal = np.asarray(goal, dtype=float)
+        self.rest_position = np.asarray(rest_position, dtype=float)
+        self.intent_gain = intent_gain
+        self.max_intent_force = max_intent_force
+        self.arm_damping = arm_damping
+        self.muscle_stiffness = muscle_stiffness
+        self.tremor = tremor
+        self.max_force = max_force
+
+    def force(self, t, position, velocity):
+        intent = _saturate(self.intent_gain * (self.goal - position), self.max_intent_force)
+        total = (
+            intent
+            - self.arm_damping * velocity
+            + self.muscle_stiffness * (self.rest_position - position)
+            + self.tremor.force(t)
+        )
+        return _saturate(total, self.max_force)
+
+
+class Therapist(_Human):
+    """A therapist guiding the robot along a corrective reference ``p_ref(t)``, ``ṗ_ref(t)``.
+
+    Force = K (p_ref − x) + D (ṗ_ref − ẋ), saturated at ``max_force``; the trial-to-trial
+    variability lives in the reference the therapist is given (see the scenario).
+    """
+
+    def __init__(
+        self,
+        reference: Callable[[float], tuple[NDArray[np.float64], NDArray[np.float64]]],
+        stiffness: float = 1500.0,
+        damping: float = 80.0,
+        max_force: float = 40.0,
+    ) -> None:
+        super().__init__()
+        self.reference = reference
+        self.stiffness = stiffness
+        self.damping = damping
+        self.max_force = max_force
+
+    def force(self, t, position, velocity):
+        reference_position, reference_velocity = self.reference(t)
+        correction = self.stiffness * (reference_position - position) + self.damping * (
+            reference_velocity - velocity
+        )
+        return _saturate(correction, self.max_force)
+
+
+class WorstCasePatient(LeafSystem):
+    """A constant force fixed in the moving T–N frame (thesis fig. 4.10).
+
+    Input ``frame`` [cos θ, sin θ]; output ``force`` = Rᵀ F_TN.
+    """
+
+    def __init__(self, force_tangential_normal) -> None:
+        super().__init__()
+        self.force_tangential_normal = np.asarray(force_tangential_normal, dtype=float)
+        self.frame_port = self.DeclareVectorInputPort("frame", 2)
+        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+
+    def _calc_force(self, context, output: BasicVector) -> None:
+        cos, sin = self.frame_port.Eval(context)
+        output.SetFromVector(to_world(self.force_tangential_normal, cos, sin))
+
+
+class SampledReference:
+    """A reference path sampled on a uniform time grid: ``(t) -> (position, velocity)``.
+
+    Before the first and after the last sample it holds the end positions at rest.
+    """
+
+    def __init__(self, times: NDArray[np.float64], positions: NDArray[np.float64]) -> None:
+        self.times = np.asarray(times, dtype=float)
+        self.positions = np.asarray(positions, dtype=float)
+        self.velocities = np.gradient(self.positions, self.times, axis=0)
+        self.velocities[[0, -1]] = 0.0
+
+    def __call__(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        if t <= self.times[0] or t >= self.times[-1]:
+            index = 0 if t <= self.times[0] else -1
+            return self.positions[index], np.zeros(2)
+        position = np.array([np.interp(t, self.times, column) for column in self.positions.T])
+        velocity = np.array([np.interp(t, self.times, column) for column in self.velocities.T])
+        return position, velocity
