@@ -20,7 +20,7 @@ def rotation(theta: ArrayLike) -> NDArray[np.float64]:
 
 
 def tangent_angles(velocities: ArrayLike, rest_speed: float) -> NDArray[np.float64]:
-    """θ_i = atan2(v₂, v₁) along a path ``(N, 2)``, holding the last frame where ``‖v‖ ≤ rest_speed``.
+    """θ_i = atan2(v₂, v₁) along a path ``(N, 2)``; where ``‖v‖ ≤ rest_speed`` the last frame holds.
 
     Samples at rest before the first moving one take that first frame; a path that never
     moves gets θ = 0 (T along x₁).

@@ -56,7 +56,7 @@ class Gmr:
         self._var_t = covariances[:, -1, -1]  # (K,)
         # Regression gain Σ_xt Σ_tt⁻¹ (3.12), (K, n).
         self._gain = covariances[:, :-1, -1] / self._var_t[:, None]
-        # Conditional covariance Σ_xx − Σ_xt Σ_tt⁻¹ Σ_tx (SPEC §2 fixes the sign of 3.13), (K, n, n).
+        # Conditional covariance Σ_xx − Σ_xt Σ_tt⁻¹ Σ_tx, (K, n, n); SPEC §2 fixes 3.13's sign.
         self._conditional_covariance = covariances[:, :-1, :-1] - np.einsum(
             "ki,kj->kij", self._gain, covariances[:, :-1, -1]
         )
@@ -94,7 +94,8 @@ class Gmr:
         return mean[0] if scalar else mean
 
     def mean_derivative(self, t: ArrayLike) -> NDArray[np.float64]:
-        """dμ̂/dt in closed form: Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), dh_i/dt = h_i (a_i − Σ h_j a_j)."""
+        """dμ̂/dt in closed form (SPEC §2): Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), with
+        dh_i/dt = h_i (a_i − Σ_j h_j a_j), a_i = −(t − μ_t,i)/Σ_tt,i."""
         times, scalar = self._times(t)
         h, a, component_means = self._components(times)
         dh = h * (a - np.sum(h * a, axis=1, keepdims=True))

@@ -20,6 +20,7 @@ def as_finite_array(value: ArrayLike, name: str, ndim: int) -> NDArray[np.float6
     if bad.any():
         first = tuple(int(i) for i in np.argwhere(bad)[0])
         raise ValueError(
-            f"{name} contains {int(bad.sum())} non-finite value(s) (NaN or inf), first at index {first}"
+            f"{name} contains {int(bad.sum())} non-finite value(s) (NaN or inf), "
+            f"first at index {first}"
         )
     return array

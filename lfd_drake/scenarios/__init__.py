@@ -1,0 +1,27 @@
+"""The thesis's experiments, each built from a ``diagrams/*.yaml`` file."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
+
+
+def load_experiment(path: str | Path, seed: int | None = None):
+    """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key."""
+    data = load_yaml(path)
+    name = data.get("experiment")
+    if name == "ch4_tnvic_gaps":
+        from lfd_drake.scenarios import ch4_tnvic_gaps as module
+    else:
+        raise ConfigError(
+            f"{path}: experiment: unknown experiment {name!r} (known: 'ch4_tnvic_gaps')"
+        )
+    config = from_mapping(module.Config, data)
+    if seed is not None:
+        config = replace(config, seed=seed)
+    return config, module.run_and_write
+
+
+__all__ = ["ConfigError", "load_experiment"]

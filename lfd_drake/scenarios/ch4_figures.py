@@ -35,7 +35,12 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     b.set_title("(b) cooperative demonstrations")
     for k in range(result.gmm.n_components):
         covariance_ellipse(
-            c, result.gmm.means[k, :2], result.gmm.covariances[k, :2, :2], 2.0, alpha=0.35, color=f"C{k % 10}"
+            c,
+            result.gmm.means[k, :2],
+            result.gmm.covariances[k, :2, :2],
+            2.0,
+            alpha=0.35,
+            color=f"C{k % 10}",
         )
     c.set_title(f"(c) GMM, K = {result.gmm.n_components} (BIC)")
     names.append(_save(fig, out_dir, "fig4_7_demonstrations.png"))
@@ -79,7 +84,9 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     draw_gap_game(ax, game)
     ax.plot(*mean.T, color="black", lw=1, ls="--", label="GMR mean")
     for log in kind("worst_case"):
-        ax.plot(*log.position.T, lw=1, label=f"{log.name} ({log.outcome['wall_contacts']} contacts)")
+        ax.plot(
+            *log.position.T, lw=1, label=f"{log.name} ({log.outcome['wall_contacts']} contacts)"
+        )
     ax.legend(fontsize=7)
     ax.set_title("Worst case: F_P,max along the T–N diagonals")
     names.append(_save(fig, out_dir, "fig4_10_worst_case.png"))

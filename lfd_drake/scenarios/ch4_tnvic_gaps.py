@@ -8,25 +8,30 @@ Parameters live in ``diagrams/ch4_tnvic_gaps.yaml``.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
-from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.learning import Gmr, TnvicParameters, fit_gmm, rotation
-from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.scenarios.ch4_figures import write_figures
+from lfd_drake.scenarios.output import write_atomically, write_json
+from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
-from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, held_tangent_angles
-from lfd_drake.systems.humans import SampledReference, TensPatient, Therapist, Tremor, WorstCasePatient
-from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
+from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
+from lfd_drake.systems.humans import (
+    SampledReference,
+    TensPatient,
+    Therapist,
+    Tremor,
+    WorstCasePatient,
+)
+from lfd_drake.systems.position_controller import PidGains
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
-from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
-from lfd_drake.systems.tnvic import Tnvic
 
 # ----------------------------------------------------------------------------- configuration
 
@@ -207,16 +212,22 @@ def therapist_reference(
 
     def speed(s):
         slow = bump(np.atleast_1d(s), gap_s, variability.gap_width)[0]
-        return therapist.cruise_speed * speed_scale * (1.0 - (1.0 - therapist.gap_speed_ratio) * slow)
+        return (
+            therapist.cruise_speed * speed_scale * (1.0 - (1.0 - therapist.gap_speed_ratio) * slow)
+        )
 
     times, s = walk(path.length, speed, config.simulation.time_step)
     last_gap = max(gap_s) if gap_s else path.length
     base = variability.free + (variability.after_last_gap - variability.free) * 0.5 * (
         1.0 + np.tanh((s - last_gap) / variability.gap_width)
     )
-    sigma = variability.gaps + (base - variability.gaps) * (1.0 - bump(s, gap_s, variability.gap_width))
+    sigma = variability.gaps + (base - variability.gaps) * (
+        1.0 - bump(s, gap_s, variability.gap_width)
+    )
     modes = np.arange(1, 4)
-    shape = np.sin(np.outer(s / path.length, modes) * np.pi) @ (rng.standard_normal(3) / np.sqrt(1.5))
+    shape = np.sin(np.outer(s / path.length, modes) * np.pi) @ (
+        rng.standard_normal(3) / np.sqrt(1.5)
+    )
     return SampledReference(times, path.at(s, sigma * shape))
 
 
@@ -238,33 +249,19 @@ def simulate_trial(
     """
     sim = config.simulation
     builder = DiagramBuilder()
-    plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=sim.time_step)
-    robot = QuanserRehabRobot.add_to(plant)
-    plant.Finalize()
+    rig = QuanserRig.add_to(builder, sim.time_step)
     game = config.game.game()
 
-    end_effector = builder.AddNamedSystem("end_effector", EndEffectorState(plant, robot.end_effector))
-    builder.Connect(plant.get_state_output_port(), end_effector.plant_state_port)
-    human_torque = builder.AddNamedSystem(
-        "human_torque", CartesianForceToJointTorque(plant, robot.end_effector, limit=None)
-    )
-    builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
-    builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
-
-    controlled = kind in ("assisted", "worst_case")
-    source = tnvic = None
-    if controlled:
-        gmr, time_range = gmr_source
-        source = builder.AddNamedSystem(
-            "gmr_source",
-            GmrTrajectorySource(gmr, time_range, sim.time_step, config.learning.covariance),
-        )
+    assistance = None
     if kind == "worst_case":
         patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
-        builder.Connect(source.GetOutputPort("frame"), patient.frame_port)
     else:
         patient = builder.AddNamedSystem("patient", _tens_patient(config, rng))
-        builder.Connect(end_effector.state_port, patient.end_effector_state_port)
+        builder.Connect(rig.end_effector.state_port, patient.end_effector_state_port)
+    loggers = {
+        "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
+        "patient_force": LogVectorOutput(patient.force_port, builder, sim.time_step),
+    }
 
     if kind == "demonstration":
         therapist = builder.AddNamedSystem(
@@ -276,68 +273,45 @@ def simulate_trial(
                 config.therapist.max_force,
             ),
         )
-        builder.Connect(end_effector.state_port, therapist.end_effector_state_port)
-        humans = builder.AddNamedSystem("humans", Adder(2, 2))
-        builder.Connect(patient.force_port, humans.get_input_port(0))
-        builder.Connect(therapist.force_port, humans.get_input_port(1))
-        builder.Connect(humans.get_output_port(), human_torque.force_port)
+        builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
+        rig.connect_human_forces(builder, patient.force_port, therapist.force_port)
     else:
-        builder.Connect(patient.force_port, human_torque.force_port)
+        rig.connect_human_forces(builder, patient.force_port)
 
-    loggers = {
-        "state": LogVectorOutput(end_effector.state_port, builder, sim.time_step),
-        "patient_force": LogVectorOutput(patient.force_port, builder, sim.time_step),
-    }
-    if controlled:
+    if kind in ("assisted", "worst_case"):
+        gmr, time_range = gmr_source
         c = config.controller
-        tnvic = builder.AddNamedSystem(
-            "tnvic",
-            Tnvic(
-                TnvicParameters(**asdict(config.tnvic)),
-                sim.time_step,
-                WorkspaceBox(c.workspace_lower, c.workspace_upper),
-            ),
+        assistance = rig.add_tnvic_assistance(
+            builder,
+            gmr,
+            time_range,
+            patient.force_port,
+            TnvicParameters(**asdict(config.tnvic)),
+            config.learning.covariance,
+            c.pid,
+            ForceLimit(c.max_force),
+            WorkspaceBox(c.workspace_lower, c.workspace_upper),
         )
-        builder.Connect(patient.force_port, tnvic.patient_force_port)
-        for name_ in ("target", "frame", "covariance"):
-            builder.Connect(source.GetOutputPort(name_), tnvic.GetInputPort(name_))
-        controller = builder.AddNamedSystem(
-            "position_controller",
-            TaskSpacePositionController(plant, robot.end_effector, c.pid, ForceLimit(c.max_force)),
-        )
-        builder.Connect(plant.get_state_output_port(), controller.GetInputPort("plant_state"))
-        builder.Connect(tnvic.desired_state_port, controller.GetInputPort("desired_state"))
-        builder.Connect(controller.GetOutputPort("actuation"), plant.get_actuation_input_port())
+        if kind == "worst_case":
+            builder.Connect(assistance.source.GetOutputPort("frame"), patient.frame_port)
+        tnvic = assistance.tnvic
         loggers["desired"] = LogVectorOutput(tnvic.desired_position_port, builder, sim.time_step)
         loggers["stiffness"] = LogVectorOutput(tnvic.stiffness_port, builder, sim.time_step)
         loggers["tnvic_fault"] = LogVectorOutput(tnvic.fault_port, builder, sim.time_step)
         loggers["controller_fault"] = LogVectorOutput(
-            controller.GetOutputPort("fault"), builder, sim.time_step
+            assistance.controller.GetOutputPort("fault"), builder, sim.time_step
         )
     else:
-        zero = builder.AddNamedSystem("passive", ConstantVectorSource(np.zeros(plant.num_actuators())))
-        builder.Connect(zero.get_output_port(), plant.get_actuation_input_port())
+        rig.make_passive(builder)
 
     monitor = builder.AddNamedSystem("gap_monitor", GapGameMonitor(game, sim.time_step))
-    builder.Connect(end_effector.state_port, monitor.end_effector_state_port)
+    builder.Connect(rig.end_effector.state_port, monitor.end_effector_state_port)
     if visualizer is not None:
-        visualizer.add_to(builder, scene_graph, game, config.patient.wrong_goal)
+        visualizer.add_to(builder, rig.scene_graph, game, config.patient.wrong_goal)
     diagram = builder.Build()
 
-    simulator = Simulator(diagram)
-    ApplySimulatorConfig(
-        SimulatorConfig(
-            integration_scheme=sim.integrator,
-            max_step_size=sim.time_step,
-            publish_every_time_step=False,
-        ),
-        simulator,
-    )
+    simulator = rig.simulator(diagram, game.start, sim.integrator, assistance)
     context = simulator.get_mutable_context()
-    plant_context = plant.GetMyMutableContextFromRoot(context)
-    plant.SetPositions(plant_context, robot.joint_positions_for(np.asarray(game.start)))
-    if tnvic is not None:
-        tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(context), game.start)
     if visualizer is not None:
         visualizer.start()
     simulator.Initialize()
@@ -346,7 +320,9 @@ def simulate_trial(
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
     states = logs["state"].data().T
     faults = sum(
-        int(np.count_nonzero(logs[key].data())) for key in ("tnvic_fault", "controller_fault") if key in logs
+        int(np.count_nonzero(logs[key].data()))
+        for key in ("tnvic_fault", "controller_fault")
+        if key in logs
     )
     outcome = monitor.outcome(monitor.GetMyContextFromRoot(context), states[-1, :2])
     return TrialLog(
@@ -377,11 +353,16 @@ def demonstration_data(demos: list[TrialLog], sample_period: float) -> NDArray[n
 
 
 def deviations_from_target(
-    gmr: Gmr, time_range: tuple[float, float], times: NDArray[np.float64], positions: NDArray[np.float64]
+    gmr: Gmr,
+    time_range: tuple[float, float],
+    times: NDArray[np.float64],
+    positions: NDArray[np.float64],
 ) -> NDArray[np.float64]:
     """R(t) (x − μ̂(t)) in the trajectory source's held frame, ``(N, 2)`` columns [T, N]."""
     theta = held_tangent_angles(gmr, time_range, times)
-    return np.einsum("nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range)))
+    return np.einsum(
+        "nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range))
+    )
 
 
 def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal) -> dict:
@@ -427,13 +408,19 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
     trial's randomness depends only on the seed and its place in the experiment.
     """
     say = progress or (lambda message: None)
-    seeds = iter(np.random.SeedSequence(config.seed).spawn(1 + 2 * config.demonstrations + config.assisted_trials))
+    seeds = iter(
+        np.random.SeedSequence(config.seed).spawn(
+            1 + 2 * config.demonstrations + config.assisted_trials
+        )
+    )
     path = SmoothPath.through(config.game.path_waypoints)
     logs: dict[str, TrialLog] = {}
 
     def trial(name, kind, **kwargs):
         say(name)
-        rng = np.random.default_rng(next(seeds)) if kind != "worst_case" else np.random.default_rng(0)
+        rng = (
+            np.random.default_rng(next(seeds)) if kind != "worst_case" else np.random.default_rng(0)
+        )
         logs[name] = simulate_trial(config, name, kind, rng, visualizer=visualizer, **kwargs)
         return logs[name]
 
@@ -442,12 +429,20 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
     for j in range(config.demonstrations):
         reference_rng = np.random.default_rng(next(seeds))
         demos.append(
-            trial(f"demonstration_{j + 1}", "demonstration", reference=therapist_reference(config, path, reference_rng))
+            trial(
+                f"demonstration_{j + 1}",
+                "demonstration",
+                reference=therapist_reference(config, path, reference_rng),
+            )
         )
 
     say("learning")
     data = demonstration_data(demos, config.learning.sample_period)
-    gmm = fit_gmm(data, k_range=range(config.learning.k_min, config.learning.k_max + 1), random_state=config.seed)
+    gmm = fit_gmm(
+        data,
+        k_range=range(config.learning.k_min, config.learning.k_max + 1),
+        random_state=config.seed,
+    )
     gmr = Gmr.from_gmm(gmm)
     time_range = (0.0, float(min(d.times[-1] for d in demos)))
 
@@ -487,3 +482,24 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
         "trials": trials,
     }
     return Ch4Result(summary, logs, gmm, gmr, time_range, data)
+
+
+Config = Ch4Config
+
+
+def run_and_write(config: Ch4Config, out_dir: Path, meshcat=None, progress=None) -> dict:
+    """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
+    result = run(config, visualizer=visualizer, progress=progress)
+    summary = dict(result.summary)
+    summary["figures"] = write_figures(result, config, out_dir)
+    replays = {}
+    for name, log in result.logs.items():
+        if log.replay_html is not None:
+            replays[name] = f"replay_{name}.html"
+            write_atomically(out_dir / replays[name], log.replay_html)
+    summary["replays"] = replays
+    summary["config"] = asdict(config)
+    write_json(out_dir / "result.json", summary)
+    return summary

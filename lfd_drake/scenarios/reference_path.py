@@ -27,7 +27,9 @@ class SmoothPath:
         waypoints = np.asarray(waypoints, dtype=float)
         if waypoints.ndim != 2 or waypoints.shape[1] != 2 or len(waypoints) < 2:
             raise ValueError(f"waypoints must be (W ≥ 2, 2), got shape {waypoints.shape}")
-        chord = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints, axis=0), axis=1))])
+        chord = np.concatenate(
+            [[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints, axis=0), axis=1))]
+        )
         if np.any(np.diff(chord) <= 0.0):
             raise ValueError("waypoints must not repeat")
         spline = CubicSpline(chord, waypoints, bc_type="natural")
@@ -49,8 +51,12 @@ class SmoothPath:
 
     def at(self, s: NDArray[np.float64], normal_offset: NDArray[np.float64]) -> NDArray[np.float64]:
         """Points at arc lengths ``s`` shifted by ``normal_offset`` along the left normal."""
-        point = np.column_stack([np.interp(s, self.arc_length, self.points[:, i]) for i in range(2)])
-        tangent = np.column_stack([np.interp(s, self.arc_length, self.tangents[:, i]) for i in range(2)])
+        point = np.column_stack(
+            [np.interp(s, self.arc_length, self.points[:, i]) for i in range(2)]
+        )
+        tangent = np.column_stack(
+            [np.interp(s, self.arc_length, self.tangents[:, i]) for i in range(2)]
+        )
         normal = np.column_stack([-tangent[:, 1], tangent[:, 0]])
         normal /= np.linalg.norm(normal, axis=1, keepdims=True)
         return point + normal_offset[:, None] * normal

@@ -12,7 +12,6 @@ from pydrake.geometry import (
     MeshcatVisualizer,
     MeshcatVisualizerParams,
     Rgba,
-    Sphere,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 
@@ -47,7 +46,10 @@ class TrialVisualizer:
                 f"game/wall_{i}",
                 RigidTransform(RotationMatrix.MakeZRotation(angle), [*(0.5 * (a + b)), 0.0]),
             )
-        marks = {"A": (game.start, Rgba(0.1, 0.6, 0.1, 1)), "B": (game.goal, Rgba(0.1, 0.3, 0.9, 1))}
+        marks = {
+            "A": (game.start, Rgba(0.1, 0.6, 0.1, 1)),
+            "B": (game.goal, Rgba(0.1, 0.3, 0.9, 1)),
+        }
         if wrong_goal is not None:
             marks["B_prime"] = (wrong_goal, Rgba(0.9, 0.2, 0.2, 1))
         for label, (point, colour) in marks.items():

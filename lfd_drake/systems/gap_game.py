@@ -27,7 +27,9 @@ class Gap:
 
     def __post_init__(self) -> None:
         if not (self.width > 0.0 and self.wall_length > 0.0):
-            raise ValueError(f"Gap width and wall_length must be > 0, got {self.width}, {self.wall_length}")
+            raise ValueError(
+                f"Gap width and wall_length must be > 0, got {self.width}, {self.wall_length}"
+            )
 
     def walls(self) -> NDArray[np.float64]:
         """The two wall segments, ``(2, 2, 2)``: [segment, end, xy]."""
@@ -35,7 +37,10 @@ class Gap:
         along = np.array([np.cos(self.wall_angle), np.sin(self.wall_angle)])
         inner, outer = self.width / 2.0, self.width / 2.0 + self.wall_length
         return np.array(
-            [[centre + inner * along, centre + outer * along], [centre - inner * along, centre - outer * along]]
+            [
+                [centre + inner * along, centre + outer * along],
+                [centre - inner * along, centre - outer * along],
+            ]
         )
 
 
@@ -54,14 +59,20 @@ class GapGame:
         return np.concatenate([gap.walls() for gap in self.gaps])
 
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
-        """Distance from the cursor's edge to the nearest wall for ``points (N, 2)``; < 0 is contact."""
+        """Distance (m) from the cursor's edge to the nearest wall, ``points (N, 2)`` → ``(N,)``;
+        negative is contact."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
         walls = self.walls()
         start, direction = walls[:, 0], walls[:, 1] - walls[:, 0]
         offset = points[:, None, :] - start[None]
-        along = np.clip(np.sum(offset * direction, -1) / np.sum(direction * direction, -1), 0.0, 1.0)
+        along = np.clip(
+            np.sum(offset * direction, -1) / np.sum(direction * direction, -1), 0.0, 1.0
+        )
         nearest = start[None] + along[..., None] * direction[None]
-        return np.min(np.linalg.norm(points[:, None, :] - nearest, axis=-1), axis=1) - self.cursor_radius
+        return (
+            np.min(np.linalg.norm(points[:, None, :] - nearest, axis=-1), axis=1)
+            - self.cursor_radius
+        )
 
     def count_contacts(self, points: ArrayLike) -> int:
         """Separate contacts along a sampled path ``(N, 2)`` (entries into a wall)."""
@@ -69,7 +80,9 @@ class GapGame:
         return int(touching[0]) + int(np.sum(touching[1:] & ~touching[:-1]))
 
     def reached_goal(self, position: ArrayLike) -> bool:
-        return float(np.linalg.norm(np.asarray(position) - np.asarray(self.goal))) <= self.goal_radius
+        return (
+            float(np.linalg.norm(np.asarray(position) - np.asarray(self.goal))) <= self.goal_radius
+        )
 
 
 class GapGameMonitor(LeafSystem):

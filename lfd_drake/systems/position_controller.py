@@ -34,7 +34,8 @@ class PidGains:
 
 
 class TaskSpacePositionController(Diagram):
-    """Inputs ``plant_state``, ``desired_state`` (4); outputs ``actuation``, ``fault``, ``force``."""
+    """Inputs ``plant_state``, ``desired_state`` (4); outputs ``actuation``, ``fault``, ``force``
+    (the task-space PID force before the limit)."""
 
     def __init__(
         self,

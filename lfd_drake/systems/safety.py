@@ -38,12 +38,17 @@ class WorkspaceBox:
     def __post_init__(self) -> None:
         lower, upper = np.asarray(self.lower, float), np.asarray(self.upper, float)
         if lower.shape != upper.shape or not np.all(lower < upper):
-            raise ValueError(f"WorkspaceBox needs lower < upper per axis, got {self.lower}, {self.upper}")
+            raise ValueError(
+                f"WorkspaceBox needs lower < upper per axis, got {self.lower}, {self.upper}"
+            )
 
     def clamp(self, position):
         """Clamp element-wise; works for float and AutoDiffXd arrays (away from the faces)."""
         return np.array(
-            [min(max(p, lo), hi) for p, lo, hi in zip(position, self.lower, self.upper, strict=True)]
+            [
+                min(max(p, lo), hi)
+                for p, lo, hi in zip(position, self.lower, self.upper, strict=True)
+            ]
         )
 
 

@@ -15,4 +15,6 @@ def to_tangential_normal(vector, cos, sin) -> np.ndarray:
 
 def to_world(vector_tn, cos, sin) -> np.ndarray:
     """v = Rᵀ v_TN (3.29, 4.13)."""
-    return np.array([cos * vector_tn[0] - sin * vector_tn[1], sin * vector_tn[0] + cos * vector_tn[1]])
+    return np.array(
+        [cos * vector_tn[0] - sin * vector_tn[1], sin * vector_tn[0] + cos * vector_tn[1]]
+    )

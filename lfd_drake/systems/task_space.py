@@ -30,12 +30,19 @@ class _PlantKinematics(LeafSystem):
         )
 
     def _position_and_jacobian(self, context):
-        self._plant.SetPositionsAndVelocities(self._plant_context, self.plant_state_port.Eval(context))
+        self._plant.SetPositionsAndVelocities(
+            self._plant_context, self.plant_state_port.Eval(context)
+        )
         position = self._plant.CalcPointsPositions(
             self._plant_context, self._frame, np.zeros(3), self._world
         )[_PLANE, 0]
         jacobian = self._plant.CalcJacobianTranslationalVelocity(
-            self._plant_context, JacobianWrtVariable.kV, self._frame, np.zeros(3), self._world, self._world
+            self._plant_context,
+            JacobianWrtVariable.kV,
+            self._frame,
+            np.zeros(3),
+            self._world,
+            self._world,
         )[_PLANE]
         return position, jacobian
 

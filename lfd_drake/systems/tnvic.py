@@ -54,7 +54,9 @@ class Tnvic(LeafSystem):
             ("stiffness", slice(8, 10)),
             ("fault", slice(10, 11)),
         ):
-            setattr(self, f"{name}_port", declare_state_slice_output(self, name, self._state, indices))
+            setattr(
+                self, f"{name}_port", declare_state_slice_output(self, name, self._state, indices)
+            )
 
     def set_initial_position(self, context, position) -> None:
         """Start with the desired position at ``position`` (no deviation)."""
@@ -68,7 +70,12 @@ class Tnvic(LeafSystem):
         cos, sin = self.frame_port.Eval(context)
         covariance = self.covariance_port.Eval(context)
         state = context.get_discrete_state(self._state).CopyToVector()
-        if not (is_finite(force) and is_finite(target) and is_finite(covariance) and is_finite([cos, sin])):
+        if not (
+            is_finite(force)
+            and is_finite(target)
+            and is_finite(covariance)
+            and is_finite([cos, sin])
+        ):
             state[4:6] = 0.0
             state[10] = 1.0
             discrete_state.set_value(self._state, state)
@@ -77,7 +84,9 @@ class Tnvic(LeafSystem):
         schedule = tnvic_schedule(covariance.reshape(2, 2), frame, self.parameters)
         stiffness, damping = schedule.stiffness, schedule.damping
         decay = np.exp(-self.period * stiffness / damping)
-        deviation = decay * state[0:2] + (1.0 - decay) * to_tangential_normal(force, cos, sin) / stiffness
+        deviation = (
+            decay * state[0:2] + (1.0 - decay) * to_tangential_normal(force, cos, sin) / stiffness
+        )
         desired = self.workspace.clamp(target + to_world(deviation, cos, sin))
         discrete_state.set_value(
             self._state,

@@ -1,0 +1,24 @@
+# Two commands on a fresh machine (each creates the virtual environment it needs):
+#   make demo   runs the thesis experiments that exist so far and writes results/
+#   make test   runs the linter and the test suite
+PYTHON ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+
+.PHONY: demo test clean
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e ".[test]"
+	touch $@
+
+demo: $(VENV)/.installed
+	$(BIN)/lfd-drake run diagrams/ch4_tnvic_gaps.yaml --out results/ch4_tnvic_gaps
+
+test: $(VENV)/.installed
+	$(BIN)/ruff check .
+	$(BIN)/python -m pytest
+
+clean:
+	rm -rf $(VENV) results

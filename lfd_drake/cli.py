@@ -1,0 +1,86 @@
+"""The ``lfd-drake`` command line."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+RUN_HELP = """\
+Run a thesis experiment in simulation and write its results.
+
+CONFIG is one of the files in diagrams/ (for example diagrams/ch4_tnvic_gaps.yaml); it holds
+every parameter of the experiment. Written into --out: result.json (per trial: name, success,
+wall_contacts, max_normal_deviation_m, max_tangential_deviation_m, peak_patient_force_N;
+at top level chosen_k and passed), PNG figures, and with --meshcat an offline Meshcat replay
+(replay_<trial>.html) per trial. The exit code is 0 when the run passed the YAML's criteria,
+1 when it ran but did not pass, 2 on a usage or input error.
+"""
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="lfd-drake",
+        description="Learning from demonstration for assist-as-needed therapy, in Drake.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    run = commands.add_parser(
+        "run",
+        help="run a thesis experiment from a diagrams/*.yaml file",
+        description=RUN_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    run.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    run.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
+    run.add_argument("--seed", type=int, default=None, help="override the YAML's seed")
+    run.add_argument(
+        "--meshcat",
+        action="store_true",
+        help="visualise in Meshcat (localhost only) and write replay_<trial>.html files",
+    )
+    run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    return parser
+
+
+def _run(args) -> int:
+    from lfd_drake.scenarios import load_experiment
+
+    config, run_and_write = load_experiment(args.config, seed=args.seed)
+    meshcat = None
+    if args.meshcat:
+        from lfd_drake.scenarios.visualization import start_meshcat
+
+        meshcat = start_meshcat(args.meshcat_port)
+        print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
+    start = time.monotonic()
+
+    def progress(message: str) -> None:
+        print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
+
+    summary = run_and_write(config, args.out, meshcat=meshcat, progress=progress)
+    for trial in summary["trials"]:
+        print(
+            f"{trial['name']:<28} success={trial['success']!s:<5} "
+            f"contacts={trial['wall_contacts']} "
+            f"normal={1000 * trial['max_normal_deviation_m']:.1f} mm "
+            f"tangential={1000 * trial['max_tangential_deviation_m']:.1f} mm"
+        )
+    print(f"chosen K = {summary['chosen_k']}; passed = {summary['passed']}; results in {args.out}")
+    return 0 if summary["passed"] else 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        return _run(args)
+    except ValueError as error:  # ConfigError and input validation: one clear line
+        print(f"lfd-drake: error: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("lfd-drake: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

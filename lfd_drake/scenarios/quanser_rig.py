@@ -1,0 +1,126 @@
+"""The Quanser robot set up for an experiment: the plant, its end-effector state, the humans'
+force input, and the TNVIC assistance chain (GMR source → TNVIC → task-space PID)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
+from pydrake.systems.primitives import Adder, ConstantVectorSource
+
+from lfd_drake.learning import Gmr, TnvicParameters
+from lfd_drake.learning.gmr import CovarianceMethod
+from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
+from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
+from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
+from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.tnvic import Tnvic
+
+
+@dataclass
+class TnvicAssistance:
+    source: GmrTrajectorySource
+    tnvic: Tnvic
+    controller: TaskSpacePositionController
+
+
+@dataclass
+class QuanserRig:
+    plant: object
+    scene_graph: object
+    robot: QuanserRehabRobot
+    end_effector: EndEffectorState
+    human_torque: CartesianForceToJointTorque
+    time_step: float
+
+    @classmethod
+    def add_to(cls, builder, time_step: float = 1e-3) -> QuanserRig:
+        """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F."""
+        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
+        robot = QuanserRehabRobot.add_to(plant)
+        plant.Finalize()
+        end_effector = builder.AddNamedSystem(
+            "end_effector", EndEffectorState(plant, robot.end_effector)
+        )
+        builder.Connect(plant.get_state_output_port(), end_effector.plant_state_port)
+        human_torque = builder.AddNamedSystem(
+            "human_torque", CartesianForceToJointTorque(plant, robot.end_effector, limit=None)
+        )
+        builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
+        builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
+        return cls(plant, scene_graph, robot, end_effector, human_torque, time_step)
+
+    def connect_human_forces(self, builder, *force_ports) -> None:
+        """Apply the sum of the humans' forces (world, N) to the end-effector."""
+        if len(force_ports) == 1:
+            builder.Connect(force_ports[0], self.human_torque.force_port)
+            return
+        total = builder.AddNamedSystem("human_forces", Adder(len(force_ports), 2))
+        for i, port in enumerate(force_ports):
+            builder.Connect(port, total.get_input_port(i))
+        builder.Connect(total.get_output_port(), self.human_torque.force_port)
+
+    def make_passive(self, builder) -> None:
+        """No actuation: the robot is moved by the humans alone."""
+        zero = builder.AddNamedSystem(
+            "passive", ConstantVectorSource(np.zeros(self.plant.num_actuators()))
+        )
+        builder.Connect(zero.get_output_port(), self.plant.get_actuation_input_port())
+
+    def add_tnvic_assistance(
+        self,
+        builder,
+        gmr: Gmr,
+        time_range: tuple[float, float],
+        patient_force_port,
+        parameters: TnvicParameters = TnvicParameters(),
+        covariance_method: CovarianceMethod = "exact",
+        gains: PidGains = PidGains(),
+        force_limit: ForceLimit = ForceLimit(),
+        workspace: WorkspaceBox = WorkspaceBox(),
+    ) -> TnvicAssistance:
+        """GMR source → TNVIC (fed the measured patient force) → task-space PID → actuation."""
+        source = builder.AddNamedSystem(
+            "gmr_source", GmrTrajectorySource(gmr, time_range, self.time_step, covariance_method)
+        )
+        tnvic = builder.AddNamedSystem("tnvic", Tnvic(parameters, self.time_step, workspace))
+        builder.Connect(patient_force_port, tnvic.patient_force_port)
+        for name in ("target", "frame", "covariance"):
+            builder.Connect(source.GetOutputPort(name), tnvic.GetInputPort(name))
+        controller = builder.AddNamedSystem(
+            "position_controller",
+            TaskSpacePositionController(self.plant, self.robot.end_effector, gains, force_limit),
+        )
+        builder.Connect(self.plant.get_state_output_port(), controller.GetInputPort("plant_state"))
+        builder.Connect(tnvic.desired_state_port, controller.GetInputPort("desired_state"))
+        builder.Connect(
+            controller.GetOutputPort("actuation"), self.plant.get_actuation_input_port()
+        )
+        return TnvicAssistance(source, tnvic, controller)
+
+    def simulator(
+        self, diagram, start, integrator: str = "explicit_euler", assistance=None
+    ) -> Simulator:
+        """A Simulator at rest with the handle at ``start``; the PID's integral state is
+        integrated with ``integrator`` at the plant's step."""
+        simulator = Simulator(diagram)
+        ApplySimulatorConfig(
+            SimulatorConfig(
+                integration_scheme=integrator,
+                max_step_size=self.time_step,
+                publish_every_time_step=False,
+            ),
+            simulator,
+        )
+        context = simulator.get_mutable_context()
+        self.plant.SetPositions(
+            self.plant.GetMyMutableContextFromRoot(context),
+            self.robot.joint_positions_for(np.asarray(start, dtype=float)),
+        )
+        if assistance is not None:
+            tnvic = assistance.tnvic
+            tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(context), start)
+        return simulator
