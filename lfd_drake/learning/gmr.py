@@ -9,7 +9,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import logsumexp
 
 from lfd_drake.learning.validation import as_finite_array
 
@@ -76,7 +75,9 @@ class Gmr:
         """Responsibilities h (N, K) (3.14, log space), a_i (N, K), component means (N, K, n)."""
         offset = times[:, None] - self._mean_t[None, :]
         log_h = self._log_prior - 0.5 * offset**2 / self._var_t
-        h = np.exp(log_h - logsumexp(log_h, axis=1, keepdims=True))
+        # Normalise in log space (shift by the max) so that far-away times do not give 0/0.
+        h = np.exp(log_h - log_h.max(axis=1, keepdims=True))
+        h /= h.sum(axis=1, keepdims=True)
         component_means = self.means[None, :, :-1] + offset[:, :, None] * self._gain[None]
         return h, -offset / self._var_t, component_means
 
@@ -104,19 +105,30 @@ class Gmr:
 
     def covariance(self, t: ArrayLike, method: CovarianceMethod = "exact") -> NDArray[np.float64]:
         """Σ̂(t): ``"exact"`` by the law of total covariance, ``"thesis"`` as Σ h_i² Σ_i (3.16)."""
-        times, scalar = self._times(t)
-        h, _, component_means = self._components(times)
-        if method == "exact":
-            mean = np.einsum("nk,nki->ni", h, component_means)
-            spread = component_means - mean[:, None, :]
-            covariance = np.einsum("nk,kij->nij", h, self._conditional_covariance) + np.einsum(
-                "nk,nki,nkj->nij", h, spread, spread
-            )
-        elif method == "thesis":
-            covariance = np.einsum("nk,kij->nij", h**2, self._conditional_covariance)
-        else:
+        return self.evaluate(t, method)[2]
+
+    def evaluate(
+        self, t: ArrayLike, method: CovarianceMethod = "exact"
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """(μ̂, dμ̂/dt, Σ̂) at once, sharing the responsibilities: what a moving target needs."""
+        if method not in ("exact", "thesis"):
             raise ValueError(f"method must be 'exact' or 'thesis', got {method!r}")
-        return covariance[0] if scalar else covariance
+        times, scalar = self._times(t)
+        h, a, component_means = self._components(times)
+        mean = np.einsum("nk,nki->ni", h, component_means)
+        dh = h * (a - np.sum(h * a, axis=1, keepdims=True))
+        derivative = np.einsum("nk,nki->ni", dh, component_means) + h @ self._gain
+        if method == "exact":
+            spread = component_means - mean[:, None, :]
+            weighted = h[:, :, None] * spread
+            covariance = np.einsum("nk,kij->nij", h, self._conditional_covariance) + np.matmul(
+                np.swapaxes(weighted, 1, 2), spread
+            )
+        else:
+            covariance = np.einsum("nk,kij->nij", h**2, self._conditional_covariance)
+        if scalar:
+            return mean[0], derivative[0], covariance[0]
+        return mean, derivative, covariance
 
     @classmethod
     def from_gmm(cls, gmm) -> Gmr:

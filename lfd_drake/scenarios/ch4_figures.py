@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lfd_drake.learning import TnvicParameters, rotation, tnvic_schedule
+from lfd_drake.learning import rotation, tnvic_schedule
 from lfd_drake.scenarios.plotting import covariance_ellipse, draw_gap_game, figure, save
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 
@@ -45,7 +45,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     c.set_title(f"(c) GMM, K = {result.gmm.n_components} (BIC)")
     names.append(_save(fig, out_dir, "fig4_7_demonstrations.png"))
 
-    schedule = tnvic_schedule(covariance, frames, TnvicParameters(**vars(config.tnvic)))
+    schedule = tnvic_schedule(covariance, frames, config.tnvic)
     fig, axes = figure(3)
     (a, b, c) = axes[0]
     draw_gap_game(a, game)

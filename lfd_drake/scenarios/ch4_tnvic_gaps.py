@@ -117,13 +117,6 @@ class LearningConfig:
 
 
 @dataclass(frozen=True)
-class TnvicConfig:
-    time_constant: float = 0.15
-    max_stiffness: float = 1800.0
-    max_patient_force: float = 10.0
-
-
-@dataclass(frozen=True)
 class ControllerConfig:
     pid: PidGains = field(default_factory=PidGains)
     max_force: float = 40.0
@@ -150,7 +143,7 @@ class Ch4Config:
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     therapist: TherapistConfig = field(default_factory=TherapistConfig)
     learning: LearningConfig = field(default_factory=LearningConfig)
-    tnvic: TnvicConfig = field(default_factory=TnvicConfig)
+    tnvic: TnvicParameters = field(default_factory=TnvicParameters)  # Table 4.1
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
 
@@ -286,7 +279,7 @@ def simulate_trial(
             gmr,
             time_range,
             patient.force_port,
-            TnvicParameters(**asdict(config.tnvic)),
+            config.tnvic,
             config.learning.covariance,
             c.pid,
             ForceLimit(c.max_force),

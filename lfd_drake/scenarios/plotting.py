@@ -13,7 +13,7 @@ from matplotlib.patches import Circle, Ellipse  # noqa: E402
 
 def draw_gap_game(ax, game, wrong_goal=None) -> None:
     """Walls, A, B (with its goal radius) and optionally B'."""
-    for a, b in game.walls():
+    for a, b in game.walls:
         ax.plot(*np.column_stack([a, b]), color="black", lw=3, solid_capstyle="butt")
     ax.add_patch(Circle(game.goal, game.goal_radius, color="tab:blue", alpha=0.3))
     ax.annotate("A", game.start, xytext=(-12, -12), textcoords="offset points")

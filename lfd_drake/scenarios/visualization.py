@@ -38,7 +38,7 @@ class TrialVisualizer:
 
     def _draw_game(self, game, wrong_goal) -> None:
         wall = Rgba(0.15, 0.15, 0.15, 1.0)
-        for i, (a, b) in enumerate(game.walls()):
+        for i, (a, b) in enumerate(game.walls):
             length = float(np.linalg.norm(b - a))
             angle = float(np.arctan2(*(b - a)[::-1]))
             self.meshcat.SetObject(f"game/wall_{i}", Box(length, 0.004, 0.01), wall)

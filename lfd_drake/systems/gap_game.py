@@ -7,6 +7,7 @@ monitor counts contacts (the cursor disc overlapping a wall) and records success
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -54,6 +55,7 @@ class GapGame:
     goal_radius: float = 0.01
     cursor_radius: float = 0.005
 
+    @cached_property
     def walls(self) -> NDArray[np.float64]:
         """All wall segments, ``(S, 2, 2)``."""
         return np.concatenate([gap.walls() for gap in self.gaps])
@@ -62,7 +64,7 @@ class GapGame:
         """Distance (m) from the cursor's edge to the nearest wall, ``points (N, 2)`` → ``(N,)``;
         negative is contact."""
         points = np.atleast_2d(np.asarray(points, dtype=float))
-        walls = self.walls()
+        walls = self.walls
         start, direction = walls[:, 0], walls[:, 1] - walls[:, 0]
         offset = points[:, None, :] - start[None]
         along = np.clip(

@@ -94,11 +94,13 @@ class GmrTrajectorySource(LeafSystem):
 
     def _values(self, t: float, previous_angle: float) -> np.ndarray:
         start, end = self._time_range
-        held = min(max(t, start), end)
-        derivative = self._gmr.mean_derivative(held) if start < t < end else np.zeros(2)
+        mean, derivative, covariance = self._gmr.evaluate(
+            min(max(t, start), end), self._covariance_method
+        )
+        if not start < t < end:
+            derivative = np.zeros(2)
         angle = hold_tangent_angle(previous_angle, derivative, self._rest_speed)
-        covariance = self._gmr.covariance(held, self._covariance_method).ravel()
-        return np.concatenate([self._gmr.mean(held), derivative, covariance, [angle]])
+        return np.concatenate([mean, derivative, covariance.ravel(), [angle]])
 
     def _update(self, context, discrete_state) -> None:
         previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)

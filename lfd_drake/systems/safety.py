@@ -54,4 +54,6 @@ class WorkspaceBox:
 
 def is_finite(values) -> bool:
     """True when every entry is finite; AutoDiffXd entries are judged by their value."""
+    if isinstance(values, np.ndarray) and values.dtype != object:
+        return bool(np.isfinite(values).all())
     return all(np.isfinite(v.value() if hasattr(v, "value") else v) for v in values)

@@ -1,0 +1,99 @@
+"""The chapter 4 experiment end to end, through the command line (slow: ~1 min)."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lfd_drake.cli import main
+from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+from lfd_drake.scenarios import load_experiment
+from lfd_drake.scenarios.reference_path import SmoothPath
+
+CH4 = Path(__file__).resolve().parents[2] / "diagrams" / "ch4_tnvic_gaps.yaml"
+TRIAL_KEYS = {
+    "name",
+    "success",
+    "wall_contacts",
+    "max_normal_deviation_m",
+    "max_tangential_deviation_m",
+    "peak_patient_force_N",
+}
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("ch4")
+    code = main(["run", str(CH4), "--out", str(out)])
+    return code, out, json.loads((out / "result.json").read_text())
+
+
+def trials_of(result, kind):
+    return [t for t in result["trials"] if t["kind"] == kind]
+
+
+def test_run_writes_the_result_file_and_figures(cli_run):
+    code, out, result = cli_run
+    assert code == 0 and result["passed"] is True
+    assert len(result["trials"]) == 1 + 5 + 3 + 4
+    for trial in result["trials"]:
+        assert TRIAL_KEYS <= set(trial)
+    for name in result["figures"]:
+        data = (out / name).read_bytes()
+        assert data.startswith(b"\x89PNG") and len(data) > 20_000
+    assert not list(out.glob(".*.tmp"))  # nothing half-written left behind
+
+
+def test_bic_chooses_k(cli_run):
+    result = cli_run[2]
+    bic = {int(k): v for k, v in result["bic"].items()}
+    assert set(bic) == set(range(1, 13))
+    assert result["chosen_k"] == min(bic, key=bic.get)
+
+
+def test_the_patient_alone_fails_and_the_demonstrations_succeed(cli_run):
+    result = cli_run[2]
+    (alone,) = trials_of(result, "patient_alone")
+    assert not alone["success"]
+    assert alone["wall_contacts"] > 0 or not alone["reached_goal"]
+    assert all(t["success"] for t in trials_of(result, "demonstration"))
+
+
+def test_tnvic_assisted_trials_succeed_without_touching_a_wall(cli_run):
+    assisted = trials_of(cli_run[2], "assisted")
+    assert len(assisted) == 3
+    for trial in assisted:
+        assert trial["success"] and trial["wall_contacts"] == 0 and trial["faults"] == 0
+        assert trial["final_distance_to_goal_m"] < 0.01
+        # The patient pushes towards B' with up to F_P,max = 10 N throughout.
+        assert 5.0 < trial["peak_patient_force_N"] <= 10.0
+
+
+def test_worst_case_forces_along_the_diagonals(cli_run):
+    result = cli_run[2]
+    worst = trials_of(result, "worst_case")
+    assert len(worst) == 4
+    assert all(t["peak_patient_force_N"] == pytest.approx(10.0) for t in worst)
+    assert sum(t["wall_contacts"] for t in worst) <= 1
+    assert all(t["reached_goal"] for t in worst)
+
+
+def test_results_are_identical_for_a_seed(cli_run):
+    result = cli_run[2]
+    config, _ = load_experiment(CH4)
+    again = ch4.run(config).summary
+    assert json.loads(json.dumps(again["trials"])) == result["trials"]
+    assert again["chosen_k"] == result["chosen_k"]
+
+
+def test_the_seed_changes_the_demonstrations():
+    config, _ = load_experiment(CH4)
+    path = SmoothPath.through(config.game.path_waypoints)
+    a, b, c = (
+        ch4.therapist_reference(config, path, np.random.default_rng(seed)) for seed in (1, 1, 2)
+    )
+    np.testing.assert_array_equal(a.positions, b.positions)
+    assert a.positions.shape != c.positions.shape or not np.allclose(a.positions, c.positions)

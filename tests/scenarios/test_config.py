@@ -1,0 +1,63 @@
+from pathlib import Path
+
+import pytest
+import yaml
+
+from lfd_drake.scenarios import ConfigError, load_experiment
+from lfd_drake.scenarios.ch4_tnvic_gaps import Ch4Config
+
+CH4 = Path(__file__).resolve().parents[2] / "diagrams" / "ch4_tnvic_gaps.yaml"
+
+
+def write_variant(tmp_path, change):
+    data = yaml.safe_load(CH4.read_text())
+    change(data)
+    path = tmp_path / "variant.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_the_shipped_file_loads_with_the_thesis_table_4_1():
+    config, _ = load_experiment(CH4)
+    assert isinstance(config, Ch4Config)
+    assert (
+        config.tnvic.time_constant,
+        config.tnvic.max_stiffness,
+        config.tnvic.max_patient_force,
+    ) == (
+        0.15,
+        1800.0,
+        10.0,
+    )
+    assert config.demonstrations == 5 and config.assisted_trials == 3
+    assert load_experiment(CH4, seed=7)[0].seed == 7
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda d: d["therapist"].update(stifness=1.0), r"therapist\.stifness: unknown key"),
+        (
+            lambda d: d["tnvic"].update(max_stiffness="high"),
+            r"tnvic\.max_stiffness: expected a number",
+        ),
+        (lambda d: d["game"].pop("goal"), r"game\.goal: missing"),
+        (lambda d: d["game"].update(start=[0.0]), r"game\.start: expected 2 values"),
+        (lambda d: d.update(demonstrations=1), "demonstrations must be ≥ 2"),
+        (lambda d: d["tnvic"].update(time_constant=-1.0), "time_constant must be finite and > 0"),
+        (lambda d: d.update(experiment="ch9"), "unknown experiment 'ch9'"),
+        (lambda d: d["learning"].update(covariance="approx"), "learning.covariance"),
+    ],
+)
+def test_a_bad_file_names_what_is_wrong(tmp_path, change, message):
+    with pytest.raises(ConfigError, match=message):
+        load_experiment(write_variant(tmp_path, change))
+
+
+def test_missing_and_malformed_files_are_reported(tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        load_experiment(tmp_path / "absent.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("experiment: [unclosed\n")
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        load_experiment(bad)

@@ -1,0 +1,78 @@
+import numpy as np
+import pytest
+
+from lfd_drake.systems.humans import (
+    SampledReference,
+    TensPatient,
+    Therapist,
+    Tremor,
+    WorstCasePatient,
+)
+
+
+def force_of(system, state, t=0.0):
+    context = system.CreateDefaultContext()
+    context.SetTime(t)
+    system.end_effector_state_port.FixValue(context, np.asarray(state, float))
+    return system.force_port.Eval(context)
+
+
+def test_tens_patient_pulls_towards_its_goal_with_a_saturated_intent():
+    patient = TensPatient(
+        goal=(0.1, 0.0),
+        intent_gain=60.0,
+        max_intent_force=6.0,
+        arm_damping=0.0,
+        tremor=Tremor(amplitude=0.0),
+    )
+    np.testing.assert_allclose(force_of(patient, [0.0, 0.0, 0.0, 0.0]), [6.0, 0.0])  # 60·0.1 = 6
+    np.testing.assert_allclose(force_of(patient, [0.09, 0.0, 0.0, 0.0]), [0.6, 0.0])
+
+
+def test_tens_patient_total_force_never_exceeds_its_maximum():
+    patient = TensPatient(
+        goal=(1.0, 1.0),
+        max_intent_force=9.0,
+        arm_damping=50.0,
+        tremor=Tremor(amplitude=5.0, frequency=3.0),
+        max_force=10.0,
+    )
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        state = rng.normal(scale=[0.1, 0.1, 0.5, 0.5])
+        assert np.linalg.norm(force_of(patient, state, t=rng.uniform(0, 5))) <= 10.0 + 1e-12
+
+
+def test_tremor_is_a_sinusoid_along_its_direction():
+    tremor = Tremor(amplitude=2.0, frequency=4.0, phase=0.3, direction=(0.0, 3.0))
+    t = np.linspace(0.0, 1.0, 7)
+    forces = np.array([tremor.force(ti) for ti in t])
+    np.testing.assert_allclose(forces[:, 0], 0.0)
+    np.testing.assert_allclose(forces[:, 1], 2.0 * np.sin(2 * np.pi * 4.0 * t + 0.3))
+
+
+def test_therapist_corrects_towards_the_reference_and_saturates():
+    times = np.linspace(0.0, 2.0, 201)
+    reference = SampledReference(times, np.column_stack([0.1 * times, np.zeros_like(times)]))
+    therapist = Therapist(reference, stiffness=100.0, damping=10.0, max_force=40.0)
+    # 100 N/m · (−1 cm) across, and 10 N·s/m · 0.1 m/s along (the robot is at rest).
+    np.testing.assert_allclose(
+        force_of(therapist, [0.15, 0.01, 0, 0], t=1.5), [1.0, -1.0], atol=1e-9
+    )
+    far = force_of(therapist, [5.0, 0.0, 0, 0], t=1.0)
+    np.testing.assert_allclose(np.linalg.norm(far), 40.0)
+    # Before and after the reference: its end points, at rest.
+    position, velocity = reference(-1.0)
+    np.testing.assert_array_equal(position, [0.0, 0.0])
+    np.testing.assert_array_equal(velocity, [0.0, 0.0])
+    np.testing.assert_allclose(reference(1.5)[1], [0.1, 0.0])
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.7, -2.0])
+def test_worst_case_force_is_fixed_in_the_tangential_normal_frame(angle):
+    patient = WorstCasePatient([7.07, -7.07])
+    context = patient.CreateDefaultContext()
+    patient.frame_port.FixValue(context, [np.cos(angle), np.sin(angle)])
+    world = patient.force_port.Eval(context)
+    rotation = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
+    np.testing.assert_allclose(rotation @ world, [7.07, -7.07], atol=1e-12)
