@@ -36,11 +36,44 @@ class QuanserRehabRobot:
 
     def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Shoulder and elbow angles that put the handle at ``position`` (2,), elbow positive."""
-        upper, fore = self.link_lengths
         x, y = np.asarray(position, dtype=float) - self.base_xy
-        cos_elbow = (x * x + y * y - upper**2 - fore**2) / (2.0 * upper * fore)
-        if not -1.0 < cos_elbow < 1.0:
-            raise ValueError(f"position {position} is outside the robot's reach")
-        elbow = np.arccos(cos_elbow)
-        shoulder = np.arctan2(y, x) - np.arctan2(fore * np.sin(elbow), upper + fore * np.cos(elbow))
-        return np.array([shoulder, elbow])
+        return _two_link_inverse_kinematics(x, y, *self.link_lengths, elbow_sign=1.0, where=position)
+
+
+@dataclass(frozen=True)
+class PhantomPremium:
+    """The Phantom Premium in a plant: model instance, stylus frame, shoulder position."""
+
+    model: ModelInstanceIndex
+    end_effector: Frame
+    shoulder: NDArray[np.float64]
+    link_lengths: tuple[float, float]
+
+    @classmethod
+    def add_to(cls, plant: MultibodyPlant) -> PhantomPremium:
+        """Parse ``models/phantom_premium.urdf`` into ``plant`` (before ``Finalize``)."""
+        (model,) = Parser(plant).AddModels(str(MODELS / "phantom_premium.urdf"))
+        return cls(
+            model=model,
+            end_effector=plant.GetFrameByName("stylus", model),
+            shoulder=np.array([1.0, -0.25, 0.0]),
+            link_lengths=(0.21, 0.21),
+        )
+
+    def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Yaw, shoulder and elbow angles that put the stylus at ``position`` (3,), elbow up."""
+        x, y, z = np.asarray(position, dtype=float) - self.shoulder
+        # After the yaw, the arm is planar in (horizontal reach, −z); positive pitch lowers it.
+        pitch = _two_link_inverse_kinematics(
+            np.hypot(x, y), -z, *self.link_lengths, elbow_sign=1.0, where=position
+        )
+        return np.array([np.arctan2(y, x), *pitch])
+
+
+def _two_link_inverse_kinematics(x, y, upper, fore, elbow_sign, where):
+    cos_elbow = (x * x + y * y - upper**2 - fore**2) / (2.0 * upper * fore)
+    if not -1.0 < cos_elbow < 1.0:
+        raise ValueError(f"position {list(np.round(where, 4))} is outside the robot's reach")
+    elbow = elbow_sign * np.arccos(cos_elbow)
+    shoulder = np.arctan2(y, x) - np.arctan2(fore * np.sin(elbow), upper + fore * np.cos(elbow))
+    return np.array([shoulder, elbow])

@@ -1,8 +1,9 @@
 """Task-space PID position controller (thesis §3.3.2, §4.2.2: "followed by the PID controller").
 
-Drake's ``PidController`` acts on the end-effector state [x; ẋ] against the desired state
-[x_des; ẋ_des]; its force goes to the joints by τ = Jᵀ F with the force limit of
-:class:`~lfd_drake.systems.safety.ForceLimit`.
+Drake's ``PidController`` acts on the end-effector state [p; ṗ] against the desired state
+[p_des; ṗ_des]; its force goes to the joints by τ = Jᵀ F with the force limit of
+:class:`~lfd_drake.systems.safety.ForceLimit`. For an arm that gravity acts on (the Phantom),
+Drake's ``InverseDynamics`` in gravity-compensation mode is added to the torque.
 """
 
 from __future__ import annotations
@@ -11,12 +12,13 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import Frame
-from pydrake.systems.controllers import PidController
+from pydrake.multibody.tree import Frame, ModelInstanceIndex
+from pydrake.systems.controllers import InverseDynamics, PidController
 from pydrake.systems.framework import Diagram, DiagramBuilder
+from pydrake.systems.primitives import Adder, MatrixGain
 
 from lfd_drake.systems.safety import ForceLimit
-from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.task_space import PLANE, CartesianForceToJointTorque, EndEffectorState
 
 
 @dataclass(frozen=True)
@@ -34,8 +36,9 @@ class PidGains:
 
 
 class TaskSpacePositionController(Diagram):
-    """Inputs ``plant_state``, ``desired_state`` (4); outputs ``actuation``, ``fault``, ``force``
-    (the task-space PID force before the limit)."""
+    """Inputs ``plant_state``, ``desired_state`` [p_des; ṗ_des]; outputs ``actuation`` (the
+    joints of ``model_instance``, or all), ``fault`` and ``force`` (the PID force before the
+    limit)."""
 
     def __init__(
         self,
@@ -43,27 +46,55 @@ class TaskSpacePositionController(Diagram):
         frame: Frame,
         gains: PidGains = PidGains(),
         limit: ForceLimit = ForceLimit(),
+        axes: tuple[int, ...] = PLANE,
+        model_instance: ModelInstanceIndex | None = None,
+        gravity_compensation: bool = False,
     ) -> None:
         super().__init__()
         builder = DiagramBuilder()
-        end_effector = builder.AddNamedSystem("end_effector_state", EndEffectorState(plant, frame))
+        n = len(axes)
+        end_effector = builder.AddNamedSystem(
+            "end_effector_state", EndEffectorState(plant, frame, axes)
+        )
         pid = builder.AddNamedSystem(
             "pid",
             PidController(
-                kp=np.full(2, gains.proportional),
-                ki=np.full(2, gains.integral),
-                kd=np.full(2, gains.derivative),
+                kp=np.full(n, gains.proportional),
+                ki=np.full(n, gains.integral),
+                kd=np.full(n, gains.derivative),
             ),
         )
         jacobian_transpose = builder.AddNamedSystem(
-            "force_to_torque", CartesianForceToJointTorque(plant, frame, limit)
+            "force_to_torque",
+            CartesianForceToJointTorque(plant, frame, limit, axes, model_instance),
         )
         builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)
         plant_state = builder.ExportInput(end_effector.plant_state_port, "plant_state")
         builder.ConnectInput(plant_state, jacobian_transpose.plant_state_port)
         builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
-        builder.ExportOutput(jacobian_transpose.torque_port, "actuation")
+        actuation = jacobian_transpose.torque_port
+        if gravity_compensation:
+            gravity = builder.AddNamedSystem(
+                "gravity_compensation",
+                InverseDynamics(plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
+            )
+            builder.ConnectInput(plant_state, gravity.get_input_port_estimated_state())
+            nv = plant.num_velocities()
+            selection = (
+                np.eye(nv)
+                if model_instance is None
+                else np.column_stack(
+                    [plant.GetVelocitiesFromArray(model_instance, e) for e in np.eye(nv)]
+                )
+            )
+            select = builder.AddNamedSystem("select_joints", MatrixGain(selection))
+            builder.Connect(gravity.get_output_port_generalized_force(), select.get_input_port())
+            total = builder.AddNamedSystem("actuation_sum", Adder(2, selection.shape[0]))
+            builder.Connect(actuation, total.get_input_port(0))
+            builder.Connect(select.get_output_port(), total.get_input_port(1))
+            actuation = total.get_output_port()
+        builder.ExportOutput(actuation, "actuation")
         builder.ExportOutput(jacobian_transpose.fault_port, "fault")
         builder.ExportOutput(pid.get_output_port_control(), "force")
         builder.BuildInto(self)
