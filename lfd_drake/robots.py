@@ -37,7 +37,9 @@ class QuanserRehabRobot:
     def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Shoulder and elbow angles that put the handle at ``position`` (2,), elbow positive."""
         x, y = np.asarray(position, dtype=float) - self.base_xy
-        return _two_link_inverse_kinematics(x, y, *self.link_lengths, elbow_sign=1.0, where=position)
+        return _two_link_inverse_kinematics(
+            x, y, *self.link_lengths, elbow_sign=1.0, where=position
+        )
 
 
 @dataclass(frozen=True)

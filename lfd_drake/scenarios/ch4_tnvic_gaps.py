@@ -15,14 +15,21 @@ from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from lfd_drake.learning import Gmr, TnvicParameters, fit_gmm, rotation
+from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.scenarios.ch4_figures import write_figures
+from lfd_drake.scenarios.common import (
+    LearningConfig,
+    TherapistConfig,
+    TrialLog,
+    deviation_metrics,
+    learn,
+    therapist_reference,
+)
 from lfd_drake.scenarios.output import write_atomically, write_json
 from lfd_drake.scenarios.quanser_rig import QuanserRig
-from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
+from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
-from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import (
     SampledReference,
     TensPatient,
@@ -88,35 +95,6 @@ class PatientConfig:
 
 
 @dataclass(frozen=True)
-class VariabilityConfig:
-    """Standard deviation (m) of the therapist's normal offset from the corrective path."""
-
-    free: float = 0.012
-    gaps: float = 0.0015
-    after_last_gap: float = 0.002
-    gap_width: float = 0.025  # arc length (m) over which the therapist is careful at a gap
-    timing: float = 0.05  # relative spread of the therapist's speed
-
-
-@dataclass(frozen=True)
-class TherapistConfig:
-    stiffness: float = 2500.0
-    damping: float = 100.0
-    max_force: float = 40.0
-    cruise_speed: float = 0.06
-    gap_speed_ratio: float = 0.4
-    variability: VariabilityConfig = field(default_factory=VariabilityConfig)
-
-
-@dataclass(frozen=True)
-class LearningConfig:
-    sample_period: float = 0.01
-    k_min: int = 1
-    k_max: int = 12
-    covariance: str = "exact"
-
-
-@dataclass(frozen=True)
 class ControllerConfig:
     pid: PidGains = field(default_factory=PidGains)
     max_force: float = 40.0
@@ -159,23 +137,6 @@ class Ch4Config:
 # ----------------------------------------------------------------------------- trials
 
 
-@dataclass
-class TrialLog:
-    """What one simulated trial recorded (1 kHz samples)."""
-
-    name: str
-    kind: str
-    times: NDArray[np.float64]
-    position: NDArray[np.float64]
-    velocity: NDArray[np.float64]
-    patient_force: NDArray[np.float64]
-    outcome: dict
-    faults: int = 0
-    desired: NDArray[np.float64] | None = None
-    stiffness: NDArray[np.float64] | None = None
-    replay_html: str | None = None
-
-
 def _tens_patient(config: Ch4Config, rng: np.random.Generator) -> TensPatient:
     p, tremor = config.patient, config.patient.tremor
     return TensPatient(
@@ -193,35 +154,6 @@ def _tens_patient(config: Ch4Config, rng: np.random.Generator) -> TensPatient:
         ),
         max_force=p.max_force,
     )
-
-
-def therapist_reference(
-    config: Ch4Config, path: SmoothPath, rng: np.random.Generator
-) -> SampledReference:
-    """One trial's corrective reference: slower and less variable at the gaps and after the last."""
-    therapist, variability = config.therapist, config.therapist.variability
-    gap_s = [path.nearest_arc_length(np.asarray(g.centre)) for g in config.game.gaps.values()]
-    speed_scale = 1.0 + variability.timing * rng.standard_normal()
-
-    def speed(s):
-        slow = bump(np.atleast_1d(s), gap_s, variability.gap_width)[0]
-        return (
-            therapist.cruise_speed * speed_scale * (1.0 - (1.0 - therapist.gap_speed_ratio) * slow)
-        )
-
-    times, s = walk(path.length, speed, config.simulation.time_step)
-    last_gap = max(gap_s) if gap_s else path.length
-    base = variability.free + (variability.after_last_gap - variability.free) * 0.5 * (
-        1.0 + np.tanh((s - last_gap) / variability.gap_width)
-    )
-    sigma = variability.gaps + (base - variability.gaps) * (
-        1.0 - bump(s, gap_s, variability.gap_width)
-    )
-    modes = np.arange(1, 4)
-    shape = np.sin(np.outer(s / path.length, modes) * np.pi) @ (
-        rng.standard_normal(3) / np.sqrt(1.5)
-    )
-    return SampledReference(times, path.at(s, sigma * shape))
 
 
 def simulate_trial(
@@ -336,31 +268,8 @@ def simulate_trial(
 # ----------------------------------------------------------------------------- learning & metrics
 
 
-def demonstration_data(demos: list[TrialLog], sample_period: float) -> NDArray[np.float64]:
-    """Stack ξ = [x; t] (4.1) of every demonstration, down-sampled to ``sample_period``."""
-    rows = []
-    for demo in demos:
-        step = max(1, int(round(sample_period / (demo.times[1] - demo.times[0]))))
-        rows.append(np.column_stack([demo.position[::step], demo.times[::step]]))
-    return np.vstack(rows)
-
-
-def deviations_from_target(
-    gmr: Gmr,
-    time_range: tuple[float, float],
-    times: NDArray[np.float64],
-    positions: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """R(t) (x − μ̂(t)) in the trajectory source's held frame, ``(N, 2)`` columns [T, N]."""
-    theta = held_tangent_angles(gmr, time_range, times)
-    return np.einsum(
-        "nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range))
-    )
-
-
 def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal) -> dict:
     """The per-trial keys of ``result.json``; deviations are from the learned target."""
-    deviation = deviations_from_target(gmr, time_range, log.times, log.position)
     return {
         "name": log.name,
         "kind": log.kind,
@@ -369,9 +278,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
         "wall_contacts": int(log.outcome["wall_contacts"]),
         "min_wall_clearance_m": float(log.outcome["min_clearance_m"]),
         "final_distance_to_goal_m": float(np.linalg.norm(log.position[-1] - np.asarray(goal))),
-        "max_tangential_deviation_m": float(np.max(np.abs(deviation[:, 0]))),
-        "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),
-        "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
+        **deviation_metrics(log, gmr, time_range),
         "faults": int(log.faults),
     }
 
@@ -425,19 +332,18 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
             trial(
                 f"demonstration_{j + 1}",
                 "demonstration",
-                reference=therapist_reference(config, path, reference_rng),
+                reference=therapist_reference(
+                    config.therapist,
+                    path,
+                    [g.centre for g in config.game.gaps.values()],
+                    config.simulation.time_step,
+                    reference_rng,
+                ),
             )
         )
 
     say("learning")
-    data = demonstration_data(demos, config.learning.sample_period)
-    gmm = fit_gmm(
-        data,
-        k_range=range(config.learning.k_min, config.learning.k_max + 1),
-        random_state=config.seed,
-    )
-    gmr = Gmr.from_gmm(gmm)
-    time_range = (0.0, float(min(d.times[-1] for d in demos)))
+    gmm, gmr, time_range, data = learn(demos, config.learning, config.seed)
 
     for j in range(config.assisted_trials):
         trial(f"assisted_{j + 1}", "assisted", gmr_source=(gmr, time_range))

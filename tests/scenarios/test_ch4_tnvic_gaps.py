@@ -9,6 +9,7 @@ import pytest
 from lfd_drake.cli import main
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios import load_experiment
+from lfd_drake.scenarios.common import therapist_reference
 from lfd_drake.scenarios.reference_path import SmoothPath
 
 CH4 = Path(__file__).resolve().parents[2] / "diagrams" / "ch4_tnvic_gaps.yaml"
@@ -93,7 +94,14 @@ def test_the_seed_changes_the_demonstrations():
     config, _ = load_experiment(CH4)
     path = SmoothPath.through(config.game.path_waypoints)
     a, b, c = (
-        ch4.therapist_reference(config, path, np.random.default_rng(seed)) for seed in (1, 1, 2)
+        therapist_reference(
+            config.therapist,
+            path,
+            [gap.centre for gap in config.game.gaps.values()],
+            config.simulation.time_step,
+            np.random.default_rng(seed),
+        )
+        for seed in (1, 1, 2)
     )
     np.testing.assert_array_equal(a.positions, b.positions)
     assert a.positions.shape != c.positions.shape or not np.allclose(a.positions, c.positions)

@@ -1,0 +1,134 @@
+"""Pieces every experiment shares: the therapist's corrective reference, learning from the
+demonstrations, and the per-trial log and metrics."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lfd_drake.learning import Gmr, fit_gmm, rotation
+from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
+from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
+from lfd_drake.systems.humans import SampledReference
+
+
+@dataclass(frozen=True)
+class VariabilityConfig:
+    """Standard deviation (m) of the therapist's normal offset from the corrective path."""
+
+    free: float = 0.012
+    gaps: float = 0.0015
+    after_last_gap: float = 0.002
+    gap_width: float = 0.025  # arc length (m) over which the therapist is careful at a gap
+    timing: float = 0.05  # relative spread of the therapist's speed
+
+
+@dataclass(frozen=True)
+class TherapistConfig:
+    stiffness: float = 2500.0
+    damping: float = 100.0
+    max_force: float = 40.0
+    cruise_speed: float = 0.06
+    gap_speed_ratio: float = 0.4
+    variability: VariabilityConfig = field(default_factory=VariabilityConfig)
+
+
+@dataclass(frozen=True)
+class LearningConfig:
+    sample_period: float = 0.01
+    k_min: int = 1
+    k_max: int = 12
+    covariance: str = "exact"
+
+
+@dataclass
+class TrialLog:
+    """What one simulated trial recorded (1 kHz samples)."""
+
+    name: str
+    kind: str
+    times: NDArray[np.float64]
+    position: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    patient_force: NDArray[np.float64]
+    outcome: dict
+    faults: int = 0
+    desired: NDArray[np.float64] | None = None
+    stiffness: NDArray[np.float64] | None = None
+    replay_html: str | None = None
+
+
+def therapist_reference(
+    therapist: TherapistConfig,
+    path: SmoothPath,
+    careful_points,
+    time_step: float,
+    rng: np.random.Generator,
+) -> SampledReference:
+    """One trial's corrective reference along ``path``: slower and less variable near the
+    ``careful_points`` (the gaps) and after the last of them (thesis §4.3.2)."""
+    variability = therapist.variability
+    careful_s = [path.nearest_arc_length(np.asarray(point)) for point in careful_points]
+    speed_scale = 1.0 + variability.timing * rng.standard_normal()
+
+    def speed(s):
+        slow = bump(np.atleast_1d(s), careful_s, variability.gap_width)[0]
+        return (
+            therapist.cruise_speed * speed_scale * (1.0 - (1.0 - therapist.gap_speed_ratio) * slow)
+        )
+
+    times, s = walk(path.length, speed, time_step)
+    last = max(careful_s) if careful_s else path.length
+    base = variability.free + (variability.after_last_gap - variability.free) * 0.5 * (
+        1.0 + np.tanh((s - last) / variability.gap_width)
+    )
+    sigma = variability.gaps + (base - variability.gaps) * (
+        1.0 - bump(s, careful_s, variability.gap_width)
+    )
+    modes = np.arange(1, 4)
+    shape = np.sin(np.outer(s / path.length, modes) * np.pi) @ (
+        rng.standard_normal(3) / np.sqrt(1.5)
+    )
+    return SampledReference(times, path.at(s, sigma * shape))
+
+
+def demonstration_data(demos: list[TrialLog], sample_period: float) -> NDArray[np.float64]:
+    """Stack ξ = [x; t] (4.1) of every demonstration, down-sampled to ``sample_period``."""
+    rows = []
+    for demo in demos:
+        step = max(1, int(round(sample_period / (demo.times[1] - demo.times[0]))))
+        rows.append(np.column_stack([demo.position[::step], demo.times[::step]]))
+    return np.vstack(rows)
+
+
+def deviations_from_target(
+    gmr: Gmr,
+    time_range: tuple[float, float],
+    times: NDArray[np.float64],
+    positions: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """R(t) (x − μ̂(t)) in the trajectory source's held frame, ``(N, 2)`` columns [T, N]."""
+    theta = held_tangent_angles(gmr, time_range, times)
+    return np.einsum(
+        "nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range))
+    )
+
+
+def learn(demos: list[TrialLog], learning: LearningConfig, seed: int):
+    """GMM (K by BIC) and GMR over the demonstrations; the time range their shortest spans."""
+    data = demonstration_data(demos, learning.sample_period)
+    gmm = fit_gmm(data, k_range=range(learning.k_min, learning.k_max + 1), random_state=seed)
+    time_range = (0.0, float(min(d.times[-1] for d in demos)))
+    return gmm, Gmr.from_gmm(gmm), time_range, data
+
+
+def deviation_metrics(log: TrialLog, gmr: Gmr, time_range: tuple[float, float]) -> dict:
+    """Largest |tangential| and |normal| deviation from the learned target, and peak force."""
+    deviation = deviations_from_target(gmr, time_range, log.times, log.position)
+    return {
+        "max_tangential_deviation_m": float(np.max(np.abs(deviation[:, 0]))),
+        "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),
+        "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
+    }
