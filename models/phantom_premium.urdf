@@ -10,7 +10,7 @@
       play area centre (world x = 1.0, y = -0.25), shoulder at z = 0;
     - turret 0.20 kg; upper arm 0.21 m, 0.12 kg; forearm 0.21 m, 0.08 kg (uniform rods);
     - stylus and electromagnet coil 0.03 kg at the forearm tip;
-    - joint viscous damping 0.005 N m s/rad; effort limit 2 N m; ranges -pi..pi.
+    - joint viscous damping 0.005 N m s/rad; effort limit 10 N m; ranges -pi..pi.
   The slave's play plane is z = -0.10 m (see diagrams/ch3_pick_and_place.yaml).
 -->
 <robot name="phantom_premium">
@@ -41,7 +41,7 @@
     <parent link="phantom_base"/>
     <child link="turret"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-3.14159" upper="3.14159" effort="2" velocity="20"/>
+    <limit lower="-3.14159" upper="3.14159" effort="10" velocity="20"/>
     <dynamics damping="0.005"/>
   </joint>
 
@@ -61,7 +61,7 @@
     <parent link="turret"/>
     <child link="upper_arm"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="3.14159" effort="2" velocity="20"/>
+    <limit lower="-3.14159" upper="3.14159" effort="10" velocity="20"/>
     <dynamics damping="0.005"/>
   </joint>
 
@@ -82,7 +82,7 @@
     <child link="forearm"/>
     <origin xyz="0.21 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-3.14159" upper="3.14159" effort="2" velocity="20"/>
+    <limit lower="-3.14159" upper="3.14159" effort="10" velocity="20"/>
     <dynamics damping="0.005"/>
   </joint>
 

@@ -104,17 +104,8 @@ class QuanserRig:
     def simulator(
         self, diagram, start, integrator: str = "explicit_euler", assistance=None
     ) -> Simulator:
-        """A Simulator at rest with the handle at ``start``; the PID's integral state is
-        integrated with ``integrator`` at the plant's step."""
-        simulator = Simulator(diagram)
-        ApplySimulatorConfig(
-            SimulatorConfig(
-                integration_scheme=integrator,
-                max_step_size=self.time_step,
-                publish_every_time_step=False,
-            ),
-            simulator,
-        )
+        """A Simulator at rest with the handle at ``start`` (and the TNVIC starting there)."""
+        simulator = configured_simulator(diagram, self.time_step, integrator)
         context = simulator.get_mutable_context()
         self.plant.SetPositions(
             self.plant.GetMyMutableContextFromRoot(context),
@@ -124,3 +115,16 @@ class QuanserRig:
             tnvic = assistance.tnvic
             tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(context), start)
         return simulator
+
+
+def configured_simulator(diagram, time_step: float, integrator: str) -> Simulator:
+    """A Simulator whose continuous states (the PIDs' integrals) are integrated with
+    ``integrator`` at ``time_step``, the step of the discrete plant and controllers."""
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(
+        SimulatorConfig(
+            integration_scheme=integrator, max_step_size=time_step, publish_every_time_step=False
+        ),
+        simulator,
+    )
+    return simulator

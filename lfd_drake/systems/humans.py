@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import BasicVector, LeafSystem
+from scipy.optimize import fsolve
 
 from lfd_drake.systems.tangential_normal import to_world
 
@@ -155,3 +156,43 @@ class SampledReference:
         position = np.array([np.interp(t, self.times, column) for column in self.positions.T])
         velocity = np.array([np.interp(t, self.times, column) for column in self.velocities.T])
         return position, velocity
+
+
+@dataclass(frozen=True)
+class Spring:
+    """A linear spring from a fixed ``anchor`` (m) to the end-effector: N/m, rest length m."""
+
+    anchor: tuple[float, float]
+    stiffness: float
+    rest_length: float = 0.0
+
+
+class SpringArrayPatient(_Human):
+    """A child with muscle stiffness and poor coordination as a passive spring array
+    (thesis §3.4, fig. 3.6(c); SPEC §7), plus viscous arm damping ``−b ẋ``."""
+
+    def __init__(self, springs: tuple[Spring, ...], arm_damping: float = 5.0) -> None:
+        super().__init__()
+        if not springs:
+            raise ValueError("a spring array needs at least one spring")
+        self.anchors = np.array([s.anchor for s in springs], dtype=float)
+        self.stiffness = np.array([s.stiffness for s in springs], dtype=float)
+        self.rest_length = np.array([s.rest_length for s in springs], dtype=float)
+        self.arm_damping = arm_damping
+
+    def force(self, t, position, velocity):
+        offset = self.anchors - position
+        length = np.linalg.norm(offset, axis=1)
+        direction = np.divide(
+            offset, length[:, None], out=np.zeros_like(offset), where=length[:, None] > 0
+        )
+        stretch = (length - self.rest_length)[:, None]
+        return (
+            np.sum(self.stiffness[:, None] * stretch * direction, axis=0)
+            - self.arm_damping * velocity
+        )
+
+    def equilibrium(self) -> NDArray[np.float64]:
+        """Where the springs balance (solved from the weighted mean of the anchors)."""
+        guess = self.stiffness @ self.anchors / self.stiffness.sum()
+        return fsolve(lambda x: self.force(0.0, x, np.zeros(2)), guess, xtol=1e-12)

@@ -1,0 +1,33 @@
+"""The play environment's physical contacts, as forces on an end-effector."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+
+class StiffWall(LeafSystem):
+    """A wall in the play plane, ``n · x ≤ offset`` free: past it a spring–damper pushes back.
+
+    Input ``end_effector_state`` [x; ẋ] (4, play plane); output ``force`` (2) on the
+    end-effector: ``−(k d + b ḋ) n`` while the penetration ``d = n · x − offset > 0`` (and
+    never pulling).
+    """
+
+    def __init__(self, normal, offset: float, stiffness: float = 5000.0, damping: float = 20.0):
+        super().__init__()
+        normal = np.asarray(normal, dtype=float)
+        self.normal = normal / np.linalg.norm(normal)
+        self.offset = float(offset)
+        self.stiffness = stiffness
+        self.damping = damping
+        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+
+    def _calc_force(self, context, output: BasicVector) -> None:
+        state = self.end_effector_state_port.Eval(context)
+        depth = self.normal @ state[:2] - self.offset
+        push = (
+            self.stiffness * depth + self.damping * (self.normal @ state[2:]) if depth > 0 else 0.0
+        )
+        output.SetFromVector(-max(push, 0.0) * self.normal)
