@@ -14,9 +14,12 @@ def load_experiment(path: str | Path, seed: int | None = None):
     name = data.get("experiment")
     if name == "ch4_tnvic_gaps":
         from lfd_drake.scenarios import ch4_tnvic_gaps as module
+    elif name == "ch3_pick_and_place":
+        from lfd_drake.scenarios import ch3_pick_and_place as module
     else:
         raise ConfigError(
-            f"{path}: experiment: unknown experiment {name!r} (known: 'ch4_tnvic_gaps')"
+            f"{path}: experiment: unknown experiment {name!r} "
+            "(known: 'ch3_pick_and_place', 'ch4_tnvic_gaps')"
         )
     config = from_mapping(module.Config, data)
     if seed is not None:

@@ -28,7 +28,7 @@ from lfd_drake.scenarios.common import (
 from lfd_drake.scenarios.output import write_atomically, write_json
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.visualization import TrialVisualizer
+from lfd_drake.scenarios.visualization import TrialVisualizer, draw_gap_game
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -232,7 +232,11 @@ def simulate_trial(
     monitor = builder.AddNamedSystem("gap_monitor", GapGameMonitor(game, sim.time_step))
     builder.Connect(rig.end_effector.state_port, monitor.end_effector_state_port)
     if visualizer is not None:
-        visualizer.add_to(builder, rig.scene_graph, game, config.patient.wrong_goal)
+        visualizer.add_to(
+            builder,
+            rig.scene_graph,
+            lambda meshcat: draw_gap_game(meshcat, game, config.patient.wrong_goal),
+        )
     diagram = builder.Build()
 
     simulator = rig.simulator(diagram, game.start, sim.integrator, assistance)
@@ -259,8 +263,7 @@ def simulate_trial(
         patient_force=logs["patient_force"].data().T,
         outcome=outcome,
         faults=faults,
-        desired=logs["desired"].data().T if "desired" in logs else None,
-        stiffness=logs["stiffness"].data().T if "stiffness" in logs else None,
+        series={key: logs[key].data().T for key in ("desired", "stiffness") if key in logs},
         replay_html=visualizer.finish(name) if visualizer is not None else None,
     )
 

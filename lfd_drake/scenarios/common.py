@@ -55,8 +55,7 @@ class TrialLog:
     patient_force: NDArray[np.float64]
     outcome: dict
     faults: int = 0
-    desired: NDArray[np.float64] | None = None
-    stiffness: NDArray[np.float64] | None = None
+    series: dict[str, NDArray[np.float64]] = field(default_factory=dict)  # other logged signals
     replay_html: str | None = None
 
 

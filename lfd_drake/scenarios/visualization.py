@@ -28,33 +28,15 @@ class TrialVisualizer:
         self.meshcat = meshcat
         self._visualizer: MeshcatVisualizer | None = None
 
-    def add_to(self, builder, scene_graph, game, wrong_goal=None) -> None:
+    def add_to(self, builder, scene_graph, draw=None) -> None:
+        """Add the visualizer to this trial's Diagram; ``draw(meshcat)`` adds the game."""
         self.meshcat.Delete()
         self.meshcat.DeleteRecording()
         self._visualizer = MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, self.meshcat, MeshcatVisualizerParams(publish_period=1 / 30)
         )
-        self._draw_game(game, wrong_goal)
-
-    def _draw_game(self, game, wrong_goal) -> None:
-        wall = Rgba(0.15, 0.15, 0.15, 1.0)
-        for i, (a, b) in enumerate(game.walls):
-            length = float(np.linalg.norm(b - a))
-            angle = float(np.arctan2(*(b - a)[::-1]))
-            self.meshcat.SetObject(f"game/wall_{i}", Box(length, 0.004, 0.01), wall)
-            self.meshcat.SetTransform(
-                f"game/wall_{i}",
-                RigidTransform(RotationMatrix.MakeZRotation(angle), [*(0.5 * (a + b)), 0.0]),
-            )
-        marks = {
-            "A": (game.start, Rgba(0.1, 0.6, 0.1, 1)),
-            "B": (game.goal, Rgba(0.1, 0.3, 0.9, 1)),
-        }
-        if wrong_goal is not None:
-            marks["B_prime"] = (wrong_goal, Rgba(0.9, 0.2, 0.2, 1))
-        for label, (point, colour) in marks.items():
-            self.meshcat.SetObject(f"game/{label}", Cylinder(game.goal_radius, 0.002), colour)
-            self.meshcat.SetTransform(f"game/{label}", RigidTransform([*point, 0.0]))
+        if draw is not None:
+            draw(self.meshcat)
 
     def start(self) -> None:
         self._visualizer.StartRecording(set_transforms_while_recording=False)
@@ -64,3 +46,31 @@ class TrialVisualizer:
         self._visualizer.StopRecording()
         self._visualizer.PublishRecording()
         return self.meshcat.StaticHtml()
+
+
+def draw_gap_game(meshcat: Meshcat, game, wrong_goal=None) -> None:
+    """The chapter 4 board: walls, A, B and the wrong goal B'."""
+    wall = Rgba(0.15, 0.15, 0.15, 1.0)
+    for i, (a, b) in enumerate(game.walls):
+        length = float(np.linalg.norm(b - a))
+        angle = float(np.arctan2(*(b - a)[::-1]))
+        meshcat.SetObject(f"game/wall_{i}", Box(length, 0.004, 0.01), wall)
+        meshcat.SetTransform(
+            f"game/wall_{i}",
+            RigidTransform(RotationMatrix.MakeZRotation(angle), [*(0.5 * (a + b)), 0.0]),
+        )
+    marks = {"A": (game.start, Rgba(0.1, 0.6, 0.1, 1)), "B": (game.goal, Rgba(0.1, 0.3, 0.9, 1))}
+    if wrong_goal is not None:
+        marks["B_prime"] = (wrong_goal, Rgba(0.9, 0.2, 0.2, 1))
+    for label, (point, colour) in marks.items():
+        meshcat.SetObject(f"game/{label}", Cylinder(game.goal_radius, 0.002), colour)
+        meshcat.SetTransform(f"game/{label}", RigidTransform([*point, 0.0]))
+
+
+def draw_pick_and_place(meshcat: Meshcat, boxes, half_size: float, height: float) -> None:
+    """The chapter 3 board in the slave's play plane: boxes A (green) and B (blue)."""
+    for label, centre, colour in zip(
+        ("A", "B"), boxes, (Rgba(0.1, 0.6, 0.1, 0.6), Rgba(0.1, 0.3, 0.9, 0.6)), strict=True
+    ):
+        meshcat.SetObject(f"game/box_{label}", Box(2 * half_size, 2 * half_size, 0.004), colour)
+        meshcat.SetTransform(f"game/box_{label}", RigidTransform([*centre, height - 0.012]))

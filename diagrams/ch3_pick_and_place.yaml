@@ -1,0 +1,72 @@
+# Chapter 3: teleoperated pick and place with T-N impedance assistance (thesis §3.4,
+# figs. 3.7-3.11, Table 3.1), in simulation. Units: SI. The master (Quanser) play area is
+# centred on the world origin; the slave's (Phantom) play plane is the master's x-y plus
+# teleoperation.slave_offset, at z = teleoperation.plane_height.
+experiment: ch3_pick_and_place
+seed: 0
+demonstrations: 5
+
+simulation:
+  time_step: 0.001
+  integrator: explicit_euler
+  trial_duration: 16.0
+
+game:                      # in the slave's play plane
+  box_a: [0.88, -0.04]
+  box_b: [1.12, 0.04]
+  box_half_size: 0.015
+  # The therapist's corrective path A -> B, curved like the child's own motion.
+  path_waypoints:
+    - [0.88, -0.04]
+    - [0.95, -0.05]
+    - [1.03, -0.03]
+    - [1.12, 0.04]
+
+child:                     # spring array on the master (master coordinates)
+  arm_damping: 5.0
+  springs:                 # zero rest length: equilibrium at the stiffness-weighted anchors
+    - {anchor: [0.098, -0.0244], stiffness: 14.0, rest_length: 0.0}
+    - {anchor: [-0.102, -0.1244], stiffness: 14.0, rest_length: 0.0}
+
+teleoperation:
+  slave_offset: [1.0, 0.0]
+  plane_height: -0.10
+  slave_pid: {proportional: 2000.0, integral: 10000.0, derivative: 40.0}
+  master_pid: {proportional: 4000.0, integral: 20000.0, derivative: 120.0}
+  max_force: 40.0
+  workspace_lower: [-0.25, -0.15]
+  workspace_upper: [0.25, 0.15]
+
+therapist:                 # acts on the slave
+  stiffness: 2500.0
+  damping: 100.0
+  max_force: 40.0
+  cruise_speed: 0.03
+  gap_speed_ratio: 1.0
+  variability: {free: 0.004, gaps: 0.004, after_last_gap: 0.004, gap_width: 0.03, timing: 0.05}
+
+learning:
+  sample_period: 0.01
+  k_min: 1
+  k_max: 12
+  covariance: exact
+
+table_3_1:
+  orderings: ["T<N", "N<T"]
+  scales: [1.0, 2.0, 4.0]
+
+transparency:              # DFR contact test against a stiff wall on the slave side
+  push_force: 5.0
+  wall_x: 1.03
+  wall_stiffness: 5000.0
+  wall_damping: 20.0
+  duration: 4.0
+
+criteria:
+  child_alone_fails: true
+  t_lt_n_scale_1_misses_b: true
+  t_lt_n_scale_2_reaches_b: true
+  larger_scale_less_deviation_in_stiffer_direction: true
+  n_lt_t_more_normal_less_tangential_deviation: true
+  max_transparency_position_error_m: 0.0001
+  max_transparency_force_error_N: 0.05
