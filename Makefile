@@ -14,6 +14,7 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 demo: $(VENV)/.installed
+	$(BIN)/lfd-drake run diagrams/ch3_pick_and_place.yaml --out results/ch3_pick_and_place
 	$(BIN)/lfd-drake run diagrams/ch4_tnvic_gaps.yaml --out results/ch4_tnvic_gaps
 
 test: $(VENV)/.installed

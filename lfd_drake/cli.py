@@ -10,10 +10,12 @@ from pathlib import Path
 RUN_HELP = """\
 Run a thesis experiment in simulation and write its results.
 
-CONFIG is one of the files in diagrams/ (for example diagrams/ch4_tnvic_gaps.yaml); it holds
-every parameter of the experiment. Written into --out: result.json (per trial: name, success,
-wall_contacts, max_normal_deviation_m, max_tangential_deviation_m, peak_patient_force_N;
-at top level chosen_k and passed), PNG figures, and with --meshcat an offline Meshcat replay
+CONFIG is one of the files in diagrams/ (diagrams/ch3_pick_and_place.yaml,
+diagrams/ch4_tnvic_gaps.yaml); it holds every parameter of the experiment. Written into
+--out: result.json (per trial: name, success, wall_contacts, max_normal_deviation_m,
+max_tangential_deviation_m, peak_patient_force_N, and for chapter 3 parameter_set,
+reached_b, time_to_b_s; at top level chosen_k, the criteria and passed), PNG figures
+(chapter 3 also table_3_1.md), and with --meshcat an offline Meshcat replay
 (replay_<trial>.html) per trial. The exit code is 0 when the run passed the YAML's criteria,
 1 when it ran but did not pass, 2 on a usage or input error.
 """
@@ -60,9 +62,13 @@ def _run(args) -> int:
 
     summary = run_and_write(config, args.out, meshcat=meshcat, progress=progress)
     for trial in summary["trials"]:
+        outcome = (
+            f"reached_b={trial['reached_b']!s:<5}"
+            if "reached_b" in trial
+            else f"contacts={trial['wall_contacts']}"
+        )
         print(
-            f"{trial['name']:<28} success={trial['success']!s:<5} "
-            f"contacts={trial['wall_contacts']} "
+            f"{trial['name']:<28} success={trial['success']!s:<5} {outcome} "
             f"normal={1000 * trial['max_normal_deviation_m']:.1f} mm "
             f"tangential={1000 * trial['max_tangential_deviation_m']:.1f} mm"
         )

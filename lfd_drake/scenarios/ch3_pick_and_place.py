@@ -270,9 +270,8 @@ def simulate_trial(
         outcome=outcome,
         faults=faults,
         series={
-            key: logs[key].data().T
-            for key in ("slave", "deviation", "therapist_force")
-            if key in logs
+            "slave": logs["slave"].data().T[:, :2],  # slave position in its play plane
+            **{key: logs[key].data().T for key in ("deviation", "therapist_force") if key in logs},
         },
         replay_html=visualizer.finish(name) if visualizer is not None else None,
     )

@@ -61,3 +61,19 @@ def test_missing_and_malformed_files_are_reported(tmp_path):
     bad.write_text("experiment: [unclosed\n")
     with pytest.raises(ConfigError, match="not valid YAML"):
         load_experiment(bad)
+
+
+def test_the_chapter_3_file_loads_with_table_3_1():
+    config, _ = load_experiment(CH4.parent / "ch3_pick_and_place.yaml")
+    assert config.table_3_1.orderings == ("T<N", "N<T")
+    assert config.table_3_1.scales == (1.0, 2.0, 4.0)
+    assert len(config.child.springs) == 2
+
+
+def test_a_bad_table_3_1_ordering_is_named(tmp_path):
+    data = yaml.safe_load((CH4.parent / "ch3_pick_and_place.yaml").read_text())
+    data["table_3_1"]["orderings"] = ["T<N", "T=N"]
+    path = tmp_path / "ch3.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match="ordering must be 'T<N' or 'N<T'"):
+        load_experiment(path)

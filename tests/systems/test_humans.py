@@ -76,3 +76,24 @@ def test_worst_case_force_is_fixed_in_the_tangential_normal_frame(angle):
     world = patient.force_port.Eval(context)
     rotation = np.array([[np.cos(angle), np.sin(angle)], [-np.sin(angle), np.cos(angle)]])
     np.testing.assert_allclose(rotation @ world, [7.07, -7.07], atol=1e-12)
+
+
+def test_spring_array_is_passive_and_settles_at_its_equilibrium():
+    from lfd_drake.systems.humans import Spring, SpringArrayPatient
+
+    child = SpringArrayPatient(
+        (Spring((0.1, 0.0), 10.0), Spring((-0.1, 0.05), 30.0), Spring((0.0, -0.2), 5.0, 0.05)),
+        arm_damping=2.0,
+    )
+    equilibrium = child.equilibrium()
+    np.testing.assert_allclose(child.force(0.0, equilibrium, np.zeros(2)), 0.0, atol=1e-9)
+    # Zero-rest springs alone: the stiffness-weighted mean of the anchors.
+    simple = SpringArrayPatient((Spring((0.1, 0.0), 10.0), Spring((-0.1, 0.2), 30.0)), 0.0)
+    np.testing.assert_allclose(simple.equilibrium(), [-0.05, 0.15], atol=1e-12)
+    np.testing.assert_allclose(
+        force_of(simple, [0.0, 0.0, 0.0, 0.0]), [10 * 0.1 - 30 * 0.1, 30 * 0.2]
+    )
+    # The damping only ever takes energy out.
+    np.testing.assert_allclose(force_of(child, [*equilibrium, 0.3, -0.1]), [-0.6, 0.2], atol=1e-9)
+    with pytest.raises(ValueError, match="at least one spring"):
+        SpringArrayPatient(())
