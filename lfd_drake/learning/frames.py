@@ -45,3 +45,28 @@ def hold_tangent_angle(previous: float, velocity: NDArray[np.float64], rest_spee
     if velocity[0] * velocity[0] + velocity[1] * velocity[1] > rest_speed * rest_speed:
         return float(np.arctan2(velocity[1], velocity[0]))
     return previous
+
+
+def tangent_normal_bases(tangents: ArrayLike) -> NDArray[np.float64]:
+    """Orthonormal bases ``(M, n, n)`` whose first column is the unit tangent (SPEC §3, n-D).
+
+    The normals complete the tangent by a Householder reflection (any orthonormal completion
+    serves; the thesis's Euler-angle product (5.4) is one). Rows of ``tangents (M, n)`` must
+    be non-zero.
+    """
+    tangents = as_finite_array(tangents, "tangents", ndim=2)
+    norms = np.linalg.norm(tangents, axis=1, keepdims=True)
+    if np.any(norms == 0.0):
+        raise ValueError("tangents must be non-zero (hold the frame where the path rests)")
+    unit = tangents / norms
+    n = unit.shape[1]
+    first = np.zeros(n)
+    first[0] = 1.0
+    # H = I − 2 v vᵀ/‖v‖² with v = e₁ − t̂ maps e₁ to t̂; for t̂ ≈ e₁ use v = e₁ + t̂ and flip.
+    flip = unit[:, 0] > 0.0
+    v = np.where(flip[:, None], first + unit, first - unit)
+    householder = (
+        np.eye(n) - 2.0 * np.einsum("mi,mj->mij", v, v) / np.sum(v * v, axis=1)[:, None, None]
+    )
+    householder[flip] *= -1.0  # −H maps e₁ to t̂
+    return householder

@@ -31,3 +31,26 @@ class StiffWall(LeafSystem):
             self.stiffness * depth + self.damping * (self.normal @ state[2:]) if depth > 0 else 0.0
         )
         output.SetFromVector(-max(push, 0.0) * self.normal)
+
+
+class ViscousEnvironment(LeafSystem):
+    """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1).
+
+    Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
+    """
+
+    def __init__(self, damping: float, dimension: int = 2) -> None:
+        super().__init__()
+        if damping < 0.0:
+            raise ValueError(f"damping must be ≥ 0, got {damping}")
+        self.damping, self._n = damping, dimension
+        self.end_effector_state_port = self.DeclareVectorInputPort(
+            "end_effector_state", 2 * dimension
+        )
+        self.force_port = self.DeclareVectorOutputPort(
+            "force",
+            dimension,
+            lambda context, output: output.SetFromVector(
+                -self.damping * self.end_effector_state_port.Eval(context)[self._n :]
+            ),
+        )

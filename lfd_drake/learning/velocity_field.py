@@ -1,0 +1,48 @@
+"""The desired velocity field learned from demonstration (thesis 5.18–5.19; SPEC §6.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lfd_drake.learning.arc_length import Demonstration
+from lfd_drake.learning.kernel import normalised_weights
+
+
+def transition(distance, lim: float):
+    """Π_0^Lim(d) = ½ − ½ tanh(6 (d − Lim/2) / Lim) (5.19 with a = 0, b = Lim)."""
+    return 0.5 - 0.5 * np.tanh(6.0 * (np.asarray(distance) - 0.5 * lim) / lim)
+
+
+class VelocityField:
+    """ẋ_d(x) = Π(dis(x)) Σ w̃_i(x) ẋ^i (5.18), brought smoothly to zero within ``lim`` of the
+    target so that it does not shift the potential field's equilibrium (SPEC §6.2)."""
+
+    def __init__(self, samples, velocities, sigma: float, lim: float, target) -> None:
+        if not sigma > 0.0:
+            raise ValueError(f"sigma must be > 0, got {sigma}")
+        if not lim > 0.0:
+            raise ValueError(f"Lim must be > 0, got {lim}")
+        self.samples = np.asarray(samples, dtype=float)
+        self.velocities = np.asarray(velocities, dtype=float)
+        self.sigma, self.lim = float(sigma), float(lim)
+        self.target = np.asarray(target, dtype=float)
+        self.dimension = self.samples.shape[1]
+
+    @classmethod
+    def from_demonstrations(cls, resampled: list[Demonstration], sigma: float, lim: float):
+        """From arc-length re-sampled demonstrations ending at a common target."""
+        samples = np.vstack([d.positions for d in resampled])
+        velocities = np.vstack([d.velocities for d in resampled])
+        target = np.mean([d.positions[-1] for d in resampled], axis=0)
+        return cls(samples, velocities, sigma, lim, target)
+
+    def desired_velocity(self, x) -> NDArray[np.float64]:
+        """ẋ_d for ``x (n,)`` or ``(N, n)``."""
+        points = np.atleast_2d(np.asarray(x, dtype=float))
+        weights, squared = normalised_weights(points, self.samples, self.sigma)
+        distance = np.sqrt(squared.min(axis=1))
+        to_target = np.minimum(np.linalg.norm(points - self.target, axis=1) / self.lim, 1.0)
+        taper = to_target * to_target * (3.0 - 2.0 * to_target)  # smoothstep: 0 at the target
+        velocity = (transition(distance, self.lim) * taper)[:, None] * (weights @ self.velocities)
+        return velocity[0] if np.asarray(x).ndim == 1 else velocity
