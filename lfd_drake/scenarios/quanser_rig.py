@@ -53,15 +53,28 @@ class QuanserRig:
         builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
         return cls(plant, scene_graph, robot, end_effector, human_torque, time_step)
 
-    def connect_human_forces(self, builder, *force_ports) -> None:
-        """Apply the sum of the humans' forces (world, N) to the end-effector."""
+    def connect_human_forces(self, builder, *force_ports):
+        """Apply the sum of the humans' (and environment's) forces (world, N) to the
+        end-effector; return the port carrying that sum."""
         if len(force_ports) == 1:
             builder.Connect(force_ports[0], self.human_torque.force_port)
-            return
+            return force_ports[0]
         total = builder.AddNamedSystem("human_forces", Adder(len(force_ports), 2))
         for i, port in enumerate(force_ports):
             builder.Connect(port, total.get_input_port(i))
         builder.Connect(total.get_output_port(), self.human_torque.force_port)
+        return total.get_output_port()
+
+    def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
+        """The controller's task-space force, clamped, as actuation (τ = Jᵀ F)."""
+        command = builder.AddNamedSystem(
+            "command_torque",
+            CartesianForceToJointTorque(self.plant, self.robot.end_effector, limit),
+        )
+        builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
+        builder.Connect(force_port, command.force_port)
+        builder.Connect(command.torque_port, self.plant.get_actuation_input_port())
+        return command
 
     def make_passive(self, builder) -> None:
         """No actuation: the robot is moved by the humans alone."""
