@@ -16,10 +16,13 @@ def load_experiment(path: str | Path, seed: int | None = None):
         from lfd_drake.scenarios import ch4_tnvic_gaps as module
     elif name == "ch3_pick_and_place":
         from lfd_drake.scenarios import ch3_pick_and_place as module
+    elif isinstance(name, str) and name.startswith("ch5_"):
+        from lfd_drake.scenarios import ch5_fields as module
     else:
         raise ConfigError(
             f"{path}: experiment: unknown experiment {name!r} "
-            "(known: 'ch3_pick_and_place', 'ch4_tnvic_gaps')"
+            "(known: 'ch3_pick_and_place', 'ch4_tnvic_gaps', 'ch5_exp1_reaching', "
+            "'ch5_exp2_wire_loop', 'ch5_exp3_tens')"
         )
     config = from_mapping(module.Config, data)
     if seed is not None:

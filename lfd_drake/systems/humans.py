@@ -39,16 +39,21 @@ class _Human(LeafSystem):
 
 @dataclass(frozen=True)
 class Tremor:
-    """Sinusoidal involuntary force A sin(2π f t + φ) along a fixed world direction."""
+    """Sinusoidal involuntary force A sin(2π f t + φ) along a fixed world direction; with
+    ``active_below_x1`` only while x₁ is below it (a section of the task, thesis §5.4.2)."""
 
     amplitude: float = 2.0
     frequency: float = 4.0
     phase: float = 0.0
     direction: tuple[float, float] = (0.0, 1.0)
+    active_below_x1: float | None = None
 
-    def force(self, t: float) -> NDArray[np.float64]:
+    def force(self, t: float, position=None) -> NDArray[np.float64]:
         direction = np.asarray(self.direction, dtype=float)
         direction = direction / np.linalg.norm(direction)
+        if self.active_below_x1 is not None and position is not None:
+            if position[0] >= self.active_below_x1:
+                return np.zeros_like(direction)
         return self.amplitude * np.sin(2.0 * np.pi * self.frequency * t + self.phase) * direction
 
 
@@ -87,7 +92,7 @@ class TensPatient(_Human):
             intent
             - self.arm_damping * velocity
             + self.muscle_stiffness * (self.rest_position - position)
-            + self.tremor.force(t)
+            + self.tremor.force(t, position)
         )
         return _saturate(total, self.max_force)
 

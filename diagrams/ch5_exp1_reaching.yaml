@@ -1,0 +1,51 @@
+# Chapter 5, experiment 1 (thesis §5.4.1, figs. 5.7-5.9): point-to-point reaching with a
+# spring-array patient whose equilibrium is near A. One demonstration (the therapist drags the
+# robot to B); assistance from five release points, with heavy environment damping that was
+# absent in the demonstration. Units: SI. Table 5.1 parameters.
+experiment: ch5_exp1_reaching
+seed: 0
+goal_radius: 0.01
+demonstration_environment_damping: 0.0
+
+simulation:
+  time_step: 0.001           # discrete plant and controllers at 1 kHz
+  integrator: runge_kutta2   # for the tank S and the monitor's port work
+  trial_duration: 20.0
+
+path_waypoints: [[-0.12, -0.04], [-0.05, 0.02], [0.03, 0.03], [0.10, 0.04]]
+
+patient:
+  arm_damping: 2.0
+  springs:                   # equilibrium (-0.13, -0.06), 3 N/m in all
+    - {anchor: [-0.23, -0.06], stiffness: 1.5, rest_length: 0.0}
+    - {anchor: [-0.03, -0.06], stiffness: 1.5, rest_length: 0.0}
+
+therapist: {stiffness: 2500.0, damping: 100.0, max_force: 40.0, cruise_speed: 0.05}
+
+learning:                    # Table 5.1 and M, the arc-length samples
+  min_stiffness: 200.0
+  max_stiffness: 600.0
+  sigma: 0.02
+  lim: 0.03
+  samples: 100
+
+tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; start full
+  tangential_damping: 20.0
+  normal_damping: 20.0
+  capacity: 20.0
+  initial_level: 20.0
+  tank_band: 0.05
+  power_band: 0.0001
+  speed_band: 0.001
+  gamma_law: corrected
+
+trials:                      # five release points; heavy damping absent in demonstration
+  - {name: release_A, start: [-0.12, -0.04], environment_damping: 40.0}
+  - {name: release_right, start: [-0.10, -0.04], environment_damping: 40.0}
+  - {name: release_up, start: [-0.12, -0.02], environment_damping: 40.0}
+  - {name: release_down, start: [-0.13, -0.06], environment_damping: 40.0}
+  - {name: release_far, start: [-0.09, -0.07], environment_damping: 40.0}
+
+criteria:
+  passivity_tolerance_J: 0.001
+  all_reach_goal: true

@@ -1,0 +1,53 @@
+# Chapter 5, experiment 2 (thesis §5.4.1, figs. 5.10-5.13): the wire-in-the-loop game. A loop of
+# radius 1.5 cm on the end-effector goes along the wire (the demonstrated path) from A to B;
+# touching is failure. Four assisted trials with different c_T: the higher c_T, the closer the
+# velocity tracking. Environment damping is small and the same as in demonstration.
+experiment: ch5_exp2_wire_loop
+seed: 0
+goal_radius: 0.01
+demonstration_environment_damping: 2.0
+wire_loop_radius: 0.015     # the loop around the wire (the demonstrated path)
+
+simulation:
+  time_step: 0.001           # discrete plant and controllers at 1 kHz
+  integrator: runge_kutta2   # for the tank S and the monitor's port work
+  trial_duration: 20.0
+
+path_waypoints: [[-0.12, -0.04], [-0.05, 0.02], [0.03, 0.03], [0.10, 0.04]]
+
+patient:
+  arm_damping: 2.0
+  springs:                   # equilibrium (-0.13, -0.06), 3 N/m in all
+    - {anchor: [-0.23, -0.06], stiffness: 1.5, rest_length: 0.0}
+    - {anchor: [-0.03, -0.06], stiffness: 1.5, rest_length: 0.0}
+
+therapist: {stiffness: 2500.0, damping: 100.0, max_force: 40.0, cruise_speed: 0.05}
+
+learning:                    # Table 5.1 and M, the arc-length samples
+  min_stiffness: 200.0
+  max_stiffness: 600.0
+  sigma: 0.02
+  lim: 0.03
+  samples: 100
+
+tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; start full
+  tangential_damping: 20.0
+  normal_damping: 20.0
+  capacity: 20.0
+  initial_level: 20.0
+  tank_band: 0.05
+  power_band: 0.0001
+  speed_band: 0.001
+  gamma_law: corrected
+
+trials:                      # c_T per trial (N s/m); c_N stays 20
+  - {name: c_T_0, start: [-0.12, -0.04], environment_damping: 2.0, tangential_damping: 0.0}
+  - {name: c_T_10, start: [-0.12, -0.04], environment_damping: 2.0, tangential_damping: 10.0}
+  - {name: c_T_20, start: [-0.12, -0.04], environment_damping: 2.0, tangential_damping: 20.0}
+  - {name: c_T_40, start: [-0.12, -0.04], environment_damping: 2.0, tangential_damping: 40.0}
+
+criteria:
+  passivity_tolerance_J: 0.001
+  all_reach_goal: true
+  no_wire_touch: true
+  velocity_error_falls_with_tangential_damping: true

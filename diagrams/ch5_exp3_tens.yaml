@@ -1,0 +1,55 @@
+# Chapter 5, experiment 3 (thesis §5.4.2, figs. 5.14-5.18): a TENS patient in the wire loop.
+# Tremor in x2 during section 1 of the path, none in section 2; one demonstration. With
+# K_min/K_max = 200/600 the loop touches the wire; with 600/1800 it does not. The energy tank
+# fills in section 1 (dissipating the tremor) and drains in section 2 (active tracking).
+experiment: ch5_exp3_tens
+seed: 0
+goal_radius: 0.01
+demonstration_environment_damping: 2.0
+wire_loop_radius: 0.015     # the loop around the wire (the demonstrated path)
+
+simulation:
+  time_step: 0.001           # discrete plant and controllers at 1 kHz
+  integrator: runge_kutta2   # for the tank S and the monitor's port work
+  trial_duration: 20.0
+
+path_waypoints: [[-0.12, -0.04], [-0.05, 0.02], [0.03, 0.03], [0.10, 0.04]]
+
+patient:
+  arm_damping: 2.0
+  tremor:                    # TENS on in section 1 only: a sinusoid along x2 while x1 < -0.01
+    amplitude: 8.0
+    frequency: 1.5
+    direction: [0.0, 1.0]
+    active_below_x1: -0.01
+  springs:                   # equilibrium (-0.13, -0.06), 3 N/m in all
+    - {anchor: [-0.23, -0.06], stiffness: 1.5, rest_length: 0.0}
+    - {anchor: [-0.03, -0.06], stiffness: 1.5, rest_length: 0.0}
+
+therapist: {stiffness: 2500.0, damping: 100.0, max_force: 40.0, cruise_speed: 0.05}
+
+learning:                    # Table 5.1 and M, the arc-length samples
+  min_stiffness: 200.0
+  max_stiffness: 600.0
+  sigma: 0.02
+  lim: 0.03
+  samples: 100
+
+tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; start full
+  tangential_damping: 20.0
+  normal_damping: 20.0
+  capacity: 20.0
+  initial_level: 1.0        # low, to watch it fill in section 1 and drain in section 2
+  tank_band: 0.05
+  power_band: 0.0001
+  speed_band: 0.001
+  gamma_law: corrected
+
+trials:                      # the tired arm of section 2 adds damping (15 N s/m) the field must overcome
+  - {name: K_200_600, start: [-0.12, -0.04], environment_damping: 15.0, stiffness_scale: 1.0}
+  - {name: K_600_1800, start: [-0.12, -0.04], environment_damping: 15.0, stiffness_scale: 3.0}
+
+criteria:
+  passivity_tolerance_J: 0.001
+  first_touches_last_does_not: true
+  tank_fills_then_drains: true

@@ -1,0 +1,455 @@
+"""Chapter 5 experiments in simulation: position-indexed assistance with a learned potential
+field, a velocity-field controller and its energy tank (thesis §5.4, figs. 5.8–5.18).
+
+One demonstration (a therapist drags the robot, with the patient on it, from A to B) is
+learned as a potential field and a velocity field; then each trial runs the assistance from
+its own start, with its own environment damping, tangential damping c_T or stiffness scale.
+The same module runs the three experiments; ``diagrams/ch5_exp*.yaml`` say which:
+
+- ``ch5_exp1_reaching``: spring-array patient, heavy environment damping absent in
+  demonstration, five start points; all must converge to B.
+- ``ch5_exp2_wire_loop``: the wire-in-the-loop game, four values of c_T; the velocity
+  tracking error falls as c_T rises.
+- ``ch5_exp3_tens``: tremor in section 1 only; K 200/600 touches the wire, 3× does not; the
+  tank fills in section 1 and drains in section 2.
+
+Every trial reports the passivity margin min_t [∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0))].
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput
+
+from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
+from lfd_drake.learning.potential_field import (
+    PotentialField,
+    PotentialFieldParameters,
+    learn_potential_field,
+)
+from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.scenarios.ch5_figures import write_figures
+from lfd_drake.scenarios.common import TrialLog
+from lfd_drake.scenarios.field_assistance import add_field_assistance
+from lfd_drake.scenarios.output import write_atomically, write_json
+from lfd_drake.scenarios.quanser_rig import QuanserRig
+from lfd_drake.scenarios.reference_path import SmoothPath, walk
+from lfd_drake.scenarios.visualization import TrialVisualizer
+from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.humans import (
+    SampledReference,
+    Spring,
+    SpringArrayPatient,
+    TensPatient,
+    Therapist,
+    Tremor,
+)
+from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.velocity_field_controller import TankParameters
+from lfd_drake.systems.wire_loop import WireLoopMonitor, distance_to_polyline
+
+EXPERIMENTS = ("ch5_exp1_reaching", "ch5_exp2_wire_loop", "ch5_exp3_tens")
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    time_step: float = 1e-3
+    integrator: str = "runge_kutta2"  # for the tank and the passivity monitor's work
+    trial_duration: float = 12.0
+
+
+@dataclass(frozen=True)
+class TremorConfig:
+    amplitude: float = 0.0
+    frequency: float = 1.5
+    direction: tuple[float, float] = (0.0, 1.0)
+    active_below_x1: float | None = None  # tremor only in section 1 (x₁ below this)
+
+
+@dataclass(frozen=True)
+class PatientConfig:
+    springs: tuple[Spring, ...]
+    arm_damping: float = 2.0
+    tremor: TremorConfig = field(default_factory=TremorConfig)
+
+
+@dataclass(frozen=True)
+class TherapistConfig:
+    stiffness: float = 2500.0
+    damping: float = 100.0
+    max_force: float = 40.0
+    cruise_speed: float = 0.05
+
+
+@dataclass(frozen=True)
+class FieldConfig:
+    """Table 5.1 (K_min, K_max, σ, Lim) and the number of arc-length samples M."""
+
+    min_stiffness: float = 200.0
+    max_stiffness: float = 600.0
+    sigma: float = 0.02
+    lim: float = 0.03
+    samples: int = 100
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    name: str
+    start: tuple[float, float]
+    environment_damping: float = 0.0
+    tangential_damping: float | None = None  # c_T override (experiment 2)
+    stiffness_scale: float = 1.0  # K_min, K_max × scale (experiment 3)
+
+
+@dataclass(frozen=True)
+class CriteriaConfig:
+    passivity_tolerance_J: float = 1e-3
+    all_reach_goal: bool = False
+    no_wire_touch: bool = False
+    velocity_error_falls_with_tangential_damping: bool = False
+    first_touches_last_does_not: bool = False
+    tank_fills_then_drains: bool = False
+
+
+@dataclass(frozen=True)
+class Ch5Config:
+    experiment: str
+    path_waypoints: tuple[tuple[float, float], ...]
+    patient: PatientConfig
+    trials: tuple[TrialConfig, ...]
+    seed: int = 0
+    goal_radius: float = 0.01
+    wire_loop_radius: float | None = None
+    demonstration_environment_damping: float = 0.0
+    simulation: SimulationConfig = field(default_factory=SimulationConfig)
+    therapist: TherapistConfig = field(default_factory=TherapistConfig)
+    learning: FieldConfig = field(default_factory=FieldConfig)
+    tank: TankParameters = field(default_factory=TankParameters)
+    criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+
+    def __post_init__(self) -> None:
+        if self.experiment not in EXPERIMENTS:
+            raise ValueError(f"experiment must be one of {EXPERIMENTS}, got {self.experiment!r}")
+        if not self.trials:
+            raise ValueError("trials: give at least one trial")
+
+    @property
+    def start(self) -> NDArray[np.float64]:
+        return np.asarray(self.path_waypoints[0], dtype=float)
+
+    @property
+    def goal(self) -> NDArray[np.float64]:
+        return np.asarray(self.path_waypoints[-1], dtype=float)
+
+
+Config = Ch5Config
+
+
+def _patient(config: Ch5Config, builder, rig, rng):
+    """The spring array and, with an amplitude, the tremor; returns their force ports."""
+    p = config.patient
+    springs = builder.AddNamedSystem("patient", SpringArrayPatient(p.springs, p.arm_damping))
+    builder.Connect(rig.end_effector.state_port, springs.end_effector_state_port)
+    ports = [springs.force_port]
+    if p.tremor.amplitude > 0.0:
+        tremor = builder.AddNamedSystem(
+            "tremor",
+            TensPatient(
+                goal=(0.0, 0.0),
+                intent_gain=0.0,
+                arm_damping=0.0,
+                tremor=Tremor(
+                    p.tremor.amplitude,
+                    p.tremor.frequency,
+                    rng.uniform(0.0, 2.0 * np.pi),
+                    p.tremor.direction,
+                    p.tremor.active_below_x1,
+                ),
+                max_force=np.inf,
+            ),
+        )
+        builder.Connect(rig.end_effector.state_port, tremor.end_effector_state_port)
+        ports.append(tremor.force_port)
+    return ports
+
+
+def _environment(builder, rig, damping: float):
+    environment = builder.AddNamedSystem("environment", ViscousEnvironment(damping))
+    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    return environment.force_port
+
+
+def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
+    """The therapist drags the passive robot, with the patient on it, from A to B once."""
+    sim, t = config.simulation, config.therapist
+    path = SmoothPath.through(config.path_waypoints)
+    times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
+    reference = SampledReference(times, path.at(s, np.zeros_like(s)))
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, sim.time_step)
+    patient_ports = _patient(config, builder, rig, rng)
+    therapist = builder.AddNamedSystem(
+        "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
+    )
+    builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
+    environment = _environment(builder, rig, config.demonstration_environment_damping)
+    rig.connect_human_forces(builder, *patient_ports, therapist.force_port, environment)
+    rig.make_passive(builder)
+    state = LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step)
+    force = LogVectorOutput(therapist.force_port, builder, sim.time_step)
+    simulator = rig.simulator(builder.Build(), config.start, sim.integrator)
+    simulator.AdvanceTo(times[-1] + 1.0)
+    context = simulator.get_context()
+    data = state.FindLog(context).data().T
+    return TrialLog(
+        name="demonstration",
+        kind="demonstration",
+        times=state.FindLog(context).sample_times(),
+        position=data[:, :2],
+        velocity=data[:, 2:],
+        patient_force=np.zeros_like(data[:, :2]),
+        outcome={},
+        series={"therapist_force": force.FindLog(context).data().T},
+    )
+
+
+@dataclass
+class LearnedFields:
+    potential: PotentialField
+    velocity: VelocityField
+    resampled: Demonstration
+
+
+def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0) -> LearnedFields:
+    """The potential field (5.14–5.17) and velocity field (5.18) of one demonstration."""
+    f = config.learning
+    demonstration = Demonstration.checked(
+        demo.position, demo.velocity, demo.series["therapist_force"]
+    )
+    parameters = PotentialFieldParameters(
+        min_stiffness=stiffness_scale * f.min_stiffness,
+        max_stiffness=stiffness_scale * f.max_stiffness,
+        sigma=f.sigma,
+        samples=f.samples,
+    )
+    potential = learn_potential_field([demonstration], parameters)
+    resampled = resample_by_arc_length(demonstration, f.samples)
+    velocity = VelocityField.from_demonstrations([resampled], f.sigma, f.lim)
+    return LearnedFields(potential, velocity, resampled)
+
+
+def simulate_assistance(
+    config: Ch5Config,
+    trial: TrialConfig,
+    fields: LearnedFields,
+    rng: np.random.Generator,
+    tank: TankParameters | None = None,
+    visualizer: TrialVisualizer | None = None,
+    duration: float | None = None,
+) -> TrialLog:
+    """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it."""
+    sim = config.simulation
+    tank = tank or config.tank
+    if trial.tangential_damping is not None:
+        tank = replace(tank, tangential_damping=trial.tangential_damping)
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, sim.time_step)
+    patient_ports = _patient(config, builder, rig, rng)
+    environment = _environment(builder, rig, trial.environment_damping)
+    port_force = rig.connect_human_forces(builder, *patient_ports, environment)
+    assistance = add_field_assistance(
+        builder, rig, fields.potential, fields.velocity, tank, port_force, ForceLimit()
+    )
+    loggers = {
+        "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
+        "port_force": LogVectorOutput(port_force, builder, sim.time_step),
+        "energy": LogVectorOutput(assistance.monitor.energy_port, builder, sim.time_step),
+        "tank": LogVectorOutput(assistance.velocity.tank_level_port, builder, sim.time_step),
+        "desired_velocity": LogVectorOutput(
+            assistance.velocity.desired_velocity_port, builder, sim.time_step
+        ),
+        "potential_force": LogVectorOutput(assistance.potential.force_port, builder, sim.time_step),
+        "velocity_force": LogVectorOutput(assistance.velocity.force_port, builder, sim.time_step),
+        "fault_potential": LogVectorOutput(assistance.potential.fault_port, builder, sim.time_step),
+        "fault_velocity": LogVectorOutput(assistance.velocity.fault_port, builder, sim.time_step),
+    }
+    wire = None
+    if config.wire_loop_radius is not None:
+        wire = builder.AddNamedSystem(
+            "wire_loop",
+            WireLoopMonitor(fields.resampled.positions, config.wire_loop_radius, sim.time_step),
+        )
+        builder.Connect(rig.end_effector.state_port, wire.end_effector_state_port)
+    if visualizer is not None:
+        visualizer.add_to(builder, rig.scene_graph)
+    simulator = rig.simulator(builder.Build(), trial.start, sim.integrator)
+    context = simulator.get_mutable_context()
+    if visualizer is not None:
+        visualizer.start()
+    simulator.AdvanceTo(duration or sim.trial_duration)
+    logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+    state = logs["state"].data().T
+    touches = 0
+    if wire is not None:
+        touches = int(wire.touches_port.Eval(wire.GetMyContextFromRoot(context))[0])
+    faults = int(
+        np.count_nonzero(logs["fault_potential"].data())
+        + np.count_nonzero(logs["fault_velocity"].data())
+    )
+    return TrialLog(
+        name=trial.name,
+        kind="assisted",
+        times=logs["state"].sample_times(),
+        position=state[:, :2],
+        velocity=state[:, 2:],
+        patient_force=logs["port_force"].data().T,
+        outcome={"wire_touches": touches},
+        faults=faults,
+        series={key: logs[key].data().T for key in logs if key != "state"},
+        replay_html=visualizer.finish(trial.name) if visualizer is not None else None,
+    )
+
+
+def trial_summary(log: TrialLog, config: Ch5Config, fields: LearnedFields, demo: TrialLog) -> dict:
+    """The per-trial keys of ``result.json``."""
+    path = fields.resampled.positions
+    distance_to_path = distance_to_polyline(log.position, path)
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+
+    def progress(points):
+        return arc[np.argmin(np.linalg.norm(points[:, None] - path[None], axis=2), axis=1)]
+
+    step = 10  # 100 Hz is plenty for the along-path comparison
+    demo_index = np.minimum(np.searchsorted(demo.times, log.times[::step]), len(demo.times) - 1)
+    along = np.abs(progress(log.position[::step]) - progress(demo.position[demo_index]))
+    energy = log.series["energy"]
+    tank = log.series["tank"][:, 0]
+    moving = np.linalg.norm(log.series["desired_velocity"], axis=1) > 1e-3
+    velocity_error = np.linalg.norm(log.velocity - log.series["desired_velocity"], axis=1)
+    final_distance = float(np.linalg.norm(log.position[-1] - config.goal))
+    touches = log.outcome["wire_touches"]
+    return {
+        "name": log.name,
+        "kind": log.kind,
+        "success": final_distance <= config.goal_radius and touches == 0,
+        "reached_goal": final_distance <= config.goal_radius,
+        "final_distance_to_goal_m": final_distance,
+        "wall_contacts": touches,
+        "max_wire_distance_m": float(distance_to_path.max()),
+        "max_normal_deviation_m": float(distance_to_path.max()),
+        "max_tangential_deviation_m": float(along.max()),
+        "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
+        "tank_min_J": float(tank.min()),
+        "tank_max_J": float(tank.max()),
+        "passivity_margin_J": float(energy[:, 2].min()),
+        "velocity_tracking_error_mps": float(np.sqrt(np.mean(velocity_error[moving] ** 2)))
+        if moving.any()
+        else 0.0,
+        "faults": log.faults,
+    }
+
+
+@dataclass
+class Ch5Result:
+    summary: dict
+    demonstration: TrialLog
+    fields: dict[float, LearnedFields]
+    logs: dict[str, TrialLog]
+
+
+def run(config: Ch5Config, visualizer: TrialVisualizer | None = None, progress=None) -> Ch5Result:
+    say = progress or (lambda message: None)
+    seeds = iter(np.random.SeedSequence(config.seed).spawn(1 + len(config.trials)))
+    say("demonstration")
+    demo = demonstrate(config, np.random.default_rng(next(seeds)))
+    fields: dict[float, LearnedFields] = {}
+    logs: dict[str, TrialLog] = {}
+    for trial in config.trials:
+        if trial.stiffness_scale not in fields:
+            say(f"learning (stiffness × {trial.stiffness_scale:g})")
+            fields[trial.stiffness_scale] = learn_fields(demo, config, trial.stiffness_scale)
+        say(trial.name)
+        logs[trial.name] = simulate_assistance(
+            config,
+            trial,
+            fields[trial.stiffness_scale],
+            np.random.default_rng(next(seeds)),
+            visualizer=visualizer,
+        )
+    trials = [
+        trial_summary(logs[t.name], config, fields[t.stiffness_scale], demo) for t in config.trials
+    ]
+    first_field = fields[config.trials[0].stiffness_scale].potential
+    summary = {
+        "experiment": config.experiment,
+        "seed": config.seed,
+        "field": {
+            "samples": int(len(first_field.samples)),
+            "residual_force_at_target_N": first_field.residual_force,
+            "equilibrium_shift_m": first_field.equilibrium_shift,
+        },
+        "trials": trials,
+    }
+    summary["criteria"] = _criteria(config, trials, logs)
+    summary["passed"] = all(summary["criteria"].values())
+    return Ch5Result(summary, demo, fields, logs)
+
+
+def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) -> dict:
+    c = config.criteria
+    checks = {
+        "passive": all(t["passivity_margin_J"] >= -c.passivity_tolerance_J for t in trials),
+        "tank_within_bounds": all(
+            -1e-6 <= t["tank_min_J"] and t["tank_max_J"] <= config.tank.capacity + 1e-6
+            for t in trials
+        ),
+        "no_faults": all(t["faults"] == 0 for t in trials),
+    }
+    if c.all_reach_goal:
+        checks["all_reach_goal"] = all(t["reached_goal"] for t in trials)
+    if c.no_wire_touch:
+        checks["no_wire_touch"] = all(t["wall_contacts"] == 0 for t in trials)
+    if c.velocity_error_falls_with_tangential_damping:
+        ordered = sorted(
+            zip(config.trials, trials, strict=True), key=lambda p: p[0].tangential_damping or 0.0
+        )
+        errors = [t["velocity_tracking_error_mps"] for _, t in ordered]
+        checks["velocity_error_falls_with_tangential_damping"] = all(
+            a > b for a, b in zip(errors, errors[1:], strict=False)
+        )
+    if c.first_touches_last_does_not:
+        checks["first_touches_last_does_not"] = (
+            trials[0]["wall_contacts"] > 0 and trials[-1]["wall_contacts"] == 0
+        )
+    if c.tank_fills_then_drains:
+        split = config.patient.tremor.active_below_x1
+        log = logs[config.trials[-1].name]
+        tank = log.series["tank"][:, 0]
+        section_1 = log.position[:, 0] < split
+        checks["tank_fills_in_section_1"] = bool(tank[section_1].max() > tank[0] + 1e-3)
+        peak = int(np.argmax(np.where(section_1, tank, -np.inf)))
+        checks["tank_drains_in_section_2"] = bool(tank[~section_1].min() < tank[peak] - 1e-3)
+    return checks
+
+
+def run_and_write(config: Ch5Config, out_dir: Path, meshcat=None, progress=None) -> dict:
+    """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
+    result = run(config, visualizer=visualizer, progress=progress)
+    summary = dict(result.summary)
+    summary["figures"] = write_figures(result, config, out_dir)
+    replays = {}
+    for name, log in result.logs.items():
+        if log.replay_html is not None:
+            replays[name] = f"replay_{name}.html"
+            write_atomically(out_dir / replays[name], log.replay_html)
+    summary["replays"] = replays
+    summary["config"] = asdict(config)
+    write_json(out_dir / "result.json", summary)
+    return summary
