@@ -72,7 +72,8 @@ def _run(args) -> int:
             f"normal={1000 * trial['max_normal_deviation_m']:.1f} mm "
             f"tangential={1000 * trial['max_tangential_deviation_m']:.1f} mm"
         )
-    print(f"chosen K = {summary['chosen_k']}; passed = {summary['passed']}; results in {args.out}")
+    learned = f"chosen K = {summary['chosen_k']}; " if "chosen_k" in summary else ""
+    print(f"{learned}passed = {summary['passed']}; results in {args.out}")
     return 0 if summary["passed"] else 1
 
 

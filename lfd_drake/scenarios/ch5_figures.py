@@ -23,15 +23,9 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     fig, axes = figure(1, 7.0, 5.0)
     ax = axes[0, 0]
     ax.contourf(grid[..., 0], grid[..., 1], potential.reshape(grid.shape[:2]), 30, cmap="Blues_r")
-    step = (slice(None, None, 3), slice(None, None, 3))
-    ax.quiver(
-        grid[step][..., 0],
-        grid[step][..., 1],
-        force.reshape(grid.shape)[step][..., 0],
-        force.reshape(grid.shape)[step][..., 1],
-        color="grey",
-        scale=80,
-    )
+    direction = force / np.maximum(np.linalg.norm(force, axis=1, keepdims=True), 1e-12)
+    arrows = grid.reshape(-1, 2)[::3], direction[::3]
+    ax.quiver(*arrows[0].T, *arrows[1].T, color="grey", angles="xy", scale=40, width=0.002)
     ax.plot(*path.T, color="tab:red", lw=2, label="demonstration")
     velocity = fields.resampled.velocities
     ax.quiver(
