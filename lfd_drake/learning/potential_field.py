@@ -197,7 +197,6 @@ def learn_potential_field(
     starts = np.concatenate([[0], ends[:-1] + 1])
     steps = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends, strict=True)])
     constraints = [u0[steps + 1] <= u0[steps], u0[ends] >= 0.0]
-    pin = 1e-6 * cp.sum(u0[ends])  # the field is shift-invariant in u0: pin the target at 0
     target_residual = cp.norm(a_target + b_target @ u0, 2)
     error = cp.sum(
         cp.norm(
@@ -207,13 +206,16 @@ def learn_potential_field(
         )
     )
 
-    stage_one = cp.Problem(cp.Minimize(target_residual + pin), constraints)
+    stage_one = cp.Problem(cp.Minimize(target_residual), constraints)
     _solve(stage_one, "stage 1 (residual force at the target)")
     bound = float(target_residual.value) * (1.0 + parameters.target_slack) + 1e-9
-    stage_two = cp.Problem(cp.Minimize(error + pin), [*constraints, target_residual <= bound])
+    stage_two = cp.Problem(cp.Minimize(error), [*constraints, target_residual <= bound])
     _solve(stage_two, "stage 2 (tangential force)")
 
-    field = PotentialField(samples, stiffness, u0.value, parameters.sigma, target)
+    # ∇U does not change when u0 shifts by a constant (Σ_i ∂∇U/∂u0^i = 0): put U(x*) near 0.
+    field = PotentialField(
+        samples, stiffness, u0.value - u0.value[ends].min(), parameters.sigma, target
+    )
     if field.equilibrium_shift > parameters.shift_tolerance:
         warnings.warn(
             f"the learned field's residual force at the target ({field.residual_force:.3g} N) "
