@@ -1,0 +1,66 @@
+"""The chapter 5 experiments end to end, through the command line (slow: ~2 min)."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from lfd_drake.cli import main
+
+DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
+KEYS = {
+    "name",
+    "success",
+    "wall_contacts",
+    "max_normal_deviation_m",
+    "max_tangential_deviation_m",
+    "peak_patient_force_N",
+    "max_wire_distance_m",
+    "tank_min_J",
+    "tank_max_J",
+    "passivity_margin_J",
+}
+TOL = 1e-4  # J, as in tests/systems/test_passivity.py
+
+pytestmark = pytest.mark.slow
+
+
+def run(name, tmp_path_factory):
+    out = tmp_path_factory.mktemp(name)
+    code = main(["run", str(DIAGRAMS / f"{name}.yaml"), "--out", str(out)])
+    result = json.loads((out / "result.json").read_text())
+    for trial in result["trials"]:
+        assert KEYS <= set(trial)
+        assert trial["passivity_margin_J"] >= -TOL
+        assert -1e-9 <= trial["tank_min_J"] <= trial["tank_max_J"] <= 20.0 + 1e-9
+    for figure in result["figures"]:
+        assert (out / figure).read_bytes().startswith(b"\x89PNG")
+    return code, result
+
+
+def test_experiment_1_every_release_point_converges_to_b(tmp_path_factory):
+    code, result = run("ch5_exp1_reaching", tmp_path_factory)
+    assert code == 0 and result["passed"]
+    assert len(result["trials"]) == 5
+    assert all(t["final_distance_to_goal_m"] < 0.01 for t in result["trials"])
+    assert result["field"]["equilibrium_shift_m"] < 1e-3
+
+
+def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
+    code, result = run("ch5_exp2_wire_loop", tmp_path_factory)
+    assert code == 0 and result["passed"]
+    errors = [t["velocity_tracking_error_mps"] for t in result["trials"]]  # c_T = 0, 10, 20, 40
+    assert errors == sorted(errors, reverse=True) and errors[0] > 2 * errors[-1]
+    assert all(
+        t["wall_contacts"] == 0 and t["max_wire_distance_m"] < 0.015 for t in result["trials"]
+    )
+
+
+def test_experiment_3_stiffer_field_keeps_the_tremor_off_the_wire(tmp_path_factory):
+    code, result = run("ch5_exp3_tens", tmp_path_factory)
+    assert code == 0 and result["passed"]
+    soft, stiff = result["trials"]
+    assert soft["wall_contacts"] > 0 and soft["max_wire_distance_m"] >= 0.015
+    assert stiff["wall_contacts"] == 0 and stiff["max_wire_distance_m"] < 0.015
+    assert result["criteria"]["tank_fills_in_section_1"]
+    assert result["criteria"]["tank_drains_in_section_2"]

@@ -1,0 +1,175 @@
+"""Passivity of the chapter 5 controller, checked by simulation (SPEC §6.5).
+
+Tolerance: the passivity margin min_t [∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0))] must be ≥ −TOL with
+TOL = 1e-4 J; with the 1 kHz discrete plant the measured margin is about −5e-6 J in the worst
+case below, and it shrinks with the step.
+"""
+
+import numpy as np
+import pytest
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import LogVectorOutput
+
+from lfd_drake.learning.arc_length import resample_by_arc_length
+from lfd_drake.learning.potential_field import PotentialFieldParameters, learn_potential_field
+from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.scenarios.field_assistance import add_field_assistance
+from lfd_drake.scenarios.quanser_rig import QuanserRig, configured_simulator
+from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.velocity_field_controller import TankParameters
+
+TOL = 1e-4
+
+
+@pytest.fixture(scope="module")
+def fields(reach):
+    parameters = PotentialFieldParameters(samples=100)
+    demo = reach()
+    potential = learn_potential_field([demo], parameters)
+    velocity = VelocityField.from_demonstrations([resample_by_arc_length(demo, 100)], 0.02, 0.03)
+    return potential, velocity
+
+
+class RandomPatient(LeafSystem):
+    """A seeded patient force: four sinusoids of random amplitude (≤ ~6 N), frequency, phase."""
+
+    def __init__(self, seed):
+        super().__init__()
+        rng = np.random.default_rng(seed)
+        self.amplitude = rng.normal(0.0, 3.0, size=(4, 2))
+        self.frequency = rng.uniform(0.2, 3.0, size=4)
+        self.phase = rng.uniform(0.0, 2 * np.pi, size=4)
+        self.DeclareVectorOutputPort("force", 2, self._calc)
+
+    def _calc(self, context, output):
+        wave = np.sin(2 * np.pi * self.frequency * context.get_time() + self.phase)
+        output.SetFromVector(wave @ self.amplitude)
+
+
+def assisted(fields, start, tank, time_step=1e-3, damping=5.0, patient=None, duration=8.0):
+    potential, velocity = fields
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, time_step)
+    environment = builder.AddSystem(ViscousEnvironment(damping))
+    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    ports = [environment.force_port] + (
+        [builder.AddSystem(patient).get_output_port()] if patient else []
+    )
+    port = rig.connect_human_forces(builder, *ports)
+    assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
+    energy = LogVectorOutput(assistance.monitor.energy_port, builder, time_step)
+    tank_level = LogVectorOutput(assistance.velocity.tank_level_port, builder, time_step)
+    state = LogVectorOutput(rig.end_effector.state_port, builder, time_step)
+    simulator = rig.simulator(builder.Build(), start, "runge_kutta2")
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    return {
+        "energy": energy.FindLog(context).data().T,
+        "tank": tank_level.FindLog(context).data()[0],
+        "state": state.FindLog(context).data().T,
+    }
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_passive_under_seeded_random_patient_forces(fields, seed):
+    tank = TankParameters(capacity=2.0, initial_level=0.5)
+    run = assisted(fields, (-0.1, 0.0), tank, patient=RandomPatient(seed))
+    assert run["energy"][:, 2].min() >= -TOL
+    assert run["tank"].min() >= -1e-9 and run["tank"].max() <= 2.0 + 1e-9
+
+
+def empty_tank_heavy_damping(fields, law, time_step):
+    """The robot slowed by 40 N·s/m while the tank starts empty: tracking must be paid for."""
+    tank = TankParameters(
+        tangential_damping=40.0, normal_damping=5.0, initial_level=0.0, gamma_law=law
+    )
+    return assisted(fields, (-0.1, 0.0), tank, time_step=time_step, damping=40.0, duration=6.0)
+
+
+def test_the_printed_gamma_law_is_not_passive_and_the_corrected_one_is(fields):
+    corrected = empty_tank_heavy_damping(fields, "corrected", 1e-3)["energy"][:, 2].min()
+    printed = empty_tank_heavy_damping(fields, "thesis", 1e-3)["energy"][:, 2].min()
+    assert corrected >= -TOL
+    assert printed < -0.05  # measured −0.0586 J: energy made from nothing
+
+
+def test_the_tolerance_shrinks_with_the_time_step(fields):
+    margins = [
+        -empty_tank_heavy_damping(fields, "corrected", step)["energy"][:, 2].min()
+        for step in (2e-3, 1e-3, 5e-4)
+    ]
+    # Measured: 1.6e-5, 5.1e-6, 9.7e-7 J.
+    assert margins[0] > margins[1] > margins[2] >= 0.0
+    assert margins[0] < TOL
+
+
+@pytest.mark.parametrize(
+    "start", [(-0.1, 0.0), (-0.12, 0.05), (-0.05, -0.04), (0.0, 0.1), (0.05, -0.02), (0.12, 0.03)]
+)
+def test_with_no_human_the_robot_converges_to_the_target(fields, start):
+    run = assisted(fields, start, TankParameters(), damping=0.0, duration=10.0)
+    final = run["state"][-1, :2]
+    assert np.linalg.norm(final - fields[0].target) < 1e-3
+    assert run["energy"][:, 2].min() >= -TOL
+
+
+class PointMassRig:
+    """A 3-D point mass on three prismatic joints (gravity off), with the rig interface the
+    field assistance needs."""
+
+    def __init__(self, builder, time_step=1e-3):
+        plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
+        inertia = SpatialInertia(1.0, np.zeros(3), UnitInertia.SolidSphere(0.02))
+        bodies = [plant.AddRigidBody(f"link_{i}", inertia) for i in range(3)]
+        parent = plant.world_frame()
+        for i, (body, axis) in enumerate(zip(bodies, np.eye(3), strict=True)):
+            joint = plant.AddJoint(PrismaticJoint(f"slide_{i}", parent, body.body_frame(), axis))
+            plant.AddJointActuator(f"motor_{i}", joint)
+            parent = body.body_frame()
+        plant.mutable_gravity_field().set_gravity_vector(np.zeros(3))
+        plant.Finalize()
+        self.plant, self.frame, self.time_step = plant, bodies[-1].body_frame(), time_step
+        self.end_effector = builder.AddSystem(EndEffectorState(plant, self.frame, (0, 1, 2)))
+        builder.Connect(plant.get_state_output_port(), self.end_effector.plant_state_port)
+
+    def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
+        command = builder.AddSystem(
+            CartesianForceToJointTorque(self.plant, self.frame, limit, (0, 1, 2))
+        )
+        builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
+        builder.Connect(force_port, command.force_port)
+        builder.Connect(command.torque_port, self.plant.get_actuation_input_port())
+
+
+@pytest.mark.parametrize("start", [(-0.1, 0.0, 0.0), (-0.05, 0.05, 0.02), (0.05, -0.02, -0.03)])
+def test_a_three_dimensional_field_converges_too(reach, start):
+    demo = reach(3)
+    potential = learn_potential_field([demo], PotentialFieldParameters(samples=80))
+    velocity = VelocityField.from_demonstrations([resample_by_arc_length(demo, 80)], 0.02, 0.03)
+    builder = DiagramBuilder()
+    rig = PointMassRig(builder)
+    environment = builder.AddSystem(ViscousEnvironment(5.0, dimension=3))
+    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    environment_torque = builder.AddSystem(
+        CartesianForceToJointTorque(rig.plant, rig.frame, None, (0, 1, 2))
+    )
+    builder.Connect(environment.force_port, environment_torque.force_port)
+    builder.Connect(rig.plant.get_state_output_port(), environment_torque.plant_state_port)
+    builder.Connect(
+        environment_torque.torque_port, rig.plant.get_applied_generalized_force_input_port()
+    )
+    assistance = add_field_assistance(
+        builder, rig, potential, velocity, TankParameters(), environment.force_port
+    )
+    energy = LogVectorOutput(assistance.monitor.energy_port, builder, 1e-3)
+    simulator = configured_simulator(builder.Build(), 1e-3, "runge_kutta2")
+    context = simulator.get_mutable_context()
+    rig.plant.SetPositions(rig.plant.GetMyMutableContextFromRoot(context), np.asarray(start))
+    simulator.AdvanceTo(10.0)
+    final = rig.plant.GetPositions(rig.plant.GetMyContextFromRoot(context))
+    assert np.linalg.norm(final - potential.target) < 1e-3
+    assert energy.FindLog(context).data()[2].min() >= -TOL

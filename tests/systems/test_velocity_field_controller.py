@@ -1,0 +1,89 @@
+import numpy as np
+import pytest
+
+from lfd_drake.learning.arc_length import resample_by_arc_length
+from lfd_drake.learning.frames import tangent_normal_bases
+from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.systems.velocity_field_controller import (
+    TankParameters,
+    VelocityFieldController,
+    tank_gains,
+)
+
+LEVELS = np.linspace(-0.01, 20.01, 81)
+POWERS = np.concatenate([-np.logspace(-6, 0, 30), [0.0], np.logspace(-6, 0, 30)])
+
+
+@pytest.mark.parametrize("law", ["corrected", "thesis"])
+def test_tank_gains_stay_in_range(law):
+    parameters = TankParameters(gamma_law=law)
+    for level in LEVELS:
+        for z in POWERS:
+            assert all(0.0 <= g <= 1.0 for g in tank_gains(level, z, parameters))
+
+
+def test_corrected_gamma_never_injects_energy_and_the_printed_one_does():
+    corrected, printed = TankParameters(), TankParameters(gamma_law="thesis")
+    injected = {
+        law: max(
+            (tank_gains(s, z, p)[2] - tank_gains(s, z, p)[1]) * z for s in LEVELS for z in POWERS
+        )
+        for law, p in (("corrected", corrected), ("thesis", printed))
+    }
+    assert injected["corrected"] <= 0.0
+    assert injected["thesis"] > 0.1  # (γ − β) Z > 0 with an empty tank while tracking
+
+
+def test_the_tank_neither_drains_below_empty_nor_fills_above_full():
+    p = TankParameters()
+    for z in POWERS[POWERS >= 0]:
+        assert tank_gains(0.0, z, p)[1] == 0.0  # empty and Z ≥ 0: β = 0 (5.26)
+    for z in POWERS[POWERS <= 0]:
+        alpha, beta, _ = tank_gains(p.capacity, z, p)
+        assert alpha == 0.0 and beta == 0.0  # full and Z ≤ 0
+
+
+@pytest.fixture(scope="module")
+def controller(reach):
+    field = VelocityField.from_demonstrations([resample_by_arc_length(reach(), 100)], 0.02, 0.03)
+    parameters = TankParameters(tangential_damping=30.0, normal_damping=10.0, initial_level=10.0)
+    return field, VelocityFieldController(field, parameters)
+
+
+def test_force_is_the_dissipative_field_plus_the_tank_limited_push(controller):
+    field, system = controller
+    context = system.CreateDefaultContext()
+    x, velocity = field.samples[40], np.array([0.03, -0.02])
+    system.end_effector_state_port.FixValue(context, np.concatenate([x, velocity]))
+    desired = field.desired_velocity(x)
+    q = tangent_normal_bases(desired[None])[0]
+    damping = q @ np.diag([30.0, 10.0]) @ q.T  # D = Q C Qᵀ (5.20)
+    _, _, gamma = tank_gains(10.0, velocity @ desired, system.parameters)
+    expected = -damping @ velocity + gamma * 30.0 * desired  # (5.23)
+    np.testing.assert_allclose(system.force_port.Eval(context), expected, atol=1e-12)
+    stored, spent = system.tank_flows_port.Eval(context)
+    assert stored == pytest.approx(velocity @ damping @ velocity)
+    assert spent == pytest.approx(30.0 * velocity @ desired)
+    assert system.tank_level_port.Eval(context)[0] == 10.0
+
+
+def test_non_finite_state_is_a_fault_with_zero_force(controller):
+    _, system = controller
+    context = system.CreateDefaultContext()
+    system.end_effector_state_port.FixValue(context, [np.nan, 0.0, 0.0, 0.0])
+    np.testing.assert_array_equal(system.force_port.Eval(context), [0.0, 0.0])
+    assert system.fault_port.Eval(context)[0] == 1.0
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"capacity": 0.0}, "capacity"),
+        ({"initial_level": 30.0}, "initial_level"),
+        ({"gamma_law": "other"}, "gamma_law"),
+        ({"tangential_damping": -1.0}, "damping"),
+    ],
+)
+def test_bad_tank_parameters_are_rejected(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        TankParameters(**kwargs)
