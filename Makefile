@@ -16,6 +16,9 @@ $(VENV)/.installed: pyproject.toml
 demo: $(VENV)/.installed
 	$(BIN)/lfd-drake run diagrams/ch3_pick_and_place.yaml --out results/ch3_pick_and_place
 	$(BIN)/lfd-drake run diagrams/ch4_tnvic_gaps.yaml --out results/ch4_tnvic_gaps
+	$(BIN)/lfd-drake run diagrams/ch5_exp1_reaching.yaml --out results/ch5_exp1_reaching
+	$(BIN)/lfd-drake run diagrams/ch5_exp2_wire_loop.yaml --out results/ch5_exp2_wire_loop
+	$(BIN)/lfd-drake run diagrams/ch5_exp3_tens.yaml --out results/ch5_exp3_tens
 
 test: $(VENV)/.installed
 	$(BIN)/ruff check .

@@ -43,7 +43,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         ax.plot(*(log.position + offset).T, color="black", ls=":", label="master (mapped)")
     ax.legend(fontsize=8)
     ax.set_title("Child (spring array) alone: settles short of B")
-    names.append(_save(fig, out_dir, "fig3_7_child_alone.png"))
+    names.append(save(fig, out_dir / "fig3_7_child_alone.png"))
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]
@@ -67,7 +67,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     a.set_title("(a) therapist–child demonstrations (DFR)")
     b.set_title(f"(b) GMM, K = {result.gmm.n_components}")
     c.set_title("(c) GMR mean and 3σ")
-    names.append(_save(fig, out_dir, "fig3_8_demonstrations.png"))
+    names.append(save(fig, out_dir / "fig3_8_demonstrations.png"))
 
     demos = kind("demonstration")
     demo = demos[min(3, len(demos) - 1)]
@@ -81,7 +81,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
             xlabel="t (s)",
             ylabel="F (N)",
         )
-    names.append(_save(fig, out_dir, "fig3_9_therapist_force.png"))
+    names.append(save(fig, out_dir / "fig3_9_therapist_force.png"))
 
     fig, axes = figure(2)
     for ax, ordering in zip(axes[0], ("T<N", "N<T"), strict=True):
@@ -92,7 +92,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
                 ax.plot(*log.series["slave"].T, lw=1, label=log.name.removeprefix("assisted "))
         ax.legend(fontsize=8)
         ax.set_title(f"Assistance, {ordering} (Table 3.1)")
-    names.append(_save(fig, out_dir, "fig3_10_assisted.png"))
+    names.append(save(fig, out_dir / "fig3_10_assisted.png"))
 
     chosen = next((log for log in kind("assisted") if log.name == "assisted T<N S=2"), None)
     if chosen is not None:
@@ -108,10 +108,5 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         c.plot(chosen.times, force_tn[:, 1], label="F_N")
         c.legend()
         c.set(title="(c) child force in T–N", xlabel="t (s)", ylabel="F (N)")
-        names.append(_save(fig, out_dir, "fig3_11_deviation_T_lt_N_S2.png"))
+        names.append(save(fig, out_dir / "fig3_11_deviation_T_lt_N_S2.png"))
     return names
-
-
-def _save(fig, out_dir: Path, name: str) -> str:
-    save(fig, out_dir / name)
-    return name

@@ -10,7 +10,7 @@ transparency. Parameters live in ``diagrams/ch3_pick_and_place.yaml``.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -22,13 +22,15 @@ from lfd_drake.learning import Gmr
 from lfd_drake.scenarios.ch3_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
+    SimulationConfig,
     TherapistConfig,
     TrialLog,
     deviation_metrics,
     learn,
     therapist_reference,
+    write_run,
 )
-from lfd_drake.scenarios.output import write_atomically, write_json
+from lfd_drake.scenarios.output import write_atomically
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import TrialVisualizer, draw_pick_and_place
@@ -44,13 +46,6 @@ from lfd_drake.systems.tangential_normal_impedance import (
 )
 
 # ----------------------------------------------------------------------------- configuration
-
-
-@dataclass(frozen=True)
-class SimulationConfig:
-    time_step: float = 1e-3  # plant and controllers (1 kHz, as on the hardware)
-    integrator: str = "explicit_euler"  # for the PIDs' integral states
-    trial_duration: float = 14.0
 
 
 @dataclass(frozen=True)
@@ -487,17 +482,7 @@ def run_and_write(config: Ch3Config, out_dir: Path, meshcat=None, progress=None)
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress)
-    summary = dict(result.summary)
-    summary["figures"] = write_figures(result, config, out_dir)
-    write_atomically(out_dir / "table_3_1.md", sweep_table(summary["trials"]))
-    replays = {}
-    for name, log in result.logs.items():
-        if log.replay_html is not None:
-            replays[name] = (
-                f"replay_{name.replace(' ', '_').replace('<', 'lt').replace('=', '')}.html"
-            )
-            write_atomically(out_dir / replays[name], log.replay_html)
-    summary["replays"] = replays
-    summary["config"] = asdict(config)
-    write_json(out_dir / "result.json", summary)
-    return summary
+    write_atomically(out_dir / "table_3_1.md", sweep_table(result.summary["trials"]))
+    return write_run(
+        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
+    )

@@ -43,7 +43,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
             color=f"C{k % 10}",
         )
     c.set_title(f"(c) GMM, K = {result.gmm.n_components} (BIC)")
-    names.append(_save(fig, out_dir, "fig4_7_demonstrations.png"))
+    names.append(save(fig, out_dir / "fig4_7_demonstrations.png"))
 
     schedule = tnvic_schedule(covariance, frames, config.tnvic)
     fig, axes = figure(3)
@@ -61,7 +61,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         twin.set_ylabel("k (N/m)", color="tab:red")
         ax.set_xlabel("t (s)")
         ax.set_title(f"({'bc'[axis]}) {label} σ and stiffness")
-    names.append(_save(fig, out_dir, "fig4_8_gmr_stiffness.png"))
+    names.append(save(fig, out_dir / "fig4_8_gmr_stiffness.png"))
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]
@@ -77,7 +77,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     a.set_title("(a) TNVIC-assisted trials")
     b.set(title="(b) patient force, normal", xlabel="t (s)", ylabel="F_N (N)")
     c.set(title="(c) velocity, normal", xlabel="t (s)", ylabel="ẋ_N (m/s)")
-    names.append(_save(fig, out_dir, "fig4_9_assisted.png"))
+    names.append(save(fig, out_dir / "fig4_9_assisted.png"))
 
     fig, axes = figure(1, 7.0, 5.0)
     ax = axes[0, 0]
@@ -89,10 +89,5 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         )
     ax.legend(fontsize=7)
     ax.set_title("Worst case: F_P,max along the T–N diagonals")
-    names.append(_save(fig, out_dir, "fig4_10_worst_case.png"))
+    names.append(save(fig, out_dir / "fig4_10_worst_case.png"))
     return names
-
-
-def _save(fig, out_dir: Path, name: str) -> str:
-    save(fig, out_dir / name)
-    return name

@@ -7,7 +7,7 @@ Parameters live in ``diagrams/ch4_tnvic_gaps.yaml``.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -19,13 +19,14 @@ from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.scenarios.ch4_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
+    SimulationConfig,
     TherapistConfig,
     TrialLog,
     deviation_metrics,
     learn,
     therapist_reference,
+    write_run,
 )
-from lfd_drake.scenarios.output import write_atomically, write_json
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer, draw_gap_game
@@ -41,13 +42,6 @@ from lfd_drake.systems.position_controller import PidGains
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
 
 # ----------------------------------------------------------------------------- configuration
-
-
-@dataclass(frozen=True)
-class SimulationConfig:
-    time_step: float = 1e-3  # plant and controllers (1 kHz, as on the hardware)
-    integrator: str = "explicit_euler"  # for the PID's integral state
-    trial_duration: float = 14.0
 
 
 @dataclass(frozen=True)
@@ -394,14 +388,6 @@ def run_and_write(config: Ch4Config, out_dir: Path, meshcat=None, progress=None)
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress)
-    summary = dict(result.summary)
-    summary["figures"] = write_figures(result, config, out_dir)
-    replays = {}
-    for name, log in result.logs.items():
-        if log.replay_html is not None:
-            replays[name] = f"replay_{name}.html"
-            write_atomically(out_dir / replays[name], log.replay_html)
-    summary["replays"] = replays
-    summary["config"] = asdict(config)
-    write_json(out_dir / "result.json", summary)
-    return summary
+    return write_run(
+        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
+    )

@@ -18,7 +18,7 @@ Every trial reports the passivity margin min_t [∫ẋᵀ(F_pa + F_ext) − (V(t
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -34,9 +34,8 @@ from lfd_drake.learning.potential_field import (
 )
 from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.scenarios.ch5_figures import write_figures
-from lfd_drake.scenarios.common import TrialLog
+from lfd_drake.scenarios.common import SimulationConfig, TrialLog, write_run
 from lfd_drake.scenarios.field_assistance import add_field_assistance
-from lfd_drake.scenarios.output import write_atomically, write_json
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
@@ -54,13 +53,6 @@ from lfd_drake.systems.velocity_field_controller import TankParameters
 from lfd_drake.systems.wire_loop import WireLoopMonitor, distance_to_polyline
 
 EXPERIMENTS = ("ch5_exp1_reaching", "ch5_exp2_wire_loop", "ch5_exp3_tens")
-
-
-@dataclass(frozen=True)
-class SimulationConfig:
-    time_step: float = 1e-3
-    integrator: str = "runge_kutta2"  # for the tank and the passivity monitor's work
-    trial_duration: float = 12.0
 
 
 @dataclass(frozen=True)
@@ -442,14 +434,6 @@ def run_and_write(config: Ch5Config, out_dir: Path, meshcat=None, progress=None)
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress)
-    summary = dict(result.summary)
-    summary["figures"] = write_figures(result, config, out_dir)
-    replays = {}
-    for name, log in result.logs.items():
-        if log.replay_html is not None:
-            replays[name] = f"replay_{name}.html"
-            write_atomically(out_dir / replays[name], log.replay_html)
-    summary["replays"] = replays
-    summary["config"] = asdict(config)
-    write_json(out_dir / "result.json", summary)
-    return summary
+    return write_run(
+        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
+    )

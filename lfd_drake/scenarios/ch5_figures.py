@@ -40,7 +40,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         xlabel="x₁ (m)",
         ylabel="x₂ (m)",
     )
-    names.append(_save(fig, out_dir, "fig5_8_fields.png"))
+    names.append(save(fig, out_dir / "fig5_8_fields.png"))
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]
@@ -56,7 +56,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     c.set(
         title="(c) potential-field force F_pot,1 (red: demonstrated)", xlabel="x₁ (m)", ylabel="N"
     )
-    names.append(_save(fig, out_dir, "fig5_9_velocity_and_forces.png"))
+    names.append(save(fig, out_dir / "fig5_9_velocity_and_forces.png"))
 
     fig, axes = figure(2)
     (a, b) = axes[0]
@@ -66,10 +66,5 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     a.legend(fontsize=7)
     a.set(title="Energy tank S along x₁", xlabel="x₁ (m)", ylabel="S (J)")
     b.set(title="Passivity margin ∫ẋᵀ(F_pa+F_ext) − ΔV", xlabel="t (s)", ylabel="J")
-    names.append(_save(fig, out_dir, "fig5_18_tank_and_passivity.png"))
+    names.append(save(fig, out_dir / "fig5_18_tank_and_passivity.png"))
     return names
-
-
-def _save(fig, out_dir: Path, name: str) -> str:
-    save(fig, out_dir / name)
-    return name

@@ -3,15 +3,32 @@ demonstrations, and the per-trial log and metrics."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import re
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.learning import Gmr, fit_gmm, rotation
+from lfd_drake.scenarios.output import write_atomically, write_json
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
+
+
+@dataclass(frozen=True)
+class SimulationConfig:
+    """The simulator: the discrete plant and controllers' step (1 kHz, as on the hardware),
+    the integrator for continuous states (PID integrals, the energy tank), trial length."""
+
+    time_step: float = 1e-3
+    integrator: str = "explicit_euler"
+    trial_duration: float = 14.0
+
+    def __post_init__(self) -> None:
+        if not (self.time_step > 0.0 and self.trial_duration > 0.0):
+            raise ValueError("simulation.time_step and trial_duration must be > 0")
 
 
 @dataclass(frozen=True)
@@ -131,3 +148,19 @@ def deviation_metrics(log: TrialLog, gmr: Gmr, time_range: tuple[float, float]) 
         "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),
         "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
     }
+
+
+def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], figures) -> dict:
+    """Write a run: the figures (``figures(out_dir)`` returns their names), one Meshcat
+    replay per trial that recorded one, and ``result.json`` with the configuration used."""
+    summary = dict(summary)
+    summary["figures"] = figures(out_dir)
+    replays = {}
+    for name, log in logs.items():
+        if log.replay_html is not None:
+            replays[name] = "replay_" + re.sub(r"[^A-Za-z0-9_.+-]", "_", name) + ".html"
+            write_atomically(out_dir / replays[name], log.replay_html)
+    summary["replays"] = replays
+    summary["config"] = asdict(config)
+    write_json(out_dir / "result.json", summary)
+    return summary

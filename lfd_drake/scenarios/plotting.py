@@ -6,6 +6,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+from pathlib import Path  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Ellipse  # noqa: E402
@@ -36,10 +38,12 @@ def covariance_ellipse(ax, mean, covariance, n_std: float = 1.0, **kwargs) -> No
     ax.add_patch(Ellipse(mean, width, height, angle=angle, **kwargs))
 
 
-def save(fig, path) -> None:
+def save(fig, path) -> str:
+    """Write ``fig`` as PNG at ``path`` and close it; return the file's name."""
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+    return Path(path).name
 
 
 def figure(ncols: int, width: float = 5.0, height: float = 4.0):
