@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydrake.systems.framework import LeafSystem
 
+from lfd_drake.systems.geometry import distance_to_segments
 from lfd_drake.systems.ports import declare_state_slice_output
 
 
@@ -63,18 +64,8 @@ class GapGame:
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Distance (m) from the cursor's edge to the nearest wall, ``points (N, 2)`` → ``(N,)``;
         negative is contact."""
-        points = np.atleast_2d(np.asarray(points, dtype=float))
         walls = self.walls
-        start, direction = walls[:, 0], walls[:, 1] - walls[:, 0]
-        offset = points[:, None, :] - start[None]
-        along = np.clip(
-            np.sum(offset * direction, -1) / np.sum(direction * direction, -1), 0.0, 1.0
-        )
-        nearest = start[None] + along[..., None] * direction[None]
-        return (
-            np.min(np.linalg.norm(points[:, None, :] - nearest, axis=-1), axis=1)
-            - self.cursor_radius
-        )
+        return distance_to_segments(points, walls[:, 0], walls[:, 1]) - self.cursor_radius
 
     def count_contacts(self, points: ArrayLike) -> int:
         """Separate contacts along a sampled path ``(N, 2)`` (entries into a wall)."""

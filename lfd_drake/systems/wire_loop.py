@@ -7,17 +7,13 @@ import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import LeafSystem
 
+from lfd_drake.systems.geometry import distance_to_segments
 from lfd_drake.systems.ports import declare_state_slice_output
 
 
 def distance_to_polyline(points, polyline) -> NDArray[np.float64]:
     """Distance from ``points (N, n)`` to the polyline ``(P, n)``."""
-    points = np.atleast_2d(np.asarray(points, dtype=float))
-    start, direction = polyline[:-1], np.diff(polyline, axis=0)
-    offset = points[:, None, :] - start[None]
-    along = np.clip(np.sum(offset * direction, -1) / np.sum(direction * direction, -1), 0.0, 1.0)
-    nearest = start[None] + along[..., None] * direction[None]
-    return np.min(np.linalg.norm(points[:, None, :] - nearest, axis=-1), axis=1)
+    return distance_to_segments(points, polyline[:-1], polyline[1:])
 
 
 class WireLoopMonitor(LeafSystem):

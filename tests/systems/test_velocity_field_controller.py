@@ -87,3 +87,21 @@ def test_non_finite_state_is_a_fault_with_zero_force(controller):
 def test_bad_tank_parameters_are_rejected(kwargs, message):
     with pytest.raises(ValueError, match=message):
         TankParameters(**kwargs)
+
+
+def test_potential_field_force_is_clamped_and_nan_safe(reach):
+    from lfd_drake.learning.potential_field import PotentialField
+    from lfd_drake.systems.potential_field_force import PotentialFieldForce
+    from lfd_drake.systems.safety import ForceLimit
+
+    field = PotentialField(
+        [[0.0, 0.0], [0.1, 0.0]], [np.eye(2) * 500] * 2, [1.0, 0.0], 0.02, [0.1, 0.0]
+    )
+    system = PotentialFieldForce(field, ForceLimit(max_norm=5.0))
+    context = system.CreateDefaultContext()
+    system.end_effector_state_port.FixValue(context, [0.05, 0.1, 0.0, 0.0])  # far: strong pull
+    assert np.linalg.norm(system.force_port.Eval(context)) == pytest.approx(5.0)
+    assert system.potential_port.Eval(context)[0] == pytest.approx(field.potential([0.05, 0.1]))
+    system.end_effector_state_port.FixValue(context, [np.nan, 0.1, 0.0, 0.0])
+    np.testing.assert_array_equal(system.force_port.Eval(context), [0.0, 0.0])
+    assert system.fault_port.Eval(context)[0] == 1.0
