@@ -21,6 +21,31 @@ reached_b, time_to_b_s; at top level chosen_k, the criteria and passed), PNG fig
 """
 
 
+BENCH_HELP = """\
+Measure the figures the project targets and print a table (or, with --json, one JSON object:
+for every figure its value, unit, target and met). Times are medians over --repeats, and
+every comparison is measured side by side in this process: closed-loop simulation cost
+against the bare plant, GMR queries against the gmr package, field queries, learning time
+(BIC on a LASA shape, potential fields for M = 100 … 2000), peak RSS and RSS growth over
+100 Diagram rebuilds. Takes a few minutes; run it on a quiet machine. Exit code 0 when
+every target is met, 1 otherwise.
+"""
+
+
+def _bench(args) -> int:
+    import json
+
+    from lfd_drake import bench
+
+    if args.repeats < 1:
+        raise ValueError("--repeats must be ≥ 1")
+    figures = bench.run(
+        args.repeats, args.only, lambda group: print(f"bench: {group}", file=sys.stderr, flush=True)
+    )
+    print(json.dumps(bench.as_json(figures), indent=2) if args.json else bench.table(figures))
+    return 0 if all(f.met for f in figures) else 1
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -42,6 +67,20 @@ def _parser() -> argparse.ArgumentParser:
         help="visualise in Meshcat (localhost only) and write replay_<trial>.html files",
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    bench = commands.add_parser(
+        "bench",
+        help="measure speed and memory against the project's targets",
+        description=BENCH_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    bench.add_argument("--json", action="store_true", help="print one JSON object instead")
+    bench.add_argument("--repeats", type=int, default=5, help="repeats per timing (median)")
+    bench.add_argument(
+        "--only",
+        nargs="+",
+        choices=["closed_loop", "gmr", "fields", "learning", "memory"],
+        help="run only these groups",
+    )
     return parser
 
 
@@ -80,7 +119,7 @@ def _run(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return _run(args)
+        return _bench(args) if args.command == "bench" else _run(args)
     except ValueError as error:  # ConfigError and input validation: one clear line
         print(f"lfd-drake: error: {error}", file=sys.stderr)
         return 2

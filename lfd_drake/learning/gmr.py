@@ -60,6 +60,19 @@ class Gmr:
             "ki,kj->kij", self._gain, covariances[:, :-1, -1]
         )
         self._log_prior = np.log(weights) - 0.5 * np.log(2.0 * np.pi * self._var_t)
+        # For evaluate(): μ_i(t) = m_i + o_i g_i with o_i = t − μ_t,i, so every mixture sum is a
+        # (N, K) @ (K, ·) product. Means are taken about their weighted centre c so that
+        # Σ h μ_i μ_iᵀ − μ̂ μ̂ᵀ loses no precision.
+        n = self.n_outputs
+        self._centre = weights @ means[:, :-1]
+        centred = means[:, :-1] - self._centre
+        self._centred_means = centred
+        outer = lambda a, b: np.einsum("ki,kj->kij", a, b).reshape(k, n * n)  # noqa: E731
+        self._second_moment = (
+            self._conditional_covariance.reshape(k, n * n) + outer(centred, centred),
+            outer(centred, self._gain) + outer(self._gain, centred),
+            outer(self._gain, self._gain),
+        )
 
     def _times(self, t: ArrayLike) -> tuple[NDArray[np.float64], bool]:
         times = np.asarray(t, dtype=np.float64)
@@ -71,37 +84,28 @@ class Gmr:
             raise ValueError("t must be finite (got NaN or inf)")
         return times, scalar
 
-    def _components(self, times: NDArray[np.float64]):
-        """Responsibilities h (N, K) (3.14, log space), a_i (N, K), component means (N, K, n)."""
-        offset = times[:, None] - self._mean_t[None, :]
+    def _responsibilities(self, times: NDArray[np.float64]):
+        """h (N, K) (3.14) in log space, shifted by the max so that far-away times give no 0/0;
+        and the offsets t − μ_t,i (N, K)."""
+        offset = times[:, None] - self._mean_t
         log_h = self._log_prior - 0.5 * offset**2 / self._var_t
-        # Normalise in log space (shift by the max) so that far-away times do not give 0/0.
         h = np.exp(log_h - log_h.max(axis=1, keepdims=True))
-        h /= h.sum(axis=1, keepdims=True)
-        component_means = self.means[None, :, :-1] + offset[:, :, None] * self._gain[None]
-        return h, -offset / self._var_t, component_means
+        return h / h.sum(axis=1, keepdims=True), offset
 
     def responsibilities(self, t: ArrayLike) -> NDArray[np.float64]:
         """h_i(t) (3.14): ``(K,)`` for a scalar t, ``(N, K)`` for an array."""
         times, scalar = self._times(t)
-        h = self._components(times)[0]
+        h = self._responsibilities(times)[0]
         return h[0] if scalar else h
 
     def mean(self, t: ArrayLike) -> NDArray[np.float64]:
         """μ̂(t) = Σ h_i μ_i(t) (3.16)."""
-        times, scalar = self._times(t)
-        h, _, component_means = self._components(times)
-        mean = np.einsum("nk,nki->ni", h, component_means)
-        return mean[0] if scalar else mean
+        return self.evaluate(t)[0]
 
     def mean_derivative(self, t: ArrayLike) -> NDArray[np.float64]:
         """dμ̂/dt in closed form (SPEC §2): Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), with
         dh_i/dt = h_i (a_i − Σ_j h_j a_j), a_i = −(t − μ_t,i)/Σ_tt,i."""
-        times, scalar = self._times(t)
-        h, a, component_means = self._components(times)
-        dh = h * (a - np.sum(h * a, axis=1, keepdims=True))
-        derivative = np.einsum("nk,nki->ni", dh, component_means) + h @ self._gain
-        return derivative[0] if scalar else derivative
+        return self.evaluate(t)[1]
 
     def covariance(self, t: ArrayLike, method: CovarianceMethod = "exact") -> NDArray[np.float64]:
         """Σ̂(t): ``"exact"`` by the law of total covariance, ``"thesis"`` as Σ h_i² Σ_i (3.16)."""
@@ -114,18 +118,23 @@ class Gmr:
         if method not in ("exact", "thesis"):
             raise ValueError(f"method must be 'exact' or 'thesis', got {method!r}")
         times, scalar = self._times(t)
-        h, a, component_means = self._components(times)
-        mean = np.einsum("nk,nki->ni", h, component_means)
+        h, offset = self._responsibilities(times)
+        h_offset = h * offset
+        centred_mean = h @ self._centred_means + h_offset @ self._gain
+        a = -offset / self._var_t
         dh = h * (a - np.sum(h * a, axis=1, keepdims=True))
-        derivative = np.einsum("nk,nki->ni", dh, component_means) + h @ self._gain
+        derivative = dh @ self._centred_means + (dh * offset) @ self._gain + h @ self._gain
+        n = self.n_outputs
         if method == "exact":
-            spread = component_means - mean[:, None, :]
-            weighted = h[:, :, None] * spread
-            covariance = np.einsum("nk,kij->nij", h, self._conditional_covariance) + np.matmul(
-                np.swapaxes(weighted, 1, 2), spread
+            zeroth, first, second = self._second_moment
+            moment = h @ zeroth + h_offset @ first + (h_offset * offset) @ second
+            covariance = (
+                moment.reshape(-1, n, n) - centred_mean[:, :, None] * centred_mean[:, None, :]
             )
         else:
-            covariance = np.einsum("nk,kij->nij", h**2, self._conditional_covariance)
+            covariance = (h * h) @ self._conditional_covariance.reshape(-1, n * n)
+            covariance = covariance.reshape(-1, n, n)
+        mean = centred_mean + self._centre
         if scalar:
             return mean[0], derivative[0], covariance[0]
         return mean, derivative, covariance

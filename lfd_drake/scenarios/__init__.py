@@ -7,6 +7,8 @@ from pathlib import Path
 
 from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
 
+DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"  # the shipped experiment files
+
 
 def load_experiment(path: str | Path, seed: int | None = None):
     """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key."""
@@ -30,4 +32,4 @@ def load_experiment(path: str | Path, seed: int | None = None):
     return config, module.run_and_write
 
 
-__all__ = ["ConfigError", "load_experiment"]
+__all__ = ["DIAGRAMS", "ConfigError", "load_experiment"]
