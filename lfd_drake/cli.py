@@ -21,6 +21,38 @@ reached_b, time_to_b_s; at top level chosen_k, the criteria and passed), PNG fig
 """
 
 
+SWEEP_HELP = """\
+Run every combination of --grid values × --seeds of an experiment, each as a task on Dask
+distributed (a LocalCluster of --workers processes on localhost, or the cluster at
+--scheduler). Keys are dotted paths into the YAML file, list items by index, for example
+  --grid tnvic.max_stiffness=900,1800 --grid trials.0.tangential_damping=0,20,40
+Each task's seed is derived from --seed, the combination and the seed index, so the results
+do not depend on scheduling or the number of workers. A failed task is a row with its error.
+Written into --out: sweep.csv (one row per task: parameters, seed, passed, error, the
+criteria and every trial's metrics) and sweep.png (pass rate per combination).
+"""
+
+
+def _sweep(args) -> int:
+    from lfd_drake.sweep import parse_grid, sweep
+
+    rows = sweep(
+        args.config,
+        parse_grid(args.grid),
+        args.seeds,
+        args.workers,
+        args.out,
+        sweep_seed=args.seed,
+        scheduler=args.scheduler,
+    )
+    failed = sum(1 for row in rows if row["error"])
+    passed = sum(1 for row in rows if row["passed"])
+    print(
+        f"{len(rows)} tasks: {passed} passed, {failed} failed; results in {args.out / 'sweep.csv'}"
+    )
+    return 0 if failed == 0 else 1
+
+
 BENCH_HELP = """\
 Measure the figures the project targets and print a table (or, with --json, one JSON object:
 for every figure its value, unit, target and met). Times are medians over --repeats, and
@@ -67,6 +99,27 @@ def _parser() -> argparse.ArgumentParser:
         help="visualise in Meshcat (localhost only) and write replay_<trial>.html files",
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    sweep = commands.add_parser(
+        "sweep",
+        help="run a parameter grid × seeds of an experiment on Dask",
+        description=SWEEP_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sweep.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    sweep.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="KEY=V1,V2",
+        help="a dotted key of the YAML file and its values (repeatable)",
+    )
+    sweep.add_argument("--seeds", type=int, default=1, help="seeds per combination (default 1)")
+    sweep.add_argument("--seed", type=int, default=0, help="the sweep's seed (default 0)")
+    sweep.add_argument("--workers", type=int, default=2, help="local worker processes")
+    sweep.add_argument(
+        "--scheduler", default=None, metavar="ADDRESS", help="an existing Dask scheduler"
+    )
+    sweep.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     bench = commands.add_parser(
         "bench",
         help="measure speed and memory against the project's targets",
@@ -119,7 +172,7 @@ def _run(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return _bench(args) if args.command == "bench" else _run(args)
+        return {"bench": _bench, "sweep": _sweep, "run": _run}[args.command](args)
     except ValueError as error:  # ConfigError and input validation: one clear line
         print(f"lfd-drake: error: {error}", file=sys.stderr)
         return 2

@@ -10,10 +10,8 @@ from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
 DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"  # the shipped experiment files
 
 
-def load_experiment(path: str | Path, seed: int | None = None):
-    """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key."""
-    data = load_yaml(path)
-    name = data.get("experiment")
+def experiment_module(name, where):
+    """The scenario module that runs experiment ``name`` (the YAML's ``experiment`` key)."""
     if name == "ch4_tnvic_gaps":
         from lfd_drake.scenarios import ch4_tnvic_gaps as module
     elif name == "ch3_pick_and_place":
@@ -22,14 +20,21 @@ def load_experiment(path: str | Path, seed: int | None = None):
         from lfd_drake.scenarios import ch5_fields as module
     else:
         raise ConfigError(
-            f"{path}: experiment: unknown experiment {name!r} "
+            f"{where}: experiment: unknown experiment {name!r} "
             "(known: 'ch3_pick_and_place', 'ch4_tnvic_gaps', 'ch5_exp1_reaching', "
             "'ch5_exp2_wire_loop', 'ch5_exp3_tens')"
         )
+    return module
+
+
+def load_experiment(path: str | Path, seed: int | None = None):
+    """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key."""
+    data = load_yaml(path)
+    module = experiment_module(data.get("experiment"), path)
     config = from_mapping(module.Config, data)
     if seed is not None:
         config = replace(config, seed=seed)
     return config, module.run_and_write
 
 
-__all__ = ["DIAGRAMS", "ConfigError", "load_experiment"]
+__all__ = ["DIAGRAMS", "ConfigError", "experiment_module", "load_experiment"]
