@@ -23,6 +23,7 @@ class PotentialFieldForce(LeafSystem):
         self.limit = limit
         n = field.dimension
         self._n = n
+        self._last_key, self._last_value = None, None
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
         self.force_port = self.DeclareVectorOutputPort("force", n, self._calc_force)
         self.potential_port = self.DeclareVectorOutputPort("potential", 1, self._calc_potential)
@@ -31,16 +32,23 @@ class PotentialFieldForce(LeafSystem):
     def _position(self, context):
         return self.end_effector_state_port.Eval(context)[: self._n]
 
+    def _potential_and_force(self, x):
+        """(U, F_pot) at ``x``; both outputs need them each step, so the last pair is reused."""
+        key = x.tobytes()
+        if key != self._last_key:
+            self._last_key, self._last_value = key, self.field.potential_and_force(x)
+        return self._last_value
+
     def _calc_force(self, context, output: BasicVector) -> None:
         x = self._position(context)
         if not is_finite(x):
             output.SetFromVector(np.zeros(self._n))
             return
-        output.SetFromVector(self.limit.clamp(self.field.force(x)))
+        output.SetFromVector(self.limit.clamp(self._potential_and_force(x)[1]))
 
     def _calc_potential(self, context, output: BasicVector) -> None:
         x = self._position(context)
-        output.SetAtIndex(0, float(self.field.potential(x)) if is_finite(x) else np.nan)
+        output.SetAtIndex(0, float(self._potential_and_force(x)[0]) if is_finite(x) else np.nan)
 
     def _calc_fault(self, context, output: BasicVector) -> None:
         output.SetAtIndex(0, 0.0 if is_finite(self._position(context)) else 1.0)

@@ -93,6 +93,7 @@ class VelocityFieldController(LeafSystem):
         n = field.dimension
         self._n = n
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
+        self._last_key, self._last_terms = None, None
         self._tank = self.DeclareContinuousState(BasicVector([parameters.initial_level]))
         self.force_port = self.DeclareVectorOutputPort("force", n, self._calc_force)
         self.tank_level_port = self.DeclareVectorOutputPort(
@@ -120,10 +121,20 @@ class VelocityFieldController(LeafSystem):
         return context.get_continuous_state_vector().GetAtIndex(0)
 
     def _terms(self, context):
-        """(F_vel, α ẋᵀDẋ, β c_T Z, ẋ_d), or None for a non-finite state."""
+        """(F_vel, α ẋᵀDẋ, β c_T Z, ẋ_d), or None for a non-finite state.
+
+        Four outputs and the derivative need them at each step; they are a pure function of
+        the input state and S, so the last result is reused when both are unchanged.
+        """
         state = self.end_effector_state_port.Eval(context)
-        if not is_finite(state):
-            return None
+        key = (state.tobytes(), self._level(context))
+        if key == self._last_key:
+            return self._last_terms
+        terms = self._compute_terms(state, key[1]) if is_finite(state) else None
+        self._last_key, self._last_terms = key, terms
+        return terms
+
+    def _compute_terms(self, state, level: float):
         p, n = self.parameters, self._n
         x, velocity = state[:n], state[n:]
         desired = self.field.desired_velocity(x)
@@ -136,7 +147,7 @@ class VelocityFieldController(LeafSystem):
             + blend * (p.tangential_damping - p.normal_damping) * (tangent @ velocity) * tangent
         )
         z = float(velocity @ desired)
-        alpha, beta, gamma = tank_gains(self._level(context), z, p)
+        alpha, beta, gamma = tank_gains(level, z, p)
         # D ẋ_d = c_T ẋ_d where the blend is complete; the blend keeps D ẋ_d consistent.
         force = (
             -damped
