@@ -78,6 +78,122 @@ def _bench(args) -> int:
     return 0 if all(f.met for f in figures) else 1
 
 
+LEARN_HELP = """\
+Learn a model from demonstration logs and save it as one .npz file.
+
+  lfd-drake learn gmr LOGS... -o model.npz        time-indexed: GMM (K by BIC) and GMR
+  lfd-drake learn potential LOGS... -o field.npz  position-indexed: potential + velocity field
+
+LOGS are CSV or NPZ files, folders of them, or lasa:<Shape> for a LASA handwriting shape.
+Columns (SI units): t (s), x1 x2 [x3] (m), optional v1 v2 [v3] (m/s; derived from x and t
+when absent), f1 f2 [f3] (N, the demonstrator's force; needed by `potential`), optional
+trial (several trials in one file). A CSV's first line names the columns, e.g.
+  t,x1,x2,f1,f2
+  0.0,-0.16,-0.06,0.0,0.0
+Each trial's time is taken from its first sample. The model file records the format version,
+the parameters and the sources; it is written to a temporary file and renamed, so a failed
+run leaves nothing behind. Use it with `lfd-drake run CONFIG --model FILE`.
+"""
+
+
+def _learn(args) -> int:
+    from lfd_drake.files import read_demonstrations, save_model
+    from lfd_drake.learned_models import TimedDemonstration, learn_field_model, learn_gmr_model
+
+    if args.out.suffix != ".npz":
+        raise ValueError(f"-o {args.out}: a model file must end in .npz")
+    if not args.out.parent.is_dir():
+        raise ValueError(f"-o {args.out}: folder {args.out.parent} does not exist")
+    logs = read_demonstrations(args.logs)
+    sources = [str(source) for source in args.logs]
+    print(f"read {len(logs)} demonstration(s), {logs[0].dimension}-D", file=sys.stderr)
+    if args.model == "gmr":
+        if args.min_components < 1 or args.max_components < args.min_components:
+            raise ValueError("need 1 ≤ --min-components ≤ --max-components")
+        from tqdm import tqdm
+
+        ks = range(args.min_components, args.max_components + 1)
+        with tqdm(total=len(ks), desc="EM per K", unit="K", file=sys.stderr) as bar:
+            model = learn_gmr_model(
+                [(log.times, log.positions) for log in logs],
+                ks,
+                args.sample_period,
+                args.covariance,
+                args.seed,
+                sources,
+                progress=lambda k: bar.update(),
+            )
+        detail = f"K = {model.gmm.n_components} by BIC, time range 0–{model.time_range[1]:.2f} s"
+    else:
+        from lfd_drake.learning.potential_field import PotentialFieldParameters
+
+        missing = [log.name for log in logs if log.forces is None]
+        if missing:
+            raise ValueError(
+                f"{missing[0]}: no force columns (f1, f2, …); a potential field is learned "
+                "from the demonstrator's force"
+            )
+        model = learn_field_model(
+            [TimedDemonstration(log.times - log.times[0], log.demonstration()) for log in logs],
+            PotentialFieldParameters(
+                min_stiffness=args.min_stiffness,
+                max_stiffness=args.max_stiffness,
+                sigma=args.sigma,
+                samples=args.samples,
+            ),
+            args.lim,
+            sources,
+        )
+        detail = (
+            f"M = {len(model.potential.samples)} samples, residual force at the target "
+            f"{model.potential.residual_force:.3g} N"
+        )
+    save_model(model, args.out)
+    print(f"{args.model} model: {detail}; written to {args.out}")
+    return 0
+
+
+def _add_learn_parser(commands) -> None:
+    learn = commands.add_parser(
+        "learn",
+        help="learn a GMR or potential-field model from demonstration logs",
+        description=LEARN_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    kinds = learn.add_subparsers(dest="model", required=True, metavar="MODEL")
+    for name, summary in (
+        ("gmr", "time-indexed: GMM with K by BIC, then GMR (thesis ch. 4)"),
+        ("potential", "position-indexed: potential field and velocity field (thesis ch. 5)"),
+    ):
+        kind = kinds.add_parser(
+            name,
+            help=summary,
+            description=summary + "\n\n" + LEARN_HELP,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        kind.add_argument("logs", nargs="+", metavar="LOGS", help="files, folders or lasa:<Shape>")
+        kind.add_argument("-o", "--out", type=Path, required=True, metavar="FILE.npz")
+        if name == "gmr":
+            kind.add_argument("--min-components", type=int, default=1, help="smallest K (1)")
+            kind.add_argument("--max-components", type=int, default=12, help="largest K (12)")
+            kind.add_argument(
+                "--sample-period", type=float, default=0.01, help="s between EM samples (0.01)"
+            )
+            kind.add_argument(
+                "--covariance",
+                choices=["exact", "thesis"],
+                default="exact",
+                help="GMR covariance: exact, or the thesis's (3.16)",
+            )
+            kind.add_argument("--seed", type=int, default=0, help="EM initialisation seed (0)")
+        else:
+            kind.add_argument("--min-stiffness", type=float, default=200.0, help="K_min, N/m")
+            kind.add_argument("--max-stiffness", type=float, default=600.0, help="K_max, N/m")
+            kind.add_argument("--sigma", type=float, default=0.02, help="kernel width σ, m")
+            kind.add_argument("--lim", type=float, default=0.03, help="Lim of (5.18), m")
+            kind.add_argument("--samples", type=int, default=100, help="M per demonstration")
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -98,7 +214,15 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="visualise in Meshcat (localhost only) and write replay_<trial>.html files",
     )
+    run.add_argument(
+        "--model",
+        type=Path,
+        default=None,
+        metavar="FILE.npz",
+        help="use this learned model (from `lfd-drake learn`) instead of simulated demonstrations",
+    )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    _add_learn_parser(commands)
     sweep = commands.add_parser(
         "sweep",
         help="run a parameter grid × seeds of an experiment on Dask",
@@ -140,7 +264,7 @@ def _parser() -> argparse.ArgumentParser:
 def _run(args) -> int:
     from lfd_drake.scenarios import load_experiment
 
-    config, run_and_write = load_experiment(args.config, seed=args.seed)
+    config, run_and_write = load_experiment(args.config, seed=args.seed, model=args.model)
     meshcat = None
     if args.meshcat:
         from lfd_drake.scenarios.visualization import start_meshcat
@@ -172,7 +296,7 @@ def _run(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"bench": _bench, "sweep": _sweep, "run": _run}[args.command](args)
+        return {"bench": _bench, "sweep": _sweep, "run": _run, "learn": _learn}[args.command](args)
     except ValueError as error:  # ConfigError and input validation: one clear line
         print(f"lfd-drake: error: {error}", file=sys.stderr)
         return 2

@@ -173,7 +173,7 @@ def sweep(
 
 
 def write_rows(path: Path, rows: list[dict]) -> None:
-    from lfd_drake.scenarios.output import write_atomically
+    from lfd_drake.files.atomic import write_atomically
 
     columns = list(dict.fromkeys(key for row in rows for key in row))
     text = io.StringIO()

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -37,13 +37,14 @@ def fit_gmm(
     data: ArrayLike,
     k_range: Iterable[int] = range(1, 13),
     random_state: int = 0,
+    progress: Callable[[int], None] | None = None,
 ) -> Gmm:
     """Fit full-covariance GMMs by EM for every K in ``k_range``; keep the lowest BIC.
 
     ``data`` is ``(N, D)``, one sample ``ξ = [x; t]`` per row (4.1). The fit runs on
     standardised data so that the covariance floor is relative to each dimension's spread,
     then maps back; BIC is reported in the data's own units (the shift is the same for
-    every K, so the choice does not depend on it).
+    every K, so the choice does not depend on it). ``progress(k)`` is told as each K is done.
     """
     samples = as_finite_array(data, "data", ndim=2)
     n_samples, n_dims = samples.shape
@@ -76,6 +77,8 @@ def fit_gmm(
         bic[k] = float(model.bic(standardised)) + bic_shift
         if best is None or bic[k] < bic[best.n_components]:
             best = model
+        if progress is not None:
+            progress(k)
     assert best is not None
     return Gmm(
         weights=best.weights_.copy(),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import partial
 from pathlib import Path
 
 from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
@@ -27,14 +28,25 @@ def experiment_module(name, where):
     return module
 
 
-def load_experiment(path: str | Path, seed: int | None = None):
-    """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key."""
+def load_experiment(path: str | Path, seed: int | None = None, model: str | Path | None = None):
+    """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key.
+
+    With ``model`` (a file from ``lfd-drake learn``), the runner uses that learned model
+    instead of simulated demonstrations; the file is checked before anything runs.
+    """
     data = load_yaml(path)
     module = experiment_module(data.get("experiment"), path)
     config = from_mapping(module.Config, data)
     if seed is not None:
         config = replace(config, seed=seed)
-    return config, module.run_and_write
+    if model is None:
+        return config, module.run_and_write
+    from lfd_drake.files.model_file import load_model
+    from lfd_drake.scenarios.common import check_model
+
+    learned = load_model(model, kind=module.MODEL_KIND)
+    check_model(learned, module.MODEL_KIND, config.experiment)
+    return config, partial(module.run_and_write, model=learned)
 
 
 __all__ = ["DIAGRAMS", "ConfigError", "experiment_module", "load_experiment"]

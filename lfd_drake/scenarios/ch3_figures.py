@@ -69,19 +69,20 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     c.set_title("(c) GMR mean and 3σ")
     names.append(save(fig, out_dir / "fig3_8_demonstrations.png"))
 
-    demos = kind("demonstration")
-    demo = demos[min(3, len(demos) - 1)]
-    theta = held_tangent_angles(gmr, time_range, demo.times)
-    force_tn = np.einsum("nij,nj->ni", rotation(theta), demo.series["therapist_force"])
-    fig, axes = figure(2)
-    for ax, axis, label in zip(axes[0], (0, 1), ("tangential", "normal"), strict=True):
-        ax.plot(demo.times, force_tn[:, axis])
-        ax.set(
-            title=f"({'ab'[axis]}) therapist force, {label} ({demo.name})",
-            xlabel="t (s)",
-            ylabel="F (N)",
-        )
-    names.append(save(fig, out_dir / "fig3_9_therapist_force.png"))
+    demos = kind("demonstration")  # none when the run used a given model
+    if demos:
+        demo = demos[min(3, len(demos) - 1)]
+        theta = held_tangent_angles(gmr, time_range, demo.times)
+        force_tn = np.einsum("nij,nj->ni", rotation(theta), demo.series["therapist_force"])
+        fig, axes = figure(2)
+        for ax, axis, label in zip(axes[0], (0, 1), ("tangential", "normal"), strict=True):
+            ax.plot(demo.times, force_tn[:, axis])
+            ax.set(
+                title=f"({'ab'[axis]}) therapist force, {label} ({demo.name})",
+                xlabel="t (s)",
+                ylabel="F (N)",
+            )
+        names.append(save(fig, out_dir / "fig3_9_therapist_force.png"))
 
     fig, axes = figure(2)
     for ax, ordering in zip(axes[0], ("T<N", "N<T"), strict=True):

@@ -10,7 +10,7 @@ transparency. Parameters live in ``diagrams/ch3_pick_and_place.yaml``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +18,8 @@ from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
+from lfd_drake.files.atomic import write_atomically
+from lfd_drake.learned_models import GmrModel
 from lfd_drake.learning import Gmr
 from lfd_drake.scenarios.ch3_figures import write_figures
 from lfd_drake.scenarios.common import (
@@ -25,12 +27,12 @@ from lfd_drake.scenarios.common import (
     SimulationConfig,
     TherapistConfig,
     TrialLog,
+    check_model,
     deviation_metrics,
     learn,
     therapist_reference,
     write_run,
 )
-from lfd_drake.scenarios.output import write_atomically
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import TrialVisualizer, draw_pick_and_place
@@ -336,14 +338,24 @@ class Ch3Result:
     gmm: object
     gmr: Gmr
     time_range: tuple[float, float]
+    config: Ch3Config  # as run (a given model's covariance method replaces the YAML's)
 
 
 def _set_name(ordering: str, scale: float) -> str:
     return f"{ordering} S={scale:g}"
 
 
-def run(config: Ch3Config, visualizer: TrialVisualizer | None = None, progress=None) -> Ch3Result:
-    """Child alone, demonstrations, learning, the Table 3.1 sweep and the transparency test."""
+MODEL_KIND = "gmr"
+
+
+def run(
+    config: Ch3Config,
+    visualizer: TrialVisualizer | None = None,
+    progress=None,
+    model: GmrModel | None = None,
+) -> Ch3Result:
+    """Child alone, demonstrations, learning, the Table 3.1 sweep and the transparency test;
+    with a learned ``model`` (a user's, of the master's motion) instead of the demonstrations."""
     say = progress or (lambda message: None)
     seeds = iter(np.random.SeedSequence(config.seed).spawn(config.demonstrations))
     path = SmoothPath.through(config.game.path_waypoints)
@@ -355,23 +367,28 @@ def run(config: Ch3Config, visualizer: TrialVisualizer | None = None, progress=N
         return logs[name]
 
     trial("child_alone", "child_alone")
-    demos = [
-        trial(
-            f"demonstration_{j + 1}",
-            "demonstration",
-            reference=therapist_reference(
-                config.therapist,
-                path,
-                [],
-                config.simulation.time_step,
-                np.random.default_rng(next(seeds)),
-            ),
-        )
-        for j in range(config.demonstrations)
-    ]
-    say("learning")
-    # The T–N impedance runs on the master: learn the master's motion.
-    gmm, gmr, time_range, _ = learn(demos, config.learning, config.seed)
+    if model is None:
+        demos = [
+            trial(
+                f"demonstration_{j + 1}",
+                "demonstration",
+                reference=therapist_reference(
+                    config.therapist,
+                    path,
+                    [],
+                    config.simulation.time_step,
+                    np.random.default_rng(next(seeds)),
+                ),
+            )
+            for j in range(config.demonstrations)
+        ]
+        say("learning")
+        # The T–N impedance runs on the master: learn the master's motion.
+        model = learn(demos, config.learning, config.seed)
+    else:
+        check_model(model, MODEL_KIND, config.experiment)
+        config = replace(config, learning=replace(config.learning, covariance=model.covariance))
+    gmm, gmr, time_range = model.gmm, model.gmr, model.time_range
 
     sets = {}
     for ordering in config.table_3_1.orderings:
@@ -407,12 +424,13 @@ def run(config: Ch3Config, visualizer: TrialVisualizer | None = None, progress=N
         "chosen_k": gmm.n_components,
         "bic": {str(k): v for k, v in gmm.bic.items()},
         "time_range_s": list(time_range),
+        "learned_from": model.parameters.get("sources", []),
         "transparency": transparency_result,
         "trials": trials,
     }
     summary["criteria"] = _criteria(config.criteria, trials, transparency_result)
     summary["passed"] = all(summary["criteria"].values())
-    return Ch3Result(summary, logs, gmm, gmr, time_range)
+    return Ch3Result(summary, logs, gmm, gmr, time_range, config)
 
 
 def _criteria(criteria: CriteriaConfig, trials: list[dict], transparency_result: dict) -> dict:
@@ -477,12 +495,18 @@ def sweep_table(trials: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_and_write(config: Ch3Config, out_dir: Path, meshcat=None, progress=None) -> dict:
+def run_and_write(
+    config: Ch3Config, out_dir: Path, meshcat=None, progress=None, model=None
+) -> dict:
     """Run the experiment and write ``result.json``, ``table_3_1.md``, figures and replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress)
+    result = run(config, visualizer=visualizer, progress=progress, model=model)
     write_atomically(out_dir / "table_3_1.md", sweep_table(result.summary["trials"]))
     return write_run(
-        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
+        out_dir,
+        result.config,
+        result.summary,
+        result.logs,
+        lambda d: write_figures(result, result.config, d),
     )

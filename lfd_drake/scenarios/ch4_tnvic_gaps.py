@@ -7,7 +7,7 @@ Parameters live in ``diagrams/ch4_tnvic_gaps.yaml``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from lfd_drake.learned_models import GmrModel
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.scenarios.ch4_figures import write_figures
 from lfd_drake.scenarios.common import (
@@ -22,6 +23,7 @@ from lfd_drake.scenarios.common import (
     SimulationConfig,
     TherapistConfig,
     TrialLog,
+    check_model,
     deviation_metrics,
     learn,
     therapist_reference,
@@ -296,10 +298,20 @@ class Ch4Result:
     gmr: Gmr
     time_range: tuple[float, float]
     demonstration_data: NDArray[np.float64]
+    config: Ch4Config  # as run (a given model's covariance method replaces the YAML's)
 
 
-def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=None) -> Ch4Result:
-    """Run the five phases; ``progress(message)`` is told as each trial starts.
+MODEL_KIND = "gmr"
+
+
+def run(
+    config: Ch4Config,
+    visualizer: TrialVisualizer | None = None,
+    progress=None,
+    model: GmrModel | None = None,
+) -> Ch4Result:
+    """Run the five phases; ``progress(message)`` is told as each trial starts. With a
+    learned ``model`` (a user's), phases (2) and (3) are skipped and the model is used.
 
     Seeds: one child of ``SeedSequence(config.seed)`` per trial, in a fixed order, so each
     trial's randomness depends only on the seed and its place in the experiment.
@@ -322,25 +334,31 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
         return logs[name]
 
     trial("patient_alone", "patient_alone")
-    demos = []
-    for j in range(config.demonstrations):
-        reference_rng = np.random.default_rng(next(seeds))
-        demos.append(
-            trial(
-                f"demonstration_{j + 1}",
-                "demonstration",
-                reference=therapist_reference(
-                    config.therapist,
-                    path,
-                    [g.centre for g in config.game.gaps.values()],
-                    config.simulation.time_step,
-                    reference_rng,
-                ),
+    if model is None:
+        demos = []
+        for j in range(config.demonstrations):
+            reference_rng = np.random.default_rng(next(seeds))
+            demos.append(
+                trial(
+                    f"demonstration_{j + 1}",
+                    "demonstration",
+                    reference=therapist_reference(
+                        config.therapist,
+                        path,
+                        [g.centre for g in config.game.gaps.values()],
+                        config.simulation.time_step,
+                        reference_rng,
+                    ),
+                )
             )
-        )
-
-    say("learning")
-    gmm, gmr, time_range, data = learn(demos, config.learning, config.seed)
+        say("learning")
+        model = learn(demos, config.learning, config.seed)
+    else:
+        check_model(model, MODEL_KIND, config.experiment)
+        config = replace(config, learning=replace(config.learning, covariance=model.covariance))
+        for _ in range(2 * config.demonstrations):  # the assisted trials keep their seeds
+            next(seeds)
+    gmm, gmr, time_range, data = model.gmm, model.gmr, model.time_range, model.data
 
     for j in range(config.assisted_trials):
         trial(f"assisted_{j + 1}", "assisted", gmr_source=(gmr, time_range))
@@ -370,6 +388,7 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
         "seed": config.seed,
         "chosen_k": gmm.n_components,
         "bic": {str(k): v for k, v in gmm.bic.items()},
+        "learned_from": model.parameters.get("sources", []),
         "demonstration_samples": int(len(data)),
         "time_range_s": list(time_range),
         "worst_case_total_wall_contacts": worst_contacts,
@@ -377,17 +396,23 @@ def run(config: Ch4Config, visualizer: TrialVisualizer | None = None, progress=N
         "passed": all(checks.values()),
         "trials": trials,
     }
-    return Ch4Result(summary, logs, gmm, gmr, time_range, data)
+    return Ch4Result(summary, logs, gmm, gmr, time_range, data, config)
 
 
 Config = Ch4Config
 
 
-def run_and_write(config: Ch4Config, out_dir: Path, meshcat=None, progress=None) -> dict:
+def run_and_write(
+    config: Ch4Config, out_dir: Path, meshcat=None, progress=None, model=None
+) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress)
+    result = run(config, visualizer=visualizer, progress=progress, model=model)
     return write_run(
-        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
+        out_dir,
+        result.config,
+        result.summary,
+        result.logs,
+        lambda d: write_figures(result, result.config, d),
     )

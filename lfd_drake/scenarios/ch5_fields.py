@@ -26,15 +26,11 @@ from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
-from lfd_drake.learning.potential_field import (
-    PotentialField,
-    PotentialFieldParameters,
-    learn_potential_field,
-)
-from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field_model
+from lfd_drake.learning.arc_length import Demonstration
+from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios.ch5_figures import write_figures
-from lfd_drake.scenarios.common import SimulationConfig, TrialLog, write_run
+from lfd_drake.scenarios.common import SimulationConfig, TrialLog, check_model, write_run
 from lfd_drake.scenarios.field_assistance import add_field_assistance
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
@@ -210,14 +206,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
     )
 
 
-@dataclass
-class LearnedFields:
-    potential: PotentialField
-    velocity: VelocityField
-    resampled: Demonstration
-
-
-def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0) -> LearnedFields:
+def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0) -> FieldModel:
     """The potential field (5.14–5.17) and velocity field (5.18) of one demonstration."""
     f = config.learning
     demonstration = Demonstration.checked(
@@ -229,16 +218,48 @@ def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0
         sigma=f.sigma,
         samples=f.samples,
     )
-    potential = learn_potential_field([demonstration], parameters)
-    resampled = resample_by_arc_length(demonstration, f.samples)
-    velocity = VelocityField.from_demonstrations([resampled], f.sigma, f.lim)
-    return LearnedFields(potential, velocity, resampled)
+    return learn_field_model(
+        [TimedDemonstration(demo.times, demonstration)],
+        parameters,
+        f.lim,
+        ["simulated demonstration"],
+    )
+
+
+def relearn_with_scale(model: FieldModel, stiffness_scale: float) -> FieldModel:
+    """A given model's demonstrations learned again with K_min, K_max × ``stiffness_scale``."""
+    if stiffness_scale == 1.0:
+        return model
+    p = model.parameters
+    parameters = PotentialFieldParameters(
+        min_stiffness=stiffness_scale * p["min_stiffness"],
+        max_stiffness=stiffness_scale * p["max_stiffness"],
+        sigma=p["sigma"],
+        samples=p["samples"],
+    )
+    return learn_field_model(model.demonstrations, parameters, p["lim"], p["sources"])
+
+
+def _demonstration_log(model: FieldModel) -> TrialLog:
+    """A given model's first demonstration, shaped like a simulated one."""
+    first = model.demonstrations[0]
+    d = first.demonstration
+    return TrialLog(
+        name="demonstration",
+        kind="demonstration",
+        times=first.times,
+        position=d.positions,
+        velocity=d.velocities,
+        patient_force=np.zeros_like(d.positions),
+        outcome={},
+        series={"therapist_force": d.forces},
+    )
 
 
 def simulate_assistance(
     config: Ch5Config,
     trial: TrialConfig,
-    fields: LearnedFields,
+    fields: FieldModel,
     rng: np.random.Generator,
     tank: TankParameters | None = None,
     visualizer: TrialVisualizer | None = None,
@@ -307,7 +328,7 @@ def simulate_assistance(
     )
 
 
-def trial_summary(log: TrialLog, config: Ch5Config, fields: LearnedFields, demo: TrialLog) -> dict:
+def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: TrialLog) -> dict:
     """The per-trial keys of ``result.json``."""
     path = fields.resampled.positions
     distance_to_path = distance_to_polyline(log.position, path)
@@ -350,21 +371,40 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: LearnedFields, demo:
 class Ch5Result:
     summary: dict
     demonstration: TrialLog
-    fields: dict[float, LearnedFields]
+    fields: dict[float, FieldModel]
     logs: dict[str, TrialLog]
 
 
-def run(config: Ch5Config, visualizer: TrialVisualizer | None = None, progress=None) -> Ch5Result:
+MODEL_KIND = "field"
+
+
+def run(
+    config: Ch5Config,
+    visualizer: TrialVisualizer | None = None,
+    progress=None,
+    model: FieldModel | None = None,
+) -> Ch5Result:
+    """The demonstration, learning, then every trial; with a learned ``model`` (a user's)
+    instead of the simulated demonstration (a stiffness scale ≠ 1 re-learns its data)."""
     say = progress or (lambda message: None)
     seeds = iter(np.random.SeedSequence(config.seed).spawn(1 + len(config.trials)))
-    say("demonstration")
-    demo = demonstrate(config, np.random.default_rng(next(seeds)))
-    fields: dict[float, LearnedFields] = {}
+    demo_seed = next(seeds)
+    if model is None:
+        say("demonstration")
+        demo = demonstrate(config, np.random.default_rng(demo_seed))
+    else:
+        check_model(model, MODEL_KIND, config.experiment)
+        demo = _demonstration_log(model)
+    fields: dict[float, FieldModel] = {}
     logs: dict[str, TrialLog] = {}
     for trial in config.trials:
         if trial.stiffness_scale not in fields:
             say(f"learning (stiffness × {trial.stiffness_scale:g})")
-            fields[trial.stiffness_scale] = learn_fields(demo, config, trial.stiffness_scale)
+            fields[trial.stiffness_scale] = (
+                learn_fields(demo, config, trial.stiffness_scale)
+                if model is None
+                else relearn_with_scale(model, trial.stiffness_scale)
+            )
         say(trial.name)
         logs[trial.name] = simulate_assistance(
             config,
@@ -376,10 +416,12 @@ def run(config: Ch5Config, visualizer: TrialVisualizer | None = None, progress=N
     trials = [
         trial_summary(logs[t.name], config, fields[t.stiffness_scale], demo) for t in config.trials
     ]
-    first_field = fields[config.trials[0].stiffness_scale].potential
+    first_field_model = fields[config.trials[0].stiffness_scale]
+    first_field = first_field_model.potential
     summary = {
         "experiment": config.experiment,
         "seed": config.seed,
+        "learned_from": first_field_model.parameters["sources"],
         "field": {
             "samples": int(len(first_field.samples)),
             "residual_force_at_target_N": first_field.residual_force,
@@ -429,11 +471,13 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
     return checks
 
 
-def run_and_write(config: Ch5Config, out_dir: Path, meshcat=None, progress=None) -> dict:
+def run_and_write(
+    config: Ch5Config, out_dir: Path, meshcat=None, progress=None, model=None
+) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress)
+    result = run(config, visualizer=visualizer, progress=progress, model=model)
     return write_run(
         out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
     )

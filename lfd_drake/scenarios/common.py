@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from lfd_drake.learning import Gmr, fit_gmm, rotation
-from lfd_drake.scenarios.output import write_atomically, write_json
+from lfd_drake.files.atomic import write_atomically, write_json
+from lfd_drake.learned_models import GmrModel, learn_gmr_model
+from lfd_drake.learning import Gmr, rotation
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
@@ -110,15 +111,6 @@ def therapist_reference(
     return SampledReference(times, path.at(s, sigma * shape))
 
 
-def demonstration_data(demos: list[TrialLog], sample_period: float) -> NDArray[np.float64]:
-    """Stack ξ = [x; t] (4.1) of every demonstration, down-sampled to ``sample_period``."""
-    rows = []
-    for demo in demos:
-        step = max(1, int(round(sample_period / (demo.times[1] - demo.times[0]))))
-        rows.append(np.column_stack([demo.position[::step], demo.times[::step]]))
-    return np.vstack(rows)
-
-
 def deviations_from_target(
     gmr: Gmr,
     time_range: tuple[float, float],
@@ -132,12 +124,27 @@ def deviations_from_target(
     )
 
 
-def learn(demos: list[TrialLog], learning: LearningConfig, seed: int):
-    """GMM (K by BIC) and GMR over the demonstrations; the time range their shortest spans."""
-    data = demonstration_data(demos, learning.sample_period)
-    gmm = fit_gmm(data, k_range=range(learning.k_min, learning.k_max + 1), random_state=seed)
-    time_range = (0.0, float(min(d.times[-1] for d in demos)))
-    return gmm, Gmr.from_gmm(gmm), time_range, data
+def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrModel:
+    """GMM (K by BIC) and GMR over the simulated demonstrations (4.1–4.3)."""
+    return learn_gmr_model(
+        [(demo.times, demo.position) for demo in demos],
+        range(learning.k_min, learning.k_max + 1),
+        learning.sample_period,
+        learning.covariance,
+        seed,
+        ["simulated demonstrations"],
+    )
+
+
+def check_model(model, kind: str, experiment: str, dimension: int = 2) -> None:
+    """A user's learned model must be of the kind and dimension the experiment runs on."""
+    if model.kind != kind:
+        raise ValueError(f"{experiment} runs on a {kind!r} model, the file holds a {model.kind!r}")
+    if model.dimension != dimension:
+        raise ValueError(
+            f"{experiment} is {dimension}-D, the model was learned from "
+            f"{model.dimension}-D demonstrations"
+        )
 
 
 def deviation_metrics(log: TrialLog, gmr: Gmr, time_range: tuple[float, float]) -> dict:

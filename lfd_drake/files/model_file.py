@@ -1,0 +1,170 @@
+"""Saving and loading learned models: one NPZ file per model, with a format version.
+
+Every file holds ``format`` (``"lfd_drake model"``), ``format_version``, ``kind`` (``"gmr"``
+or ``"field"``), ``parameters`` (JSON: what it was learned with and from) and the model's
+arrays. Files are written to a temporary file and renamed, so a crash never leaves half a
+model; loading never unpickles. Every problem is a :class:`ModelFileError` naming the file.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from lfd_drake.files.atomic import write_bytes_atomically
+from lfd_drake.learned_models import FieldModel, GmrModel, TimedDemonstration
+from lfd_drake.learning import Gmm
+from lfd_drake.learning.arc_length import Demonstration
+from lfd_drake.learning.potential_field import PotentialField
+from lfd_drake.learning.velocity_field import VelocityField
+
+FORMAT = "lfd_drake model"
+FORMAT_VERSION = 1
+KINDS = {"gmr": GmrModel, "field": FieldModel}
+
+
+class ModelFileError(ValueError):
+    """A model file that cannot be used; the message names the file and the problem."""
+
+
+def save_model(model: GmrModel | FieldModel, path: str | Path) -> Path:
+    """Write ``model`` to ``path`` (``.npz``) atomically; return the path."""
+    path = Path(path)
+    if path.suffix != ".npz":
+        raise ModelFileError(f"{path}: a model file must end in .npz")
+    if not path.parent.is_dir():
+        raise ModelFileError(f"{path}: folder {path.parent} does not exist")
+    arrays = {
+        "format": np.array(FORMAT),
+        "format_version": np.array(FORMAT_VERSION),
+        "kind": np.array(model.kind),
+        "parameters": np.array(json.dumps(model.parameters)),
+        **(_gmr_arrays(model) if isinstance(model, GmrModel) else _field_arrays(model)),
+    }
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    write_bytes_atomically(path, buffer.getvalue())
+    return path
+
+
+def load_model(path: str | Path, kind: str | None = None) -> GmrModel | FieldModel:
+    """Read a model saved by :func:`save_model`; with ``kind``, insist on that kind."""
+    path = Path(path)
+    if not path.is_file():
+        raise ModelFileError(f"{path}: no such model file")
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            arrays = {name: archive[name] for name in archive.files}
+    except (zipfile.BadZipFile, OSError, EOFError, ValueError) as error:
+        raise ModelFileError(
+            f"{path}: not a readable model file (truncated or another format: {error})"
+        ) from None
+    if "format" not in arrays or str(arrays["format"]) != FORMAT:
+        raise ModelFileError(f"{path}: not an lfd_drake model file (no format marker)")
+    version = int(arrays.get("format_version", -1))
+    if version != FORMAT_VERSION:
+        raise ModelFileError(
+            f"{path}: model format version {version}; this lfd_drake reads version "
+            f"{FORMAT_VERSION} (re-learn the model with `lfd-drake learn`)"
+        )
+    found = str(arrays.get("kind", ""))
+    if found not in KINDS:
+        raise ModelFileError(f"{path}: unknown model kind {found!r}")
+    if kind is not None and found != kind:
+        raise ModelFileError(f"{path}: this is a {found!r} model, a {kind!r} model is needed here")
+    try:
+        parameters = json.loads(str(arrays["parameters"]))
+        return (_gmr_model if found == "gmr" else _field_model)(arrays, parameters)
+    except KeyError as error:
+        raise ModelFileError(f"{path}: incomplete {found} model, missing {error}") from None
+    except ValueError as error:
+        raise ModelFileError(f"{path}: inconsistent {found} model: {error}") from None
+
+
+def _gmr_arrays(model: GmrModel) -> dict:
+    return {
+        "weights": model.gmm.weights,
+        "means": model.gmm.means,
+        "covariances": model.gmm.covariances,
+        "bic_k": np.array(list(model.gmm.bic), dtype=int),
+        "bic_value": np.array(list(model.gmm.bic.values()), dtype=float),
+        "time_range": np.array(model.time_range, dtype=float),
+        "covariance": np.array(model.covariance),
+        "data": model.data,
+    }
+
+
+def _gmr_model(arrays: dict, parameters: dict) -> GmrModel:
+    gmm = Gmm(
+        arrays["weights"],
+        arrays["means"],
+        arrays["covariances"],
+        dict(zip(arrays["bic_k"].tolist(), arrays["bic_value"].tolist(), strict=True)),
+    )
+    time_range = tuple(float(t) for t in arrays["time_range"])
+    if len(time_range) != 2 or not time_range[0] < time_range[1]:
+        raise ValueError(f"time_range must be (start, end) with start < end, got {time_range}")
+    model = GmrModel(gmm, time_range, str(arrays["covariance"]), arrays["data"], parameters)
+    model.gmr  # noqa: B018 — builds the GMR now, which checks the arrays' shapes
+    return model
+
+
+def _field_arrays(model: FieldModel) -> dict:
+    p, v = model.potential, model.velocity
+    arrays = {
+        "potential_samples": p.samples,
+        "potential_stiffness": p.stiffness,
+        "potential_u0": p.u0,
+        "potential_sigma": np.array(p.sigma),
+        "potential_target": p.target,
+        "velocity_samples": v.samples,
+        "velocity_velocities": v.velocities,
+        "velocity_sigma": np.array(v.sigma),
+        "velocity_lim": np.array(v.lim),
+        "velocity_target": v.target,
+        "demonstrations": np.array(len(model.demonstrations)),
+    }
+    for k, trial in enumerate(model.demonstrations):
+        d = trial.demonstration
+        arrays |= {
+            f"demonstration_{k}_times": trial.times,
+            f"demonstration_{k}_positions": d.positions,
+            f"demonstration_{k}_velocities": d.velocities,
+            f"demonstration_{k}_forces": d.forces,
+        }
+    return arrays
+
+
+def _field_model(arrays: dict, parameters: dict) -> FieldModel:
+    potential = PotentialField(
+        arrays["potential_samples"],
+        arrays["potential_stiffness"],
+        arrays["potential_u0"],
+        float(arrays["potential_sigma"]),
+        arrays["potential_target"],
+    )
+    velocity = VelocityField(
+        arrays["velocity_samples"],
+        arrays["velocity_velocities"],
+        float(arrays["velocity_sigma"]),
+        float(arrays["velocity_lim"]),
+        arrays["velocity_target"],
+    )
+    demonstrations = tuple(
+        TimedDemonstration(
+            arrays[f"demonstration_{k}_times"],
+            Demonstration.checked(
+                arrays[f"demonstration_{k}_positions"],
+                arrays[f"demonstration_{k}_velocities"],
+                arrays[f"demonstration_{k}_forces"],
+            ),
+        )
+        for k in range(int(arrays["demonstrations"]))
+    )
+    if not demonstrations:
+        raise ValueError("it holds no demonstrations")
+    return FieldModel(potential, velocity, demonstrations, parameters)
