@@ -1,11 +1,12 @@
 # Two commands on a fresh machine (each creates the virtual environment it needs):
-#   make demo   runs the thesis experiments that exist so far and writes results/
-#   make test   runs the linter and the test suite
+#   make demo   runs the thesis experiments and writes results/ (open results/index.html)
+#   make test   runs the linter and the test suite (installs headless Chromium for the
+#               report's browser test when it is missing: Debian packages, needs root or sudo)
 PYTHON ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: demo test clean
+.PHONY: demo test clean browser
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -13,14 +14,21 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $@
 
-demo: $(VENV)/.installed
-	$(BIN)/lfd-drake run diagrams/ch3_pick_and_place.yaml --out results/ch3_pick_and_place
-	$(BIN)/lfd-drake run diagrams/ch4_tnvic_gaps.yaml --out results/ch4_tnvic_gaps
-	$(BIN)/lfd-drake run diagrams/ch5_exp1_reaching.yaml --out results/ch5_exp1_reaching
-	$(BIN)/lfd-drake run diagrams/ch5_exp2_wire_loop.yaml --out results/ch5_exp2_wire_loop
-	$(BIN)/lfd-drake run diagrams/ch5_exp3_tens.yaml --out results/ch5_exp3_tens
+EXPERIMENTS := ch3_pick_and_place ch4_tnvic_gaps ch5_exp1_reaching ch5_exp2_wire_loop ch5_exp3_tens
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-test: $(VENV)/.installed
+demo: $(VENV)/.installed
+	for name in $(EXPERIMENTS); do \
+	  $(BIN)/lfd-drake run diagrams/$$name.yaml --out results/$$name --meshcat || exit $$?; \
+	done
+	$(BIN)/lfd-drake report results
+
+browser:
+	command -v chromium >/dev/null && command -v chromedriver >/dev/null || { \
+	  $(SUDO) apt-get update -q && \
+	  $(SUDO) apt-get install -y -q --no-install-recommends chromium chromium-driver; }
+
+test: $(VENV)/.installed browser
 	$(BIN)/ruff check .
 	$(BIN)/python -m pytest
 

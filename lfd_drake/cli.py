@@ -10,14 +10,23 @@ from pathlib import Path
 RUN_HELP = """\
 Run a thesis experiment in simulation and write its results.
 
-CONFIG is one of the files in diagrams/ (diagrams/ch3_pick_and_place.yaml,
-diagrams/ch4_tnvic_gaps.yaml); it holds every parameter of the experiment. Written into
---out: result.json (per trial: name, success, wall_contacts, max_normal_deviation_m,
-max_tangential_deviation_m, peak_patient_force_N, and for chapter 3 parameter_set,
-reached_b, time_to_b_s; at top level chosen_k, the criteria and passed), PNG figures
-(chapter 3 also table_3_1.md), and with --meshcat an offline Meshcat replay
-(replay_<trial>.html) per trial. The exit code is 0 when the run passed the YAML's criteria,
-1 when it ran but did not pass, 2 on a usage or input error.
+CONFIG is one of the files in diagrams/ (ch3_pick_and_place, ch4_tnvic_gaps,
+ch5_exp1_reaching, ch5_exp2_wire_loop, ch5_exp3_tens .yaml) or your copy of one; it holds
+every parameter of the experiment. With --model FILE.npz (from `lfd-drake learn`: a gmr
+model for ch3/ch4, a potential model for ch5) the run uses that model instead of simulating
+demonstrations. Written into --out: result.json (per trial: name, success, wall_contacts,
+max_normal_deviation_m, max_tangential_deviation_m, peak_patient_force_N and the
+experiment's own metrics; at top level the criteria, passed and what it learned from), PNG
+figures (chapter 3 also table_3_1.md), and with --meshcat an offline Meshcat replay
+(replay_<trial>.html) per trial. `lfd-drake report DIR` turns them into one page.
+
+With --meshcat, the assisted trials show sliders for what a therapist tunes (S of Table 3.1;
+F_P,max and k_max; K_min, K_max and c_T) that act on the running simulation (changes are
+recorded in result.json under live_tuning), and a Stop button that ends the run; add
+--realtime-rate 1 to have time to tune. Meshcat listens on localhost only.
+
+Exit code: 0 when the run passed the YAML's criteria, 1 when it ran but did not pass, 2 on a
+usage or input error, 3 when stopped from Meshcat (nothing written).
 """
 
 
@@ -194,6 +203,22 @@ def _add_learn_parser(commands) -> None:
             kind.add_argument("--samples", type=int, default=100, help="M per demonstration")
 
 
+REPORT_HELP = """\
+Write DIR/index.html for a run folder written by `lfd-drake run --out DIR`: the outcome and
+criteria, a table of every trial's metrics, every figure of the run (embedded) and its Meshcat
+replays (linked; the first shown in the page; record them with `run --meshcat`). For a folder
+of run folders (such as results/ after `make demo`), each run gets its report and DIR gets
+an index linking them. Everything works offline in a browser.
+"""
+
+
+def _report(args) -> int:
+    from lfd_drake.report import write_report
+
+    print(f"report: {write_report(args.folder)}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -212,7 +237,16 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--meshcat",
         action="store_true",
-        help="visualise in Meshcat (localhost only) and write replay_<trial>.html files",
+        help="visualise in Meshcat (localhost only) with live tuning sliders and a Stop "
+        "button, and write replay_<trial>.html files",
+    )
+    run.add_argument(
+        "--realtime-rate",
+        type=float,
+        default=0.0,
+        metavar="R",
+        help="with --meshcat: pace the simulation at R × real time (1 for tuning by hand; "
+        "default 0, as fast as it runs)",
     )
     run.add_argument(
         "--model",
@@ -223,6 +257,13 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
     _add_learn_parser(commands)
+    report = commands.add_parser(
+        "report",
+        help="write index.html with the figures and replays of a run folder",
+        description=REPORT_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    report.add_argument("folder", type=Path, metavar="DIR", help="a run's --out folder")
     sweep = commands.add_parser(
         "sweep",
         help="run a parameter grid × seeds of an experiment on Dask",
@@ -271,12 +312,22 @@ def _run(args) -> int:
 
         meshcat = start_meshcat(args.meshcat_port)
         print(f"Meshcat: {meshcat.web_url()}", file=sys.stderr)
+    elif args.realtime_rate:
+        raise ValueError("--realtime-rate needs --meshcat")
     start = time.monotonic()
 
     def progress(message: str) -> None:
         print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
-    summary = run_and_write(config, args.out, meshcat=meshcat, progress=progress)
+    from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
+
+    try:
+        summary = run_and_write(
+            config, args.out, meshcat=meshcat, progress=progress, realtime_rate=args.realtime_rate
+        )
+    except StoppedFromMeshcat as stop:
+        print(f"lfd-drake: {stop}; no results written", file=sys.stderr)
+        return 3
     for trial in summary["trials"]:
         outcome = (
             f"reached_b={trial['reached_b']!s:<5}"
@@ -293,10 +344,15 @@ def _run(args) -> int:
     return 0 if summary["passed"] else 1
 
 
+COMMANDS = {"bench": _bench, "learn": _learn, "report": _report, "run": _run, "sweep": _sweep}
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"bench": _bench, "sweep": _sweep, "run": _run, "learn": _learn}[args.command](args)
+        return {"bench": _bench, "sweep": _sweep, "run": _run, "learn": _learn, "report": _report}[
+            args.command
+        ](args)
     except ValueError as error:  # ConfigError and input validation: one clear line
         print(f"lfd-drake: error: {error}", file=sys.stderr)
         return 2

@@ -247,12 +247,12 @@ def _trials(path: Path, columns: dict[str, NDArray]) -> list[DemonstrationLog]:
     logs = []
     for label, rows in groups.items():
         name = f"{path}" + (f" trial {label!r}" if label else "")
+        if np.any(np.diff(rows) != 1):
+            raise DemonstrationFileError(f"{name}: the trial's rows must be together in the file")
         if len(rows) < MIN_SAMPLES:
             raise DemonstrationFileError(
                 f"{name}: {len(rows)} sample(s); a demonstration needs at least {MIN_SAMPLES}"
             )
-        if np.any(np.diff(rows) != 1):
-            raise DemonstrationFileError(f"{name}: the trial's rows must be together in the file")
         values = {key: array[rows] for key, array in columns.items() if key != "trial"}
         for key, array in values.items():
             bad = np.flatnonzero(~np.isfinite(array))

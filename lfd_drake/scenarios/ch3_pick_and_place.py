@@ -33,9 +33,10 @@ from lfd_drake.scenarios.common import (
     therapist_reference,
     write_run,
 )
+from lfd_drake.scenarios.live_tuning import table_3_1_scale_tunable
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
-from lfd_drake.scenarios.visualization import TrialVisualizer, draw_pick_and_place
+from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_pick_and_place
 from lfd_drake.systems.environment import StiffWall
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import Spring, SpringArrayPatient, Therapist
@@ -246,8 +247,10 @@ def simulate_trial(
             impedance_system.GetMyMutableContextFromRoot(context), master_start
         )
     if visualizer is not None:
+        if impedance_system is not None:
+            visualizer.tune(name, table_3_1_scale_tunable(impedance_system))
         visualizer.start()
-    simulator.AdvanceTo(sim.trial_duration)
+    advance(simulator, sim.trial_duration, visualizer)
 
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
     master = logs["master"].data().T
@@ -271,6 +274,7 @@ def simulate_trial(
             **{key: logs[key].data().T for key in ("deviation", "therapist_force") if key in logs},
         },
         replay_html=visualizer.finish(name) if visualizer is not None else None,
+        tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
 
 
@@ -496,11 +500,11 @@ def sweep_table(trials: list[dict]) -> str:
 
 
 def run_and_write(
-    config: Ch3Config, out_dir: Path, meshcat=None, progress=None, model=None
+    config: Ch3Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
 ) -> dict:
     """Run the experiment and write ``result.json``, ``table_3_1.md``, figures and replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
+    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress, model=model)
     write_atomically(out_dir / "table_3_1.md", sweep_table(result.summary["trials"]))
     return write_run(

@@ -29,9 +29,10 @@ from lfd_drake.scenarios.common import (
     therapist_reference,
     write_run,
 )
+from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.visualization import TrialVisualizer, draw_gap_game
+from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_gap_game
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -238,9 +239,11 @@ def simulate_trial(
     simulator = rig.simulator(diagram, game.start, sim.integrator, assistance)
     context = simulator.get_mutable_context()
     if visualizer is not None:
+        if assistance is not None:
+            visualizer.tune(name, tnvic_tunables(assistance.tnvic))
         visualizer.start()
     simulator.Initialize()
-    simulator.AdvanceTo(sim.trial_duration)
+    advance(simulator, sim.trial_duration, visualizer)
 
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
     states = logs["state"].data().T
@@ -261,6 +264,7 @@ def simulate_trial(
         faults=faults,
         series={key: logs[key].data().T for key in ("desired", "stiffness") if key in logs},
         replay_html=visualizer.finish(name) if visualizer is not None else None,
+        tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
 
 
@@ -403,11 +407,11 @@ Config = Ch4Config
 
 
 def run_and_write(
-    config: Ch4Config, out_dir: Path, meshcat=None, progress=None, model=None
+    config: Ch4Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
 ) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
+    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress, model=model)
     return write_run(
         out_dir,

@@ -32,9 +32,10 @@ from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios.ch5_figures import write_figures
 from lfd_drake.scenarios.common import SimulationConfig, TrialLog, check_model, write_run
 from lfd_drake.scenarios.field_assistance import add_field_assistance
+from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
-from lfd_drake.scenarios.visualization import TrialVisualizer
+from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -303,8 +304,11 @@ def simulate_assistance(
     simulator = rig.simulator(builder.Build(), trial.start, sim.integrator)
     context = simulator.get_mutable_context()
     if visualizer is not None:
+        visualizer.tune(
+            trial.name, field_tunables(assistance.potential, assistance.velocity, fields)
+        )
         visualizer.start()
-    simulator.AdvanceTo(duration or sim.trial_duration)
+    advance(simulator, duration or sim.trial_duration, visualizer)
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
     state = logs["state"].data().T
     touches = 0
@@ -325,6 +329,7 @@ def simulate_assistance(
         faults=faults,
         series={key: logs[key].data().T for key in logs if key != "state"},
         replay_html=visualizer.finish(trial.name) if visualizer is not None else None,
+        tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
 
 
@@ -472,11 +477,11 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
 
 
 def run_and_write(
-    config: Ch5Config, out_dir: Path, meshcat=None, progress=None, model=None
+    config: Ch5Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
 ) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat) if meshcat is not None else None
+    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
     result = run(config, visualizer=visualizer, progress=progress, model=model)
     return write_run(
         out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)

@@ -75,6 +75,7 @@ class TrialLog:
     faults: int = 0
     series: dict[str, NDArray[np.float64]] = field(default_factory=dict)  # other logged signals
     replay_html: str | None = None
+    tuning: list[dict] = field(default_factory=list)  # live slider changes: time, parameter, value
 
 
 def therapist_reference(
@@ -168,6 +169,9 @@ def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], f
             replays[name] = "replay_" + re.sub(r"[^A-Za-z0-9_.+-]", "_", name) + ".html"
             write_atomically(out_dir / replays[name], log.replay_html)
     summary["replays"] = replays
+    tuned = {name: log.tuning for name, log in logs.items() if log.tuning}
+    if tuned:
+        summary["live_tuning"] = tuned  # the run no longer follows the configuration alone
     summary["config"] = asdict(config)
     write_json(out_dir / "result.json", summary)
     return summary

@@ -15,6 +15,8 @@ from pydrake.geometry import (
 )
 from pydrake.math import RigidTransform, RotationMatrix
 
+from lfd_drake.scenarios.live_tuning import LiveTuning, Tunable
+
 
 def start_meshcat(port: int | None = None) -> Meshcat:
     """A Meshcat server bound to localhost (never all interfaces)."""
@@ -22,11 +24,20 @@ def start_meshcat(port: int | None = None) -> Meshcat:
 
 
 class TrialVisualizer:
-    """Adds a recording MeshcatVisualizer to each trial's Diagram and exports its replay."""
+    """Adds a recording MeshcatVisualizer to each trial's Diagram, runs the trial with live
+    tuning sliders and a Stop button, and exports its replay.
 
-    def __init__(self, meshcat: Meshcat) -> None:
+    ``realtime_rate``: 0 runs as fast as it can; 1 paces the simulation to the wall clock,
+    which is what tuning by hand needs.
+    """
+
+    def __init__(self, meshcat: Meshcat, realtime_rate: float = 0.0) -> None:
+        if realtime_rate < 0.0:
+            raise ValueError(f"realtime rate must be ≥ 0, got {realtime_rate}")
         self.meshcat = meshcat
+        self.realtime_rate = realtime_rate
         self._visualizer: MeshcatVisualizer | None = None
+        self._tuning: LiveTuning | None = None
 
     def add_to(self, builder, scene_graph, draw=None) -> None:
         """Add the visualizer to this trial's Diagram; ``draw(meshcat)`` adds the game."""
@@ -35,17 +46,45 @@ class TrialVisualizer:
         self._visualizer = MeshcatVisualizer.AddToBuilder(
             builder, scene_graph, self.meshcat, MeshcatVisualizerParams(publish_period=1 / 30)
         )
+        # Looking down on the play area from in front of the robot's base.
+        self.meshcat.SetCameraPose([0.0, -0.75, 0.55], [0.0, -0.1, 0.0])
         if draw is not None:
             draw(self.meshcat)
+        self._tuning = None
+
+    def tune(self, trial: str, tunables: list[Tunable]) -> None:
+        """Show ``tunables`` as sliders (and the Stop button) for this trial."""
+        self._tuning = LiveTuning(self.meshcat, trial, tunables)
 
     def start(self) -> None:
         self._visualizer.StartRecording(set_transforms_while_recording=False)
+
+    def advance(self, simulator, end_time: float) -> None:
+        """Run the trial to ``end_time``, polling the sliders and Stop button between chunks."""
+        simulator.set_target_realtime_rate(self.realtime_rate)
+        if self._tuning is None:
+            simulator.AdvanceTo(end_time)
+        else:
+            self._tuning.advance(simulator, end_time)
+
+    @property
+    def tuning_changes(self) -> list[dict]:
+        """The slider changes applied during this trial: time, parameter, value."""
+        return [] if self._tuning is None else list(self._tuning.changes)
 
     def finish(self, name: str) -> str:
         """Stop recording and return the self-contained replay page of this trial."""
         self._visualizer.StopRecording()
         self._visualizer.PublishRecording()
         return self.meshcat.StaticHtml()
+
+
+def advance(simulator, end_time: float, visualizer: TrialVisualizer | None) -> None:
+    """Run to ``end_time``: through the visualizer's live controls when there is one."""
+    if visualizer is None:
+        simulator.AdvanceTo(end_time)
+    else:
+        visualizer.advance(simulator, end_time)
 
 
 def draw_gap_game(meshcat: Meshcat, game, wrong_goal=None) -> None:

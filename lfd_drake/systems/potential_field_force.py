@@ -29,6 +29,14 @@ class PotentialFieldForce(LeafSystem):
         self.potential_port = self.DeclareVectorOutputPort("potential", 1, self._calc_potential)
         self.fault_port = self.DeclareVectorOutputPort("fault", 1, self._calc_fault)
 
+    def set_field(self, field: PotentialField) -> None:
+        """Use ``field`` from the next evaluation on (live tuning of K_min, K_max); the stored
+        energy U changes with it, which the passivity monitor will see."""
+        if field.dimension != self._n:
+            raise ValueError(f"the new field is {field.dimension}-D, this system is {self._n}-D")
+        self.field = field
+        self._last_key, self._last_value = None, None
+
     def _position(self, context):
         return self.end_effector_state_port.Eval(context)[: self._n]
 

@@ -86,15 +86,9 @@ def TangentialNormalImpedance_(T):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
-            self.parameters = parameters
             self.period = period
             self.workspace = workspace
-            self._axes = [
-                _zero_order_hold(m, c, k, period)
-                for m, c, k in zip(
-                    parameters.mass, parameters.damping, parameters.stiffness, strict=True
-                )
-            ]
+            self.set_parameters(parameters)
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
@@ -109,6 +103,16 @@ def TangentialNormalImpedance_(T):
             ):
                 port = declare_state_slice_output(self, name, self._state, indices)
                 setattr(self, f"{name}_port", port)
+
+        def set_parameters(self, parameters: ImpedanceParameters) -> None:
+            """Use ``parameters`` from the next step on (live tuning of a running trial)."""
+            self.parameters = parameters
+            self._axes = [
+                _zero_order_hold(m, c, k, self.period)
+                for m, c, k in zip(
+                    parameters.mass, parameters.damping, parameters.stiffness, strict=True
+                )
+            ]
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.parameters, other.period, other.workspace, converter)

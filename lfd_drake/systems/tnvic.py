@@ -58,6 +58,10 @@ class Tnvic(LeafSystem):
                 self, f"{name}_port", declare_state_slice_output(self, name, self._state, indices)
             )
 
+    def set_parameters(self, parameters: TnvicParameters) -> None:
+        """Use ``parameters`` (k_max, F_P,max, τ) from the next step on (live tuning)."""
+        self.parameters = parameters
+
     def set_initial_position(self, context, position) -> None:
         """Start with the desired position at ``position`` (no deviation)."""
         state = np.zeros(11)

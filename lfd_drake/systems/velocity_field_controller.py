@@ -114,6 +114,11 @@ class VelocityFieldController(LeafSystem):
             ),
         )
 
+    def set_parameters(self, parameters: TankParameters) -> None:
+        """Use ``parameters`` from the next evaluation on (live tuning of c_T, c_N …)."""
+        self.parameters = parameters
+        self._last_key, self._last_terms = None, None
+
     def set_initial_level(self, context, level: float) -> None:
         context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
 

@@ -1,0 +1,185 @@
+"""``lfd-drake report DIR``: one ``index.html`` per run, viewable offline.
+
+The page holds what the run decided (criteria, per-trial metrics, what it learned from), every
+figure the run wrote (embedded, so the page stands alone) and its Meshcat replays (the
+``StaticHtml()`` pages beside it, linked, the first one shown in place). A folder of runs gets
+an index linking each run's report.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import re
+from pathlib import Path
+
+from lfd_drake.files.atomic import write_atomically
+
+_STYLE = """
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+.pass { color: #17702f; font-weight: bold; } .fail { color: #b01c1c; font-weight: bold; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
+iframe { width: 100%; height: 520px; border: 1px solid #ccc; }
+"""
+
+# per-trial metrics shown, in this order, when the run has them: (key, heading, scale, format)
+_METRICS = [
+    ("success", "success", None, "{}"),
+    ("wall_contacts", "contacts", None, "{}"),
+    ("reached_b", "reached B", None, "{}"),
+    ("max_normal_deviation_m", "normal dev. (mm)", 1000.0, "{:.1f}"),
+    ("max_tangential_deviation_m", "tangential dev. (mm)", 1000.0, "{:.1f}"),
+    ("final_distance_to_goal_m", "end to goal (mm)", 1000.0, "{:.1f}"),
+    ("peak_patient_force_N", "peak patient force (N)", 1.0, "{:.2f}"),
+    ("velocity_tracking_error_mps", "velocity error (mm/s)", 1000.0, "{:.1f}"),
+    ("tank_min_J", "tank min (J)", 1.0, "{:.2f}"),
+    ("tank_max_J", "tank max (J)", 1.0, "{:.2f}"),
+    ("passivity_margin_J", "passivity margin (J)", 1.0, "{:.1e}"),
+    ("faults", "faults", None, "{}"),
+]
+
+
+class ReportError(ValueError):
+    """A folder that holds no run to report on."""
+
+
+def write_report(folder: str | Path) -> Path:
+    """Write ``folder/index.html`` for a run (``result.json``) or a folder of runs."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ReportError(f"{folder}: no such folder")
+    if (folder / "result.json").is_file():
+        page = _run_page(folder)
+    else:
+        runs = sorted(p.parent for p in folder.glob("*/result.json"))
+        if not runs:
+            raise ReportError(
+                f"{folder}: no result.json here or in its sub-folders (write one with "
+                "`lfd-drake run CONFIG --out DIR`)"
+            )
+        for run in runs:
+            write_report(run)
+        page = _index_page(folder, runs)
+    index = folder / "index.html"
+    write_atomically(index, page)
+    return index
+
+
+def _read_result(folder: Path) -> dict:
+    try:
+        return json.loads((folder / "result.json").read_text(encoding="utf-8"))
+    except json.JSONDecodeError as error:
+        raise ReportError(f"{folder / 'result.json'}: not valid JSON ({error})") from None
+
+
+def _verdict(passed) -> str:
+    return '<span class="pass">passed</span>' if passed else '<span class="fail">not passed</span>'
+
+
+def _caption(name: str) -> str:
+    match = re.match(r"fig(\d+)_(\d+)_(.*)\.png$", name)
+    if not match:
+        return html.escape(name)
+    chapter, number, words = match.groups()
+    return f"Fig. {chapter}.{number} (thesis numbering) — {html.escape(words.replace('_', ' '))}"
+
+
+def _run_page(folder: Path) -> str:
+    result = _read_result(folder)
+    e = html.escape
+    title = f"{result.get('experiment', folder.name)} — seed {result.get('seed', '?')}"
+    parts = [f"<h1>{e(title)}</h1>", f"<p>Outcome: {_verdict(result.get('passed'))}."]
+    if "chosen_k" in result:
+        parts.append(f" GMM components by BIC: K = {int(result['chosen_k'])}.")
+    learned_from = result.get("learned_from")
+    if learned_from:
+        parts.append(f" Learned from: {e(', '.join(map(str, learned_from)))}.")
+    parts.append("</p>")
+
+    criteria = result.get("criteria", {})
+    if criteria:
+        rows = "".join(
+            f"<tr><td>{e(name)}</td><td>{_verdict(value)}</td></tr>"
+            for name, value in criteria.items()
+        )
+        parts.append(f"<h2>Criteria</h2><table><tr><th>criterion</th><th></th></tr>{rows}</table>")
+
+    trials = result.get("trials", [])
+    if trials:
+        shown = [m for m in _METRICS if any(m[0] in t for t in trials)]
+        head = "".join(f"<th>{e(heading)}</th>" for _, heading, _, _ in shown)
+        body = []
+        for trial in trials:
+            cells = []
+            for key, _, scale, form in shown:
+                value = trial.get(key)
+                if value is None:
+                    cells.append("<td>—</td>")
+                else:
+                    cells.append(f"<td>{e(form.format(value * scale if scale else value))}</td>")
+            body.append(f"<tr><td>{e(str(trial.get('name', '')))}</td>{''.join(cells)}</tr>")
+        parts.append(f"<h2>Trials</h2><table><tr><th>trial</th>{head}</tr>{''.join(body)}</table>")
+
+    figures = [name for name in result.get("figures", []) if (folder / name).is_file()]
+    if figures:
+        parts.append("<h2>Figures</h2>")
+    for name in figures:
+        data = base64.b64encode((folder / name).read_bytes()).decode("ascii")
+        parts.append(
+            f'<figure><img alt="{e(name)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{_caption(name)}</figcaption></figure>"
+        )
+
+    replays = {
+        trial: name
+        for trial, name in result.get("replays", {}).items()
+        if (folder / name).is_file()
+    }
+    parts.append("<h2>Meshcat replays</h2>")
+    if replays:
+        links = "".join(
+            f'<li><a href="{e(name)}">{e(trial)}</a></li>' for trial, name in replays.items()
+        )
+        first_trial, first = next(iter(replays.items()))
+        parts.append(
+            f"<p>Each replay is a self-contained page (press play in its Animation panel).</p>"
+            f"<ul>{links}</ul><h3>{e(first_trial)}</h3>"
+            f'<iframe title="replay {e(first_trial)}" src="{e(first)}"></iframe>'
+        )
+    else:
+        parts.append("<p>None recorded: run with <code>--meshcat</code> to record them.</p>")
+    if "config" in result:
+        parts.append(
+            "<h2>Parameters</h2><details><summary>the configuration this run used</summary>"
+            f"<pre>{e(json.dumps(result['config'], indent=2))}</pre></details>"
+        )
+    return _page(title, "".join(parts))
+
+
+def _index_page(folder: Path, runs: list[Path]) -> str:
+    rows = []
+    for run in runs:
+        result = _read_result(run)
+        name = html.escape(run.name)
+        rows.append(
+            f'<tr><td><a href="{name}/index.html">{name}</a></td>'
+            f"<td>{html.escape(str(result.get('experiment', '')))}</td>"
+            f"<td>{_verdict(result.get('passed'))}</td></tr>"
+        )
+    body = (
+        f"<h1>Runs in {html.escape(folder.name)}</h1><table><tr><th>run</th><th>experiment</th>"
+        f"<th></th></tr>{''.join(rows)}</table>"
+    )
+    return _page(f"lfd_drake runs — {folder.name}", body)
+
+
+def _page(title: str, body: str) -> str:
+    return (
+        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head>"
+        f"<body>{body}</body></html>\n"
+    )

@@ -1,0 +1,123 @@
+"""Live tuning from Meshcat: a slider moved during a trial acts on the running controller,
+and Stop ends the run (Meshcat on localhost)."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lfd_drake.learned_models import TimedDemonstration, learn_field_model, learn_gmr_model
+from lfd_drake.learning.potential_field import PotentialFieldParameters
+from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+from lfd_drake.scenarios import ch5_fields as ch5
+from lfd_drake.scenarios import load_experiment
+from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
+from lfd_drake.scenarios.reference_path import SmoothPath, walk
+from lfd_drake.scenarios.visualization import TrialVisualizer, start_meshcat
+
+DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
+# A Stop click as the browser sends it (msgpack of {"type": "button", "name": "Stop"}).
+STOP_CLICK = b"\x82\xa4type\xa6button\xa4name\xa4Stop"
+
+
+class MovesSliders(TrialVisualizer):
+    """Sets sliders (or presses Stop) as soon as a trial shows its controls."""
+
+    def __init__(self, meshcat, settings=None, stop=False):
+        super().__init__(meshcat)
+        self.settings, self.stop = settings or {}, stop
+
+    def tune(self, trial, tunables):
+        super().tune(trial, tunables)
+        for name, value in self.settings.items():
+            self.meshcat.SetSliderValue(name, value)
+        if self.stop:
+            self.meshcat._InjectWebsocketMessage(STOP_CLICK)  # what a click in the page sends
+
+
+@pytest.fixture(scope="module")
+def meshcat():
+    return start_meshcat()
+
+
+@pytest.fixture(scope="module")
+def ch4_setup():
+    config, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
+    config = replace(config, simulation=replace(config.simulation, trial_duration=2.0))
+    path = SmoothPath.through(config.game.path_waypoints)
+    rng = np.random.default_rng(0)
+    trials = []
+    for _ in range(3):
+        times, s = walk(path.length, lambda _: 0.06, 0.01)
+        trials.append((times, path.at(s, 0.004 * rng.standard_normal() * np.sin(s / path.length))))
+    model = learn_gmr_model(trials, range(1, 6))
+    return config, (model.gmr, model.time_range)
+
+
+def test_k_max_slider_caps_the_running_tnvic_stiffness(meshcat, ch4_setup):
+    config, source = ch4_setup
+    plain = ch4.simulate_trial(
+        config,
+        "a",
+        "assisted",
+        np.random.default_rng(1),
+        gmr_source=source,
+        visualizer=TrialVisualizer(meshcat),
+    )
+    tuned = ch4.simulate_trial(
+        config,
+        "a",
+        "assisted",
+        np.random.default_rng(1),
+        gmr_source=source,
+        visualizer=MovesSliders(meshcat, {"k_max (N/m)": 600.0}),
+    )
+    assert plain.series["stiffness"].max() == pytest.approx(config.tnvic.max_stiffness)
+    assert tuned.series["stiffness"][1:].max() <= 600.0 + 1e-9
+    assert tuned.tuning == [{"time_s": 0.0, "parameter": "k_max (N/m)", "value": 600.0}]
+    assert plain.tuning == []
+
+
+def test_field_sliders_relearn_the_potential_and_set_c_t(meshcat, reach):
+    config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
+    demonstration = reach()
+    times = np.linspace(0.0, 4.0, len(demonstration.positions))
+    model = learn_field_model(
+        [TimedDemonstration(times, demonstration)], PotentialFieldParameters(samples=60), 0.03
+    )
+    trial = ch5.TrialConfig(name="tuned", start=(-0.09, 0.01))
+    log = ch5.simulate_assistance(
+        config,
+        trial,
+        model,
+        np.random.default_rng(0),
+        visualizer=MovesSliders(meshcat, {"K_max (N/m)": 1500.0, "c_T (N s/m)": 55.0}),
+        duration=0.5,
+    )
+    relearned = learn_field_model(
+        model.demonstrations,
+        PotentialFieldParameters(max_stiffness=1500.0, samples=60),
+        0.03,
+    )
+    k = 20  # 20 ms in: the force on the robot is the relearned field's at its position
+    np.testing.assert_allclose(
+        log.series["potential_force"][k], relearned.potential.force(log.position[k]), atol=1e-9
+    )
+    assert not np.allclose(
+        log.series["potential_force"][k], model.potential.force(log.position[k]), atol=1e-3
+    )
+    assert {c["parameter"] for c in log.tuning} == {"K_max (N/m)", "c_T (N s/m)"}
+
+
+def test_stop_button_ends_the_trial(meshcat, ch4_setup):
+    config, source = ch4_setup
+    with pytest.raises(StoppedFromMeshcat, match="trial 'a' at t = 0.00 s"):
+        ch4.simulate_trial(
+            config,
+            "a",
+            "assisted",
+            np.random.default_rng(1),
+            gmr_source=source,
+            visualizer=MovesSliders(meshcat, stop=True),
+        )
