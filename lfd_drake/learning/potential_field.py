@@ -30,7 +30,10 @@ class PotentialFieldParameters:
     Kernel weights below ``exp(−cutoff_sigmas²/2)`` of the largest are dropped while
     learning (sparse formulation). ``target_slack`` relaxes the stage-2 bound on the
     residual force at the target; ``shift_tolerance`` (m) is when to warn about the
-    equilibrium shift that residual implies.
+    equilibrium shift that residual implies. ``max_knots``: past this many samples per
+    demonstration, u0 is solved for at ``max_knots`` knots evenly spaced in arc length and
+    interpolated linearly between them (monotone knots give a monotone u0), which keeps the
+    optimisation's size fixed as M grows; up to it, u0 has one value per sample.
     """
 
     min_stiffness: float = 200.0
@@ -41,6 +44,7 @@ class PotentialFieldParameters:
     cutoff_sigmas: float = 6.0
     target_slack: float = 0.01
     shift_tolerance: float = 1e-3
+    max_knots: int = 100
 
     def __post_init__(self) -> None:
         if not self.sigma > 0.0:
@@ -51,6 +55,8 @@ class PotentialFieldParameters:
             raise ValueError(f"K_min ({self.min_stiffness}) > K_max ({self.max_stiffness})")
         if self.samples < 2:
             raise ValueError(f"samples must be ≥ 2, got {self.samples}")
+        if self.max_knots < 2:
+            raise ValueError(f"max_knots must be ≥ 2, got {self.max_knots}")
         if self.tangential_stiffness is not None and not self.tangential_stiffness > 0.0:
             raise ValueError(f"tangential_stiffness must be > 0, got {self.tangential_stiffness}")
 
@@ -192,15 +198,22 @@ def learn_potential_field(
     a_target, b_target = _affine_gradient(
         target[None], samples, stiffness, parameters.sigma, parameters.cutoff_sigmas
     )
-    u0 = cp.Variable(len(samples))
-    ends = np.cumsum([len(d.positions) for d in resampled]) - 1
+    knots = min(parameters.samples, parameters.max_knots)
+    interpolation = sparse.block_diag(
+        [_knot_interpolation(len(d.positions), knots) for d in resampled]
+    )
+    knot_values = cp.Variable(interpolation.shape[1])
+    ends = np.cumsum([knots] * len(resampled)) - 1
     starts = np.concatenate([[0], ends[:-1] + 1])
     steps = np.concatenate([np.arange(s, e) for s, e in zip(starts, ends, strict=True)])
-    constraints = [u0[steps + 1] <= u0[steps], u0[ends] >= 0.0]
-    target_residual = cp.norm(a_target + b_target @ u0, 2)
+    constraints = [knot_values[steps + 1] <= knot_values[steps], knot_values[ends] >= 0.0]
+    b, b_target = b @ interpolation, b_target @ interpolation
+    target_residual = cp.norm(a_target + b_target @ knot_values, 2)
     error = cp.sum(
         cp.norm(
-            cp.reshape(a + b @ u0 + assistive.ravel(), (len(samples), dimension), order="C"),
+            cp.reshape(
+                a + b @ knot_values + assistive.ravel(), (len(samples), dimension), order="C"
+            ),
             2,
             axis=1,
         )
@@ -213,8 +226,9 @@ def learn_potential_field(
     _solve(stage_two, "stage 2 (tangential force)")
 
     # ∇U does not change when u0 shifts by a constant (Σ_i ∂∇U/∂u0^i = 0): put U(x*) near 0.
+    u0 = interpolation @ knot_values.value
     field = PotentialField(
-        samples, stiffness, u0.value - u0.value[ends].min(), parameters.sigma, target
+        samples, stiffness, u0 - knot_values.value[ends].min(), parameters.sigma, target
     )
     if field.equilibrium_shift > parameters.shift_tolerance:
         warnings.warn(
@@ -223,6 +237,20 @@ def learn_potential_field(
             stacklevel=2,
         )
     return field
+
+
+def _knot_interpolation(samples: int, knots: int) -> sparse.csr_matrix:
+    """``(samples, knots)``: linear interpolation from knots evenly spaced over the samples
+    (the identity when they are as many)."""
+    if knots >= samples:
+        return sparse.identity(samples, format="csr")
+    position = np.linspace(0.0, knots - 1.0, samples)
+    left = np.minimum(np.floor(position).astype(int), knots - 2)
+    fraction = position - left
+    rows = np.repeat(np.arange(samples), 2)
+    cols = np.column_stack([left, left + 1]).ravel()
+    values = np.column_stack([1.0 - fraction, fraction]).ravel()
+    return sparse.csr_matrix((values, (rows, cols)), shape=(samples, knots))
 
 
 def _solve(problem: cp.Problem, stage: str) -> None:

@@ -7,6 +7,7 @@ from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.learning.potential_field import (
     PotentialField,
     PotentialFieldParameters,
+    _knot_interpolation,
     _solve,
     learn_potential_field,
     normal_stiffness,
@@ -130,3 +131,24 @@ def test_an_infeasible_optimisation_says_so():
     x = cp.Variable()
     with pytest.raises(ValueError, match="infeasible; no field learned"):
         _solve(cp.Problem(cp.Minimize(x), [x >= 1, x <= 0]), "stage 1")
+
+
+def test_knots_keep_the_field_when_m_is_past_max_knots(reach):
+    demonstration = reach()
+    exact = learn_potential_field(
+        [demonstration], PotentialFieldParameters(samples=300, max_knots=300)
+    )
+    knotted = learn_potential_field([demonstration], PotentialFieldParameters(samples=300))
+    points = np.random.default_rng(0).uniform([-0.12, -0.03], [0.12, 0.09], (300, 2))
+    scale = np.abs(exact.force(points)).max()
+    # 100 knots over 300 samples: the force differs by < 0.2 % of its largest value
+    assert np.abs(knotted.force(points) - exact.force(points)).max() < 2e-3 * scale
+    assert np.all(np.diff(knotted.u0) <= 1e-9)  # still monotone along the path
+    assert knotted.residual_force < 0.2
+
+
+def test_knot_interpolation_is_linear_and_exact_at_the_knots():
+    matrix = _knot_interpolation(7, 4).toarray()
+    np.testing.assert_allclose(matrix.sum(axis=1), 1.0)
+    np.testing.assert_allclose(matrix @ np.array([0.0, 1.0, 2.0, 3.0]), np.linspace(0, 3, 7))
+    np.testing.assert_array_equal(_knot_interpolation(5, 5).toarray(), np.eye(5))
