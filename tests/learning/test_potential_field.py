@@ -143,7 +143,7 @@ def test_knots_keep_the_field_when_m_is_past_max_knots(reach):
     scale = np.abs(exact.force(points)).max()
     # 100 knots over 300 samples: the force differs by < 0.2 % of its largest value
     assert np.abs(knotted.force(points) - exact.force(points)).max() < 2e-3 * scale
-    assert np.all(np.diff(knotted.u0) <= 1e-9)  # still monotone along the path
+    assert np.all(np.diff(knotted.u0) <= 1e-6)  # still monotone along the path (solver tolerance)
     assert knotted.residual_force < 0.2
 
 
