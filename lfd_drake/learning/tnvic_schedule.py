@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -44,6 +45,8 @@ def tnvic_schedule(
     """
     covariance = np.asarray(covariance, dtype=np.float64)
     rotation = np.asarray(rotation, dtype=np.float64)
+    if covariance.shape == (2, 2) and rotation.shape == (2, 2):
+        return _one_schedule(covariance, rotation, parameters)
     tn = rotation @ covariance @ np.swapaxes(rotation, -1, -2)
     variance = np.stack([tn[..., 0, 0], tn[..., 1, 1]], axis=-1).clip(min=0.0)
     product = variance[..., 0] * variance[..., 1]
@@ -64,4 +67,25 @@ def tnvic_schedule(
         stiffness=stiffness,
         damping=parameters.time_constant * stiffness,
         capped=capped,
+    )
+
+
+def _one_schedule(covariance, rotation, parameters: TnvicParameters) -> TnvicSchedule:
+    """The same for one time, in scalar arithmetic (a 1 kHz controller calls it each step)."""
+    (a, b), (c, d) = covariance.tolist()
+    (r00, r01), (r10, r11) = rotation.tolist()
+    symmetric = 0.5 * (b + c)
+    variance_t = max(r00 * r00 * a + 2.0 * r00 * r01 * symmetric + r01 * r01 * d, 0.0)
+    variance_n = max(r10 * r10 * a + 2.0 * r10 * r11 * symmetric + r11 * r11 * d, 0.0)
+    covariance_tn = r00 * r10 * a + (r00 * r11 + r01 * r10) * symmetric + r01 * r11 * d
+    product = variance_t * variance_n
+    rho_squared = min(covariance_tn * covariance_tn / product, 1.0) if product > 0.0 else 1.0
+    sigma = [math.sqrt((1.0 - rho_squared) * v) for v in (variance_t, variance_n)]
+    uncapped = [parameters.max_patient_force / (3.0 * s) if s > 0.0 else math.inf for s in sigma]
+    stiffness = [min(k, parameters.max_stiffness) for k in uncapped]
+    return TnvicSchedule(
+        standard_deviation=np.array(sigma),
+        stiffness=np.array(stiffness),
+        damping=parameters.time_constant * np.array(stiffness),
+        capped=np.array([k > parameters.max_stiffness for k in uncapped]),
     )

@@ -16,7 +16,11 @@ from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
-from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.task_space import (
+    CartesianForceToJointTorque,
+    EndEffectorState,
+    FrameKinematics,
+)
 from lfd_drake.systems.tnvic import Tnvic
 
 
@@ -42,16 +46,25 @@ class QuanserRig:
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
         robot = QuanserRehabRobot.add_to(plant)
         plant.Finalize()
+        kinematics = FrameKinematics(plant, robot.end_effector)  # shared by every adapter
         end_effector = builder.AddNamedSystem(
-            "end_effector", EndEffectorState(plant, robot.end_effector)
+            "end_effector", EndEffectorState(plant, robot.end_effector, kinematics=kinematics)
         )
         builder.Connect(plant.get_state_output_port(), end_effector.plant_state_port)
         human_torque = builder.AddNamedSystem(
-            "human_torque", CartesianForceToJointTorque(plant, robot.end_effector, limit=None)
+            "human_torque",
+            CartesianForceToJointTorque(
+                plant, robot.end_effector, limit=None, kinematics=kinematics
+            ),
         )
         builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
         builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
         return cls(plant, scene_graph, robot, end_effector, human_torque, time_step)
+
+    @property
+    def kinematics(self) -> FrameKinematics:
+        """The end-effector kinematics every task-space adapter of this robot shares."""
+        return self.end_effector.kinematics
 
     def connect_human_forces(self, builder, *force_ports):
         """Apply the sum of the humans' (and environment's) forces (world, N) to the
@@ -69,7 +82,9 @@ class QuanserRig:
         """The controller's task-space force, clamped, as actuation (τ = Jᵀ F)."""
         command = builder.AddNamedSystem(
             "command_torque",
-            CartesianForceToJointTorque(self.plant, self.robot.end_effector, limit),
+            CartesianForceToJointTorque(
+                self.plant, self.robot.end_effector, limit, kinematics=self.kinematics
+            ),
         )
         builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
         builder.Connect(force_port, command.force_port)
@@ -105,7 +120,13 @@ class QuanserRig:
             builder.Connect(source.GetOutputPort(name), tnvic.GetInputPort(name))
         controller = builder.AddNamedSystem(
             "position_controller",
-            TaskSpacePositionController(self.plant, self.robot.end_effector, gains, force_limit),
+            TaskSpacePositionController(
+                self.plant,
+                self.robot.end_effector,
+                gains,
+                force_limit,
+                kinematics=self.kinematics,
+            ),
         )
         builder.Connect(self.plant.get_state_output_port(), controller.GetInputPort("plant_state"))
         builder.Connect(tnvic.desired_state_port, controller.GetInputPort("desired_state"))

@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from pydrake.systems.framework import LeafSystem
 
-from lfd_drake.systems.geometry import distance_to_segments
+from lfd_drake.systems.geometry import Segments
 from lfd_drake.systems.ports import declare_state_slice_output
 
 
@@ -61,11 +61,14 @@ class GapGame:
         """All wall segments, ``(S, 2, 2)``."""
         return np.concatenate([gap.walls() for gap in self.gaps])
 
+    @cached_property
+    def _wall_segments(self) -> Segments:
+        return Segments(self.walls[:, 0], self.walls[:, 1])
+
     def clearance(self, points: ArrayLike) -> NDArray[np.float64]:
         """Distance (m) from the cursor's edge to the nearest wall, ``points (N, 2)`` → ``(N,)``;
         negative is contact."""
-        walls = self.walls
-        return distance_to_segments(points, walls[:, 0], walls[:, 1]) - self.cursor_radius
+        return self._wall_segments.distance(points) - self.cursor_radius
 
     def count_contacts(self, points: ArrayLike) -> int:
         """Separate contacts along a sampled path ``(N, 2)`` (entries into a wall)."""

@@ -13,6 +13,7 @@ from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
 
 _GRID_POINTS = 2001
+_MAX_TABLE_ROWS = 200_000  # the update times tabulated up front (200 s at 1 kHz)
 
 
 def rest_speed_and_first_angle(
@@ -68,6 +69,18 @@ class GmrTrajectorySource(LeafSystem):
         self._rest_speed, initial_angle = rest_speed_and_first_angle(
             gmr, self._time_range, rest_fraction
         )
+        # μ̂, dμ̂/dt, Σ̂ depend on time alone: evaluate them at every update time k·period
+        # up to the end of the range at once; past it they hold.
+        self._period = period
+        rows = int(np.ceil(end / period)) + 1 if end > 0.0 else 0
+        self._table = None
+        if 0 < rows <= _MAX_TABLE_ROWS:
+            grid = np.arange(rows) * period
+            mean, derivative, covariance = gmr.evaluate(
+                np.clip(grid, start, end), covariance_method
+            )
+            derivative[(grid <= start) | (grid >= end)] = 0.0
+            self._table = np.column_stack([mean, derivative, covariance.reshape(rows, 4)])
         # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ].
         self._state = self.DeclareDiscreteState(self._values(start, initial_angle))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
@@ -92,15 +105,26 @@ class GmrTrajectorySource(LeafSystem):
     def time_range(self) -> tuple[float, float]:
         return self._time_range
 
-    def _values(self, t: float, previous_angle: float) -> np.ndarray:
+    def _target(self, t: float) -> np.ndarray:
+        """[μ̂ (2), dμ̂/dt (2), Σ̂ (4)] at ``t``: from the table at the update times."""
+        if self._table is not None and t >= 0.0:
+            k = int(round(t / self._period))
+            if k >= len(self._table):
+                return self._table[-1]
+            if abs(t - k * self._period) <= 1e-9:
+                return self._table[k]
         start, end = self._time_range
         mean, derivative, covariance = self._gmr.evaluate(
             min(max(t, start), end), self._covariance_method
         )
         if not start < t < end:
             derivative = np.zeros(2)
-        angle = hold_tangent_angle(previous_angle, derivative, self._rest_speed)
-        return np.concatenate([mean, derivative, covariance.ravel(), [angle]])
+        return np.concatenate([mean, derivative, covariance.ravel()])
+
+    def _values(self, t: float, previous_angle: float) -> np.ndarray:
+        target = self._target(t)
+        angle = hold_tangent_angle(previous_angle, target[2:4], self._rest_speed)
+        return np.concatenate([target, [angle]])
 
     def _update(self, context, discrete_state) -> None:
         previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)

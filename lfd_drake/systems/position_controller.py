@@ -18,7 +18,12 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain
 
 from lfd_drake.systems.safety import ForceLimit
-from lfd_drake.systems.task_space import PLANE, CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.task_space import (
+    PLANE,
+    CartesianForceToJointTorque,
+    EndEffectorState,
+    FrameKinematics,
+)
 
 
 @dataclass(frozen=True)
@@ -49,12 +54,13 @@ class TaskSpacePositionController(Diagram):
         axes: tuple[int, ...] = PLANE,
         model_instance: ModelInstanceIndex | None = None,
         gravity_compensation: bool = False,
+        kinematics: FrameKinematics | None = None,
     ) -> None:
         super().__init__()
         builder = DiagramBuilder()
         n = len(axes)
         end_effector = builder.AddNamedSystem(
-            "end_effector_state", EndEffectorState(plant, frame, axes)
+            "end_effector_state", EndEffectorState(plant, frame, axes, kinematics)
         )
         pid = builder.AddNamedSystem(
             "pid",
@@ -66,7 +72,9 @@ class TaskSpacePositionController(Diagram):
         )
         jacobian_transpose = builder.AddNamedSystem(
             "force_to_torque",
-            CartesianForceToJointTorque(plant, frame, limit, axes, model_instance),
+            CartesianForceToJointTorque(
+                plant, frame, limit, axes, model_instance, end_effector.kinematics
+            ),
         )
         builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)

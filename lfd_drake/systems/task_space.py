@@ -17,43 +17,89 @@ from lfd_drake.systems.safety import ForceLimit, is_finite
 PLANE = (0, 1)
 
 
-class _PlantKinematics(LeafSystem):
-    """Shared set-up: a private plant context kept at the input plant state."""
+class FrameKinematics:
+    """p, J and the joint velocities of ``frame``'s origin on ``axes`` at a plant state.
 
-    def __init__(self, plant: MultibodyPlant, frame: Frame, axes: tuple[int, ...]) -> None:
-        super().__init__()
+    The task-space adapters of one robot share one of these: each 1 kHz step evaluates
+    them at the same plant state, and the last result is reused while it is unchanged.
+    """
+
+    def __init__(self, plant: MultibodyPlant, frame: Frame, axes: tuple[int, ...] = PLANE):
         if not axes or any(a not in (0, 1, 2) for a in axes) or len(set(axes)) != len(axes):
             raise ValueError(f"axes must be distinct world axes among 0, 1, 2, got {axes}")
+        self.plant, self.frame, self.axes = plant, frame, tuple(axes)
+        self._context = plant.CreateDefaultContext()
+        self._last_key, self._last = None, None
+
+    def at(self, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p (m,), J (m, nv), v (nv,)) at the plant ``state`` [q; v]."""
+        key = state.tobytes()
+        if key == self._last_key:
+            return self._last
+        plant, context, world = self.plant, self._context, self.plant.world_frame()
+        plant.SetPositionsAndVelocities(context, state)
+        axes = list(self.axes)
+        position = plant.CalcPointsPositions(context, self.frame, np.zeros(3), world)
+        jacobian = plant.CalcJacobianTranslationalVelocity(
+            context, JacobianWrtVariable.kV, self.frame, np.zeros(3), world, world
+        )[axes]
+        self._last_key, self._last = (
+            key,
+            (position[axes, 0], jacobian, plant.GetVelocities(context)),
+        )
+        return self._last
+
+
+class _PlantKinematics(LeafSystem):
+    """Shared set-up: the plant-state input and the frame's kinematics at it."""
+
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        frame: Frame,
+        axes: tuple[int, ...],
+        kinematics: FrameKinematics | None,
+    ) -> None:
+        super().__init__()
+        if kinematics is None:
+            kinematics = FrameKinematics(plant, frame, axes)
+        elif (kinematics.plant, kinematics.frame.index(), kinematics.axes) != (
+            plant,
+            frame.index(),
+            tuple(axes),
+        ):
+            raise ValueError("kinematics must be of the same plant, frame and axes")
         self._plant = plant
-        self._frame = frame
-        self._axes = list(axes)
-        self._plant_context = plant.CreateDefaultContext()
-        self._world = plant.world_frame()
+        self.kinematics = kinematics  # shared with the robot's other adapters
         self.plant_state_port = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
 
     def _position_and_jacobian(self, context):
-        plant, plant_context, world = self._plant, self._plant_context, self._world
-        plant.SetPositionsAndVelocities(plant_context, self.plant_state_port.Eval(context))
-        position = plant.CalcPointsPositions(plant_context, self._frame, np.zeros(3), world)
-        jacobian = plant.CalcJacobianTranslationalVelocity(
-            plant_context, JacobianWrtVariable.kV, self._frame, np.zeros(3), world, world
-        )
-        return position[self._axes, 0], jacobian[self._axes]
+        return self.kinematics.at(self.plant_state_port.Eval(context))
 
 
 class EndEffectorState(_PlantKinematics):
     """Output ``state`` = [p; ṗ] of ``frame``'s origin on ``axes`` (default x₁, x₂)."""
 
-    def __init__(self, plant: MultibodyPlant, frame: Frame, axes: tuple[int, ...] = PLANE) -> None:
-        super().__init__(plant, frame, axes)
-        self.state_port = self.DeclareVectorOutputPort("state", 2 * len(axes), self._calc_state)
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        frame: Frame,
+        axes: tuple[int, ...] = PLANE,
+        kinematics: FrameKinematics | None = None,
+    ) -> None:
+        super().__init__(plant, frame, axes, kinematics)
+        self.state_port = self.DeclareVectorOutputPort(
+            "state",
+            2 * len(axes),
+            self._calc_state,
+            prerequisites_of_calc={self.plant_state_port.ticket()},
+        )
 
     def _calc_state(self, context, output: BasicVector) -> None:
-        position, jacobian = self._position_and_jacobian(context)
-        velocity = jacobian @ self._plant.GetVelocities(self._plant_context)
-        output.SetFromVector(np.concatenate([position, velocity]))
+        position, jacobian, joint_velocity = self._position_and_jacobian(context)
+        output.SetFromVector(np.concatenate([position, jacobian @ joint_velocity]))
 
 
 class CartesianForceToJointTorque(_PlantKinematics):
@@ -72,8 +118,9 @@ class CartesianForceToJointTorque(_PlantKinematics):
         limit: ForceLimit | None = ForceLimit(),
         axes: tuple[int, ...] = PLANE,
         model_instance: ModelInstanceIndex | None = None,
+        kinematics: FrameKinematics | None = None,
     ) -> None:
-        super().__init__(plant, frame, axes)
+        super().__init__(plant, frame, axes, kinematics)
         self._limit = limit
         self._model_instance = model_instance
         size = (
@@ -82,7 +129,12 @@ class CartesianForceToJointTorque(_PlantKinematics):
             else plant.num_velocities(model_instance)
         )
         self.force_port = self.DeclareVectorInputPort("force", len(axes))
-        self.torque_port = self.DeclareVectorOutputPort("torque", size, self._calc_torque)
+        self.torque_port = self.DeclareVectorOutputPort(
+            "torque",
+            size,
+            self._calc_torque,
+            prerequisites_of_calc={self.force_port.ticket(), self.plant_state_port.ticket()},
+        )
         self.fault_port = self.DeclareVectorOutputPort(
             "fault", 1, self._calc_fault, prerequisites_of_calc={self.force_port.ticket()}
         )
@@ -94,7 +146,7 @@ class CartesianForceToJointTorque(_PlantKinematics):
                 output.SetFromVector(np.zeros(output.size()))
                 return
             force = self._limit.clamp(force)
-        _, jacobian = self._position_and_jacobian(context)
+        jacobian = self._position_and_jacobian(context)[1]
         torque = jacobian.T @ force
         if self._model_instance is not None:
             torque = self._plant.GetVelocitiesFromArray(self._model_instance, torque)

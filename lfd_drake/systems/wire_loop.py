@@ -7,7 +7,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import LeafSystem
 
-from lfd_drake.systems.geometry import distance_to_segments
+from lfd_drake.systems.geometry import Segments, distance_to_segments
 from lfd_drake.systems.ports import declare_state_slice_output
 
 
@@ -28,6 +28,7 @@ class WireLoopMonitor(LeafSystem):
         if not loop_radius > 0.0:
             raise ValueError(f"loop_radius must be > 0, got {loop_radius}")
         self.loop_radius = loop_radius
+        self._segments = Segments(self.wire[:-1], self.wire[1:])
         n = self.wire.shape[1]
         self._n = n
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
@@ -41,7 +42,7 @@ class WireLoopMonitor(LeafSystem):
     def _update(self, context, discrete_state) -> None:
         touches, touching, farthest = context.get_discrete_state(self._state).CopyToVector()
         x = self.end_effector_state_port.Eval(context)[: self._n]
-        distance = float(distance_to_polyline(x, self.wire)[0])
+        distance = float(self._segments.distance(x)[0])
         now = distance >= self.loop_radius
         discrete_state.set_value(
             self._state,

@@ -47,3 +47,19 @@ def test_small_and_degenerate_variability_is_capped_at_k_max():
 def test_bad_parameters_are_rejected(field, value):
     with pytest.raises(ValueError, match=field):
         TnvicParameters(**{field: value})
+
+
+def test_one_time_and_batch_paths_agree():
+    rng = np.random.default_rng(0)
+    parameters = TnvicParameters()
+    for _ in range(500):
+        factor = rng.normal(size=(2, 2)) * rng.choice([1e-4, 1e-3, 1e-2])
+        covariance = factor @ factor.T if rng.random() > 0.1 else 1e-4 * np.outer([1, 2], [1, 2])
+        theta = rng.uniform(0.0, 2.0 * np.pi)
+        frame = np.array([[np.cos(theta), np.sin(theta)], [-np.sin(theta), np.cos(theta)]])
+        one = tnvic_schedule(covariance, frame, parameters)
+        batch = tnvic_schedule(covariance[None], frame[None], parameters)
+        np.testing.assert_allclose(one.standard_deviation, batch.standard_deviation[0], atol=1e-8)
+        np.testing.assert_allclose(one.stiffness, batch.stiffness[0], rtol=1e-9)
+        np.testing.assert_allclose(one.damping, batch.damping[0], rtol=1e-9)
+        np.testing.assert_array_equal(one.capped, batch.capped[0])
