@@ -22,7 +22,12 @@ class StiffWall(LeafSystem):
         self.stiffness = stiffness
         self.damping = damping
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+        self.force_port = self.DeclareVectorOutputPort(
+            "force",
+            2,
+            self._calc_force,
+            prerequisites_of_calc={self.end_effector_state_port.ticket()},
+        )
 
     def _calc_force(self, context, output: BasicVector) -> None:
         state = self.end_effector_state_port.Eval(context)
@@ -53,4 +58,5 @@ class ViscousEnvironment(LeafSystem):
             lambda context, output: output.SetFromVector(
                 -self.damping * self.end_effector_state_port.Eval(context)[self._n :]
             ),
+            prerequisites_of_calc={self.end_effector_state_port.ticket()},
         )

@@ -22,12 +22,20 @@ def _saturate(force: NDArray[np.float64], max_norm: float) -> NDArray[np.float64
 
 
 class _Human(LeafSystem):
-    """Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2)."""
+    """Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2), a function of that
+    state and, when ``uses_time``, of time (so the integrator's stages reuse it)."""
+
+    uses_time = True
 
     def __init__(self) -> None:
         super().__init__()
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+        prerequisites = {self.end_effector_state_port.ticket()}
+        if self.uses_time:
+            prerequisites.add(self.time_ticket())
+        self.force_port = self.DeclareVectorOutputPort(
+            "force", 2, self._calc_force, prerequisites_of_calc=prerequisites
+        )
 
     def _calc_force(self, context, output: BasicVector) -> None:
         state = self.end_effector_state_port.Eval(context)
@@ -175,6 +183,8 @@ class Spring:
 class SpringArrayPatient(_Human):
     """A child with muscle stiffness and poor coordination as a passive spring array
     (thesis §3.4, fig. 3.6(c); SPEC §7), plus viscous arm damping ``−b ẋ``."""
+
+    uses_time = False
 
     def __init__(self, springs: tuple[Spring, ...], arm_damping: float = 5.0) -> None:
         super().__init__()

@@ -94,6 +94,7 @@ class VelocityFieldController(LeafSystem):
         self._n = n
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
         self._last_key, self._last_terms = None, None
+        self._last_position, self._last_desired = None, None
         self._tank = self.DeclareContinuousState(BasicVector([parameters.initial_level]))
         self.force_port = self.DeclareVectorOutputPort("force", n, self._calc_force)
         self.tank_level_port = self.DeclareVectorOutputPort(
@@ -142,7 +143,7 @@ class VelocityFieldController(LeafSystem):
     def _compute_terms(self, state, level: float):
         p, n = self.parameters, self._n
         x, velocity = state[:n], state[n:]
-        desired = self.field.desired_velocity(x)
+        desired = self._desired_velocity(x)
         speed = float(np.linalg.norm(desired))
         # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
         blend = _step(speed, 0.0, p.speed_band)
@@ -163,6 +164,14 @@ class VelocityFieldController(LeafSystem):
         stored = alpha * float(velocity @ damped)
         spent = beta * (p.normal_damping + blend * (p.tangential_damping - p.normal_damping)) * z
         return force, stored, spent, desired
+
+    def _desired_velocity(self, x):
+        """ẋ_d(x), reused while x is unchanged (the integrator's stages within one plant
+        step change only the tank level)."""
+        key = x.tobytes()
+        if key != self._last_position:
+            self._last_position, self._last_desired = key, self.field.desired_velocity(x)
+        return self._last_desired
 
     def _calc_force(self, context, output: BasicVector) -> None:
         terms = self._terms(context)
