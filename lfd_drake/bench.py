@@ -87,9 +87,10 @@ def closed_loop(repeats: int) -> list[Figure]:
         config4, demonstrations=3, simulation=replace(config4.simulation, trial_duration=duration)
     )
     result = ch4.run(replace(config4, assisted_trials=0, worst_case_force=0.0))
-    gmm, gmr, time_range, _ = learn(
+    model = learn(
         [log for log in result.logs.values() if log.kind == "demonstration"], config4.learning, 0
     )
+    gmr, time_range = model.gmr, model.time_range
     config5, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
     config5 = replace(config5, simulation=replace(config5.simulation, trial_duration=duration))
     fields = ch5.learn_fields(ch5.demonstrate(config5, np.random.default_rng(0)), config5)

@@ -5,6 +5,7 @@ The last dimension of the mixture is the input (time); the others are the output
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -73,6 +74,20 @@ class Gmr:
             outer(centred, self._gain) + outer(self._gain, centred),
             outer(self._gain, self._gain),
         )
+        # One time t: every output is v @ B with v = [h, h o, h o², ḣ, ḣ o] (5K,) and
+        # B (5K, 2n + n²) holding the blocks above: columns [μ̂ − c, dμ̂/dt, E[x xᵀ] − c cᵀ].
+        zero_n, zero_nn = np.zeros((k, n)), np.zeros((k, n * n))
+        zeroth, first, second = self._second_moment
+        self._one_time_blocks = np.block(
+            [
+                [centred, self._gain, zeroth],
+                [self._gain, zero_n, first],
+                [zero_n, zero_n, second],
+                [zero_n, centred, zero_nn],
+                [zero_n, self._gain, zero_nn],
+            ]
+        )
+        self._half_inverse_var_t = 0.5 / self._var_t
 
     def _times(self, t: ArrayLike) -> tuple[NDArray[np.float64], bool]:
         times = np.asarray(t, dtype=np.float64)
@@ -117,6 +132,8 @@ class Gmr:
         """(μ̂, dμ̂/dt, Σ̂) at once, sharing the responsibilities: what a moving target needs."""
         if method not in ("exact", "thesis"):
             raise ValueError(f"method must be 'exact' or 'thesis', got {method!r}")
+        if method == "exact" and isinstance(t, float) and math.isfinite(t):
+            return self._evaluate_one(t)
         times, scalar = self._times(t)
         h, offset = self._responsibilities(times)
         h_offset = h * offset
@@ -138,6 +155,23 @@ class Gmr:
         if scalar:
             return mean[0], derivative[0], covariance[0]
         return mean, derivative, covariance
+
+    def _evaluate_one(self, t: float):
+        """:meth:`evaluate` at one time, exact covariance, as one (5K,) @ (5K, ·) product."""
+        offset = t - self._mean_t
+        log_h = self._log_prior - self._half_inverse_var_t * offset * offset
+        h = np.exp(log_h - log_h.max())
+        h /= h.sum()
+        h_offset = h * offset
+        a = offset / self._var_t  # −a_i of mean_derivative's docstring
+        dh = h * (h @ a - a)
+        n = self.n_outputs
+        out = np.concatenate([h, h_offset, h_offset * offset, dh, dh * offset]) @ (
+            self._one_time_blocks
+        )
+        centred_mean = out[:n]
+        covariance = out[2 * n :].reshape(n, n) - np.outer(centred_mean, centred_mean)
+        return centred_mean + self._centre, out[n : 2 * n], covariance
 
     @classmethod
     def from_gmm(cls, gmm) -> Gmr:

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
-from lfd_drake.learning.kernel import normalised_weights
+from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
 
 
 @dataclass(frozen=True)
@@ -86,6 +86,14 @@ class PotentialField:
         self.sigma = float(sigma)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
+        # For one x: U = Σ w̃ᵢ (cᵢ − x·Kᵢxᵢ + ½ xᵀKᵢx) with cᵢ = u0ᵢ + ½ xᵢᵀKᵢxᵢ, set up once.
+        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
+        self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
+        self._stiffness_rows = self.stiffness.reshape(-1, self.dimension)  # (M n, n)
+        self._stiffness_samples = np.einsum("mij,mj->mi", self.stiffness, self.samples)
+        self._constant = self.u0 + 0.5 * np.einsum(
+            "mi,mi->m", self.samples, self._stiffness_samples
+        )
         nearest = int(np.argmin(np.linalg.norm(self.samples - self.target, axis=1)))
         self.residual_force = float(np.linalg.norm(self.force(self.target)))
         # Near x*, F ≈ F(x*) − K*(x − x*): the equilibrium moves by K*⁻¹ F(x*).
@@ -103,7 +111,11 @@ class PotentialField:
 
     def potential_and_force(self, x) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """U(x) (5.9) and F_pot(x) = −∇U(x) (5.16) for ``x (n,)`` or ``(N, n)``."""
+        if isinstance(x, np.ndarray) and x.shape == (self.dimension,) and x.dtype == float:
+            return self._at_one_point(x)
         points, single = self._points(x)
+        if single:
+            return self._at_one_point(points[0])
         weights, _ = normalised_weights(points, self.samples, self.sigma)
         offsets = points[:, None, :] - self.samples[None]  # (N, M, n)
         spring = np.einsum("mij,nmj->nmi", self.stiffness, offsets)  # K^i (x − x^i)
@@ -115,6 +127,19 @@ class PotentialField:
         if single:
             return potential[0], -gradient[0]
         return potential, -gradient
+
+    def _at_one_point(self, x: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
+        """The same at one point with (M,)-sized products only; since Σ w̃ᵢ (uᵢ − U) = 0,
+        Σ w̃ᵢ (uᵢ − U)(x − xᵢ) = −Σ w̃ᵢ (uᵢ − U) xᵢ."""
+        weights, _ = self._kernel.weights(x)
+        stiffness_x = (self._stiffness_rows @ x).reshape(-1, self.dimension)  # Kᵢ x
+        spring = stiffness_x - self._stiffness_samples  # Kᵢ (x − xᵢ)
+        u = self._constant - self._stiffness_samples @ x + 0.5 * (stiffness_x @ x)
+        potential = weights @ u
+        force = -(weights @ spring) - ((weights * (u - potential)) @ self.samples) * (
+            self._inverse_sigma_squared
+        )
+        return float(potential), force
 
     def potential(self, x):
         return self.potential_and_force(x)[0]

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.learning.arc_length import Demonstration
-from lfd_drake.learning.kernel import normalised_weights
+from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
 
 
 def transition(distance, lim: float):
@@ -28,6 +30,7 @@ class VelocityField:
         self.sigma, self.lim = float(sigma), float(lim)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
+        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
 
     @classmethod
     def from_demonstrations(cls, resampled: list[Demonstration], sigma: float, lim: float):
@@ -39,6 +42,8 @@ class VelocityField:
 
     def desired_velocity(self, x) -> NDArray[np.float64]:
         """ẋ_d for ``x (n,)`` or ``(N, n)``."""
+        if np.ndim(x) == 1:
+            return self._at_one_point(np.asarray(x, dtype=float))
         points = np.atleast_2d(np.asarray(x, dtype=float))
         weights, squared = normalised_weights(points, self.samples, self.sigma)
         distance = np.sqrt(squared.min(axis=1))
@@ -46,3 +51,14 @@ class VelocityField:
         taper = to_target * to_target * (3.0 - 2.0 * to_target)  # smoothstep: 0 at the target
         velocity = (transition(distance, self.lim) * taper)[:, None] * (weights @ self.velocities)
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
+
+    def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        weights, squared = self._kernel.weights(x)
+        offset = x - self.target
+        to_target = min(math.sqrt(offset @ offset) / self.lim, 1.0)
+        taper = to_target * to_target * (3.0 - 2.0 * to_target)
+        # Π (5.19) in scalar arithmetic
+        transition_value = 0.5 - 0.5 * math.tanh(
+            6.0 * (math.sqrt(squared) - 0.5 * self.lim) / self.lim
+        )
+        return (transition_value * taper) * (weights @ self.velocities)

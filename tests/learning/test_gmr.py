@@ -41,6 +41,16 @@ def test_array_queries_match_scalar_queries():
         np.testing.assert_allclose(model.mean_derivative(times)[i], model.mean_derivative(t))
 
 
+@pytest.mark.parametrize("d", [2, 3, 4])
+def test_one_time_path_matches_the_batch_path(d):
+    model = Gmr(*random_model(np.random.default_rng(d), 6, d))
+    times = np.concatenate([np.linspace(-50.0, 60.0, 301), model.means[:, -1]])
+    batch = model.evaluate(times)
+    for i, t in enumerate(times):
+        for one, many in zip(model.evaluate(float(t)), batch, strict=True):
+            np.testing.assert_allclose(one, many[i], rtol=1e-9, atol=1e-12)
+
+
 @pytest.mark.parametrize("seed", range(3))
 def test_derivative_agrees_with_central_difference(seed):
     model = Gmr(*random_model(np.random.default_rng(seed), 5, 3))

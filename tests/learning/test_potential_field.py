@@ -152,3 +152,21 @@ def test_knot_interpolation_is_linear_and_exact_at_the_knots():
     np.testing.assert_allclose(matrix.sum(axis=1), 1.0)
     np.testing.assert_allclose(matrix @ np.array([0.0, 1.0, 2.0, 3.0]), np.linspace(0, 3, 7))
     np.testing.assert_array_equal(_knot_interpolation(5, 5).toarray(), np.eye(5))
+
+
+def test_one_point_path_matches_the_batch_path(learned):
+    _, _, field = learned
+    rng = np.random.default_rng(3)
+    points = np.vstack(
+        [
+            rng.uniform([-0.15, -0.05], [0.15, 0.1], (200, 2)),  # around the path
+            rng.uniform(-5.0, 5.0, (20, 2)),  # far from it
+            field.samples[::10],  # on samples
+            field.target[None],
+        ]
+    )
+    potential, force = field.potential_and_force(points)
+    for point, u, f in zip(points, potential, force, strict=True):
+        one_u, one_f = field.potential_and_force(point)
+        assert one_u == pytest.approx(u, rel=1e-10, abs=1e-10)
+        np.testing.assert_allclose(one_f, f, rtol=1e-9, atol=1e-9 * max(1.0, np.abs(f).max()))

@@ -41,3 +41,18 @@ def test_bad_parameters_are_rejected(kwargs, message):
     } | kwargs
     with pytest.raises(ValueError, match=message):
         VelocityField(**arguments)
+
+
+def test_one_point_path_matches_the_batch_path(field):
+    rng = np.random.default_rng(3)
+    points = np.vstack(
+        [
+            rng.uniform([-0.15, -0.05], [0.15, 0.1], (200, 2)),
+            rng.uniform(-5.0, 5.0, (20, 2)),
+            field.samples[::10],
+            field.target[None],
+        ]
+    )
+    batch = field.desired_velocity(points)
+    one = np.array([field.desired_velocity(point) for point in points])
+    np.testing.assert_allclose(one, batch, atol=1e-9)
