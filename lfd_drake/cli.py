@@ -181,7 +181,9 @@ def _add_learn_parser(commands) -> None:
             formatter_class=argparse.RawDescriptionHelpFormatter,
         )
         kind.add_argument("logs", nargs="+", metavar="LOGS", help="files, folders or lasa:<Shape>")
-        kind.add_argument("-o", "--out", type=Path, required=True, metavar="FILE.npz")
+        kind.add_argument(
+            "-o", "--out", type=Path, required=True, metavar="FILE.npz", help="model file to write"
+        )
         if name == "gmr":
             kind.add_argument("--min-components", type=int, default=1, help="smallest K (1)")
             kind.add_argument("--max-components", type=int, default=12, help="largest K (12)")
@@ -196,11 +198,16 @@ def _add_learn_parser(commands) -> None:
             )
             kind.add_argument("--seed", type=int, default=0, help="EM initialisation seed (0)")
         else:
-            kind.add_argument("--min-stiffness", type=float, default=200.0, help="K_min, N/m")
-            kind.add_argument("--max-stiffness", type=float, default=600.0, help="K_max, N/m")
-            kind.add_argument("--sigma", type=float, default=0.02, help="kernel width σ, m")
-            kind.add_argument("--lim", type=float, default=0.03, help="Lim of (5.18), m")
-            kind.add_argument("--samples", type=int, default=100, help="M per demonstration")
+            for flag, default, text in (
+                ("--min-stiffness", 200.0, "K_min of (5.13), N/m"),
+                ("--max-stiffness", 600.0, "K_max of (5.13), N/m"),
+                ("--sigma", 0.02, "kernel width σ of (5.10), m"),
+                ("--lim", 0.03, "Lim of the velocity field's transition (5.19), m"),
+            ):
+                kind.add_argument(flag, type=float, default=default, help=f"{text} ({default:g})")
+            kind.add_argument(
+                "--samples", type=int, default=100, help="M, arc-length samples per trial (100)"
+            )
 
 
 REPORT_HELP = """\

@@ -1,6 +1,7 @@
 import pytest
 
 from lfd_drake.cli import main
+from lfd_drake.scenarios import DIAGRAMS
 
 
 def test_missing_config_is_one_clear_line_and_exit_code_2(tmp_path, capsys):
@@ -24,3 +25,56 @@ def test_help_describes_the_outputs(capsys):
     assert exit_info.value.code == 0
     text = capsys.readouterr().out
     assert "result.json" in text and "--meshcat" in text and "--seed" in text
+
+
+def test_workflow_usage_errors_are_one_line_with_exit_code_2(tmp_path, capsys):
+    logs = tmp_path / "logs.csv"
+    logs.write_text("t,x1,x2\n0,0,0\n1,1,0\n2,2,0\n")
+    cases = [
+        (["learn", "gmr", str(logs), "-o", str(tmp_path / "absent" / "m.npz")], "does not exist"),
+        (["learn", "gmr", str(logs), "-o", str(tmp_path / "m.txt")], "must end in .npz"),
+        (
+            [
+                "run",
+                str(DIAGRAMS / "ch4_tnvic_gaps.yaml"),
+                "--out",
+                str(tmp_path / "r"),
+                "--model",
+                str(tmp_path / "absent.npz"),
+            ],
+            "no such model file",
+        ),
+        (
+            [
+                "run",
+                str(DIAGRAMS / "ch4_tnvic_gaps.yaml"),
+                "--out",
+                str(tmp_path / "r"),
+                "--realtime-rate",
+                "1",
+            ],
+            "--realtime-rate needs --meshcat",
+        ),
+        (["report", str(tmp_path / "nowhere")], "no such folder"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and message in err[0] and "Traceback" not in err[0]
+    assert not (tmp_path / "r").exists()
+
+
+def test_every_command_has_help(capsys):
+    for argv in (
+        ["run"],
+        ["learn"],
+        ["learn", "gmr"],
+        ["learn", "potential"],
+        ["report"],
+        ["sweep"],
+        ["bench"],
+    ):
+        with pytest.raises(SystemExit) as done:
+            main([*argv, "--help"])
+        assert done.value.code == 0
+        assert len(capsys.readouterr().out) > 400
