@@ -137,3 +137,13 @@ def test_missing_file_empty_folder_and_mixed_dimensions(tmp_path):
     space = write(tmp_path, "space.csv", "t,x1,x2,x3\n0,0,0,0\n1,1,1,1\n2,2,2,2\n")
     with pytest.raises(DemonstrationFileError, match="same dimension"):
         read_demonstrations([flat, space])
+
+
+def test_npz_with_a_trial_column_holds_several_trials(tmp_path):
+    t = np.tile(np.linspace(0.0, 1.0, 6), 2)
+    path = tmp_path / "two.npz"
+    np.savez(path, t=t, x1=t, x2=-t, f1=0 * t, f2=0 * t, trial=np.repeat(["a", "b"], 6))
+    first, second = read_demonstrations([path])
+    assert first.name.endswith("trial 'a'") and second.name.endswith("trial 'b'")
+    np.testing.assert_allclose(second.velocities, np.tile([1.0, -1.0], (6, 1)), atol=1e-12)
+    assert first.demonstration().forces.shape == (6, 2)
