@@ -12,9 +12,13 @@ from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios import ch5_fields as ch5
 from lfd_drake.scenarios import load_experiment
-from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
+from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat, Tunable, table_3_1_scale_tunable
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, start_meshcat
+from lfd_drake.systems.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+)
 
 DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
 # A Stop click as the browser sends it (msgpack of {"type": "button", "name": "Stop"}).
@@ -121,3 +125,25 @@ def test_stop_button_ends_the_trial(meshcat, ch4_setup):
             gmr_source=source,
             visualizer=MovesSliders(meshcat, stop=True),
         )
+
+
+@pytest.mark.parametrize("ordering", ["T<N", "N<T"])
+def test_s_slider_gives_the_table_3_1_set_at_the_new_scale(ordering):
+    impedance = TangentialNormalImpedance(ImpedanceParameters.table_3_1(ordering, 2.0))
+    (s_slider,) = table_3_1_scale_tunable(impedance)
+    assert s_slider.value == pytest.approx(2.0)
+    s_slider.apply(4.0)
+    expected = ImpedanceParameters.table_3_1(ordering, 4.0)
+    for name in ("mass", "damping", "stiffness"):
+        np.testing.assert_allclose(getattr(impedance.parameters, name), getattr(expected, name))
+    # the running system's per-axis discretisation follows
+    for ours, theirs in zip(
+        impedance._axes, TangentialNormalImpedance(expected)._axes, strict=True
+    ):
+        for a, b in zip(ours, theirs, strict=True):
+            np.testing.assert_allclose(a, b)
+
+
+def test_tunable_values_outside_the_slider_are_rejected():
+    with pytest.raises(ValueError, match="outside"):
+        Tunable("k", 0.0, 1.0, 0.1, 2.0, lambda value: None)
