@@ -226,6 +226,26 @@ def _report(args) -> int:
     return 0
 
 
+INSPECT_HELP = """\
+Print what a model file from `lfd-drake learn` holds: its kind and format version, the
+sources and parameters it was learned from, and its main numbers (GMR: K and the BIC of
+every K tried, the time range; field: M, σ, K_min/K_max, the residual force at the target).
+With --plot FILE.png, also draw it on the x1-x2 plane (the GMR mean with its 3σ tube over
+the samples, or the potential and velocity fields over the demonstrated path).
+"""
+
+
+def _inspect(args) -> int:
+    from lfd_drake.files import load_model
+    from lfd_drake.model_summary import describe, plot_model
+
+    model = load_model(args.model)
+    print(describe(model))
+    if args.plot is not None:
+        print(f"picture: {plot_model(model, args.plot)}")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -264,6 +284,14 @@ def _parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
     _add_learn_parser(commands)
+    inspect = commands.add_parser(
+        "inspect",
+        help="print (and plot) what a learned model file holds",
+        description=INSPECT_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    inspect.add_argument("model", type=Path, metavar="FILE.npz", help="a model file")
+    inspect.add_argument("--plot", type=Path, default=None, metavar="FILE.png")
     report = commands.add_parser(
         "report",
         help="write index.html with the figures and replays of a run folder",
@@ -351,15 +379,20 @@ def _run(args) -> int:
     return 0 if summary["passed"] else 1
 
 
-COMMANDS = {"bench": _bench, "learn": _learn, "report": _report, "run": _run, "sweep": _sweep}
+COMMANDS = {
+    "bench": _bench,
+    "inspect": _inspect,
+    "learn": _learn,
+    "report": _report,
+    "run": _run,
+    "sweep": _sweep,
+}
 
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
-        return {"bench": _bench, "sweep": _sweep, "run": _run, "learn": _learn, "report": _report}[
-            args.command
-        ](args)
+        return COMMANDS[args.command](args)
     except ValueError as error:  # ConfigError and input validation: one clear line
         print(f"lfd-drake: error: {error}", file=sys.stderr)
         return 2

@@ -4,42 +4,20 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
-from lfd_drake.scenarios.plotting import figure, save
+from lfd_drake.scenarios.plotting import draw_fields, figure, save
 
 
 def write_figures(result, config, out_dir: Path) -> list[str]:
     names = []
     fields = next(iter(result.fields.values()))
     demo = result.demonstration
-    path = fields.resampled.positions
-    low, high = path.min(axis=0) - 0.05, path.max(axis=0) + 0.05
-    grid = np.stack(
-        np.meshgrid(np.linspace(low[0], high[0], 60), np.linspace(low[1], high[1], 45)), -1
-    )
-    potential, force = fields.potential.potential_and_force(grid.reshape(-1, 2))
-
     fig, axes = figure(1, 7.0, 5.0)
     ax = axes[0, 0]
-    ax.contourf(grid[..., 0], grid[..., 1], potential.reshape(grid.shape[:2]), 30, cmap="Blues_r")
-    direction = force / np.maximum(np.linalg.norm(force, axis=1, keepdims=True), 1e-12)
-    arrows = grid.reshape(-1, 2)[::3], direction[::3]
-    ax.quiver(*arrows[0].T, *arrows[1].T, color="grey", angles="xy", scale=40, width=0.002)
-    ax.plot(*path.T, color="tab:red", lw=2, label="demonstration")
-    velocity = fields.resampled.velocities
-    ax.quiver(
-        path[::6, 0], path[::6, 1], velocity[::6, 0], velocity[::6, 1], color="tab:red", scale=1.0
-    )
+    draw_fields(ax, fields)
     for name, log in result.logs.items():
         ax.plot(*log.position.T, lw=1, label=name)
-    ax.set_aspect("equal")
     ax.legend(fontsize=7)
-    ax.set(
-        title="Learned potential field, velocity field and assisted trials",
-        xlabel="x₁ (m)",
-        ylabel="x₂ (m)",
-    )
+    ax.set_title("Learned potential field, velocity field and assisted trials")
     names.append(save(fig, out_dir / "fig5_8_fields.png"))
 
     fig, axes = figure(3)

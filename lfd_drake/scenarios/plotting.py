@@ -48,3 +48,37 @@ def save(fig, path) -> str:
 
 def figure(ncols: int, width: float = 5.0, height: float = 4.0):
     return plt.subplots(1, ncols, figsize=(width * ncols, height), squeeze=False)
+
+
+def draw_fields(ax, field_model, margin: float = 0.05) -> None:
+    """A field model's potential U (filled contours), the direction of F_pot (grey arrows)
+    and its first demonstration with the demonstrated velocity (red), on the x₁–x₂ plane."""
+    path = field_model.resampled.positions
+    low, high = path.min(axis=0) - margin, path.max(axis=0) + margin
+    grid = np.stack(
+        np.meshgrid(np.linspace(low[0], high[0], 60), np.linspace(low[1], high[1], 45)), -1
+    )
+    potential, force = field_model.potential.potential_and_force(grid.reshape(-1, 2))
+    ax.contourf(grid[..., 0], grid[..., 1], potential.reshape(grid.shape[:2]), 30, cmap="Blues_r")
+    direction = force / np.maximum(np.linalg.norm(force, axis=1, keepdims=True), 1e-12)
+    arrows = grid.reshape(-1, 2)[::3], direction[::3]
+    ax.quiver(*arrows[0].T, *arrows[1].T, color="grey", angles="xy", scale=40, width=0.002)
+    ax.plot(*path.T, color="tab:red", lw=2, label="demonstration")
+    velocity = field_model.resampled.velocities
+    ax.quiver(
+        path[::6, 0], path[::6, 1], velocity[::6, 0], velocity[::6, 1], color="tab:red", scale=1.0
+    )
+    ax.set_aspect("equal")
+    ax.set(xlabel="x₁ (m)", ylabel="x₂ (m)")
+
+
+def draw_gmr_tube(ax, gmr_model, n_std: float = 3.0, every: int = 10) -> None:
+    """A GMR model on the x₁–x₂ plane: its samples, the mean μ̂(t) and n-σ ellipses of Σ̂(t)."""
+    times = np.linspace(*gmr_model.time_range, 500)
+    mean, _, covariance = gmr_model.gmr.evaluate(times, gmr_model.covariance)
+    ax.plot(*gmr_model.data[:, :2].T, ".", color="grey", ms=1, alpha=0.5, label="samples")
+    for i in range(0, len(times), every):
+        covariance_ellipse(ax, mean[i], covariance[i], n_std, alpha=0.15, color="tab:blue", lw=0)
+    ax.plot(*mean.T, color="navy", label=f"GMR mean and {n_std:g}σ")
+    ax.set_aspect("equal")
+    ax.set(xlabel="x₁ (m)", ylabel="x₂ (m)")
