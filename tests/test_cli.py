@@ -67,6 +67,7 @@ def test_workflow_usage_errors_are_one_line_with_exit_code_2(tmp_path, capsys):
 def test_every_command_has_help(capsys):
     for argv in (
         ["run"],
+        ["inspect"],
         ["learn"],
         ["learn", "gmr"],
         ["learn", "potential"],
