@@ -7,6 +7,7 @@ The machine is shared and noisy: read the ratios, not single numbers.
 from __future__ import annotations
 
 import gc
+import itertools
 import resource
 import statistics
 import time
@@ -182,12 +183,16 @@ def fields(repeats: int) -> list[Figure]:
             velocity = VelocityField.from_demonstrations(
                 [resample_by_arc_length(demo, m)], 0.02, 0.03
             )
-            x = np.array([0.01, 0.05])
-            query = _per_call(
-                lambda u=potential, v=velocity, x=x: (u.force(x), v.desired_velocity(x)),
-                500,
-                repeats,
-            )
+            # A new x at every call (as in a control loop), near the demonstrated path.
+            offsets = np.random.default_rng(0).normal(0.0, 0.01, (499, 2))
+            along = np.linspace(0, len(demo.positions) - 1, 499).astype(int)
+            points = itertools.cycle(list(demo.positions[along] + offsets))
+
+            def both(u=potential, v=velocity, points=points):
+                x = next(points)
+                return u.force(x), v.desired_velocity(x)
+
+            query = _per_call(both, 500, repeats)
             figures.append(
                 Figure.at_most(
                     f"field query (force + desired velocity), M = {m}",

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
+import weakref
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -25,16 +28,38 @@ def normalised_weights(
 class KernelAtOnePoint:
     """w̃(x) for one ``x (n,)`` against fixed ``samples (M, n)``: the same weights as
     :func:`normalised_weights`, by ‖x − xᵢ‖² = ‖xᵢ‖² − 2 xᵢ·x + ‖x‖² with ‖xᵢ‖² set up once
-    (the ‖x‖² term cancels in the normalisation). What a 1 kHz controller asks for."""
+    (the ‖x‖² term cancels in the normalisation). What a 1 kHz controller asks for.
+
+    :meth:`shared` gives every field over the same samples and σ one instance, which keeps
+    the weights of the last x: the potential and velocity fields learned from one
+    demonstration ask at the same x in each control step.
+    """
+
+    _instances: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
 
     def __init__(self, samples: NDArray[np.float64], sigma: float) -> None:
         self.samples = samples
         self._squared_norms = np.einsum("mi,mi->m", samples, samples)
         self._scale = 1.0 / (2.0 * sigma * sigma)
+        self._last_key, self._last = None, None
+
+    @classmethod
+    def shared(cls, samples: NDArray[np.float64], sigma: float) -> KernelAtOnePoint:
+        samples = np.ascontiguousarray(samples, dtype=np.float64)
+        key = (float(sigma), samples.shape, hashlib.blake2b(samples.tobytes()).digest())
+        kernel = cls._instances.get(key)
+        if kernel is None:
+            kernel = cls(samples, sigma)
+            cls._instances[key] = kernel
+        return kernel
 
     def weights(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
-        """(w̃ ``(M,)``, the squared distance to the nearest sample)."""
+        """(w̃ ``(M,)``, the squared distance to the nearest sample); not to be modified."""
+        key = x.tobytes()
+        if key == self._last_key:
+            return self._last
         shifted = self._squared_norms - 2.0 * (self.samples @ x)
         nearest = shifted.min()
         w = np.exp((nearest - shifted) * self._scale)
-        return w / w.sum(), max(float(nearest + x @ x), 0.0)
+        self._last_key, self._last = key, (w / w.sum(), max(float(nearest + x @ x), 0.0))
+        return self._last

@@ -87,7 +87,7 @@ class PotentialField:
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
         # For one x: U = Σ w̃ᵢ (cᵢ − x·Kᵢxᵢ + ½ xᵀKᵢx) with cᵢ = u0ᵢ + ½ xᵢᵀKᵢxᵢ, set up once.
-        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
+        self._kernel = KernelAtOnePoint.shared(self.samples, self.sigma)
         self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
         self._stiffness_rows = self.stiffness.reshape(-1, self.dimension)  # (M n, n)
         self._stiffness_samples = np.einsum("mij,mj->mi", self.stiffness, self.samples)
