@@ -107,12 +107,10 @@ run leaves nothing behind. Use it with `lfd-drake run CONFIG --model FILE`.
 
 def _learn(args) -> int:
     from lfd_drake.files import read_demonstrations, save_model
+    from lfd_drake.files.model_file import check_model_path
     from lfd_drake.learned_models import TimedDemonstration, learn_field_model, learn_gmr_model
 
-    if args.out.suffix != ".npz":
-        raise ValueError(f"-o {args.out}: a model file must end in .npz")
-    if not args.out.parent.is_dir():
-        raise ValueError(f"-o {args.out}: folder {args.out.parent} does not exist")
+    check_model_path(args.out)  # before the learning, which can take a while
     logs = read_demonstrations(args.logs)
     sources = [str(source) for source in args.logs]
     print(f"read {len(logs)} demonstration(s), {logs[0].dimension}-D", file=sys.stderr)

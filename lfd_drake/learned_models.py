@@ -76,6 +76,17 @@ class FieldModel:
     def dimension(self) -> int:
         return int(self.potential.dimension)
 
+    def relearned(self, min_stiffness: float, max_stiffness: float) -> FieldModel:
+        """The same demonstrations learned again with other K_min, K_max (5.13)."""
+        p = self.parameters
+        parameters = PotentialFieldParameters(
+            min_stiffness=min_stiffness,
+            max_stiffness=max_stiffness,
+            sigma=p["sigma"],
+            samples=p["samples"],
+        )
+        return learn_field_model(self.demonstrations, parameters, p["lim"], p["sources"])
+
 
 def time_samples(
     times: NDArray[np.float64], positions: NDArray[np.float64], period: float

@@ -31,13 +31,19 @@ class ModelFileError(ValueError):
     """A model file that cannot be used; the message names the file and the problem."""
 
 
-def save_model(model: GmrModel | FieldModel, path: str | Path) -> Path:
-    """Write ``model`` to ``path`` (``.npz``) atomically; return the path."""
+def check_model_path(path: str | Path) -> Path:
+    """Where a model can be saved: a ``.npz`` name in an existing folder."""
     path = Path(path)
     if path.suffix != ".npz":
         raise ModelFileError(f"{path}: a model file must end in .npz")
     if not path.parent.is_dir():
         raise ModelFileError(f"{path}: folder {path.parent} does not exist")
+    return path
+
+
+def save_model(model: GmrModel | FieldModel, path: str | Path) -> Path:
+    """Write ``model`` to ``path`` (``.npz``) atomically; return the path."""
+    path = check_model_path(path)
     arrays = {
         "format": np.array(FORMAT),
         "format_version": np.array(FORMAT_VERSION),

@@ -111,8 +111,6 @@ class PotentialField:
 
     def potential_and_force(self, x) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """U(x) (5.9) and F_pot(x) = −∇U(x) (5.16) for ``x (n,)`` or ``(N, n)``."""
-        if isinstance(x, np.ndarray) and x.shape == (self.dimension,) and x.dtype == float:
-            return self._at_one_point(x)
         points, single = self._points(x)
         if single:
             return self._at_one_point(points[0])

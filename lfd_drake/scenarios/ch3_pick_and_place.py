@@ -30,8 +30,8 @@ from lfd_drake.scenarios.common import (
     check_model,
     deviation_metrics,
     learn,
+    run_and_write_experiment,
     therapist_reference,
-    write_run,
 )
 from lfd_drake.scenarios.live_tuning import table_3_1_scale_tunable
 from lfd_drake.scenarios.reference_path import SmoothPath
@@ -499,18 +499,8 @@ def sweep_table(trials: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def run_and_write(
-    config: Ch3Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
-) -> dict:
+def run_and_write(config: Ch3Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, ``table_3_1.md``, figures and replays."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress, model=model)
+    result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
     write_atomically(out_dir / "table_3_1.md", sweep_table(result.summary["trials"]))
-    return write_run(
-        out_dir,
-        result.config,
-        result.summary,
-        result.logs,
-        lambda d: write_figures(result, result.config, d),
-    )
+    return summary

@@ -26,8 +26,8 @@ from lfd_drake.scenarios.common import (
     check_model,
     deviation_metrics,
     learn,
+    run_and_write_experiment,
     therapist_reference,
-    write_run,
 )
 from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
@@ -406,17 +406,7 @@ def run(
 Config = Ch4Config
 
 
-def run_and_write(
-    config: Ch4Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
-) -> dict:
+def run_and_write(config: Ch4Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress, model=model)
-    return write_run(
-        out_dir,
-        result.config,
-        result.summary,
-        result.logs,
-        lambda d: write_figures(result, result.config, d),
-    )
+    result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
+    return summary

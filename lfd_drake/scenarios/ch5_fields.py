@@ -30,7 +30,12 @@ from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field
 from lfd_drake.learning.arc_length import Demonstration
 from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios.ch5_figures import write_figures
-from lfd_drake.scenarios.common import SimulationConfig, TrialLog, check_model, write_run
+from lfd_drake.scenarios.common import (
+    SimulationConfig,
+    TrialLog,
+    check_model,
+    run_and_write_experiment,
+)
 from lfd_drake.scenarios.field_assistance import add_field_assistance
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
@@ -232,13 +237,9 @@ def relearn_with_scale(model: FieldModel, stiffness_scale: float) -> FieldModel:
     if stiffness_scale == 1.0:
         return model
     p = model.parameters
-    parameters = PotentialFieldParameters(
-        min_stiffness=stiffness_scale * p["min_stiffness"],
-        max_stiffness=stiffness_scale * p["max_stiffness"],
-        sigma=p["sigma"],
-        samples=p["samples"],
+    return model.relearned(
+        stiffness_scale * p["min_stiffness"], stiffness_scale * p["max_stiffness"]
     )
-    return learn_field_model(model.demonstrations, parameters, p["lim"], p["sources"])
 
 
 def _demonstration_log(model: FieldModel) -> TrialLog:
@@ -378,6 +379,7 @@ class Ch5Result:
     demonstration: TrialLog
     fields: dict[float, FieldModel]
     logs: dict[str, TrialLog]
+    config: Ch5Config
 
 
 MODEL_KIND = "field"
@@ -436,7 +438,7 @@ def run(
     }
     summary["criteria"] = _criteria(config, trials, logs)
     summary["passed"] = all(summary["criteria"].values())
-    return Ch5Result(summary, demo, fields, logs)
+    return Ch5Result(summary, demo, fields, logs, config)
 
 
 def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) -> dict:
@@ -476,13 +478,7 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
     return checks
 
 
-def run_and_write(
-    config: Ch5Config, out_dir: Path, meshcat=None, progress=None, model=None, realtime_rate=0.0
-) -> dict:
+def run_and_write(config: Ch5Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress, model=model)
-    return write_run(
-        out_dir, config, result.summary, result.logs, lambda d: write_figures(result, config, d)
-    )
+    result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
+    return summary

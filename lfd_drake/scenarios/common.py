@@ -14,6 +14,7 @@ from lfd_drake.files.atomic import write_atomically, write_json
 from lfd_drake.learned_models import GmrModel, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
+from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
 
@@ -156,6 +157,31 @@ def deviation_metrics(log: TrialLog, gmr: Gmr, time_range: tuple[float, float]) 
         "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),
         "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
     }
+
+
+def run_and_write_experiment(
+    run,
+    write_figures,
+    config,
+    out_dir: Path,
+    meshcat=None,
+    progress=None,
+    model=None,
+    realtime_rate: float = 0.0,
+) -> tuple[object, dict]:
+    """``run(config, …)`` with a Meshcat visualizer when given one, then :func:`write_run` with
+    ``write_figures(result, config, out_dir)``; returns (the run's result, the summary)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
+    result = run(config, visualizer=visualizer, progress=progress, model=model)
+    summary = write_run(
+        out_dir,
+        result.config,
+        result.summary,
+        result.logs,
+        lambda d: write_figures(result, result.config, d),
+    )
+    return result, summary
 
 
 def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], figures) -> dict:

@@ -108,24 +108,20 @@ def tnvic_tunables(tnvic) -> list[Tunable]:
 def field_tunables(potential_force, velocity_controller, model) -> list[Tunable]:
     """K_min and K_max (the potential field is learned again from ``model``'s demonstrations
     when they change, ≈ 0.2 s at M = 100) and c_T of the velocity-field controller."""
-    from lfd_drake.learned_models import learn_field_model
-    from lfd_drake.learning.potential_field import PotentialFieldParameters
-
-    p = dict(model.parameters)
+    stiffness = {
+        "min_stiffness": model.parameters["min_stiffness"],
+        "max_stiffness": model.parameters["max_stiffness"],
+    }
 
     def set_stiffness(name):
         def apply(value: float) -> None:
-            p[name] = value
-            if p["min_stiffness"] > p["max_stiffness"]:  # keep K_min ≤ K_max, as (5.13) needs
-                p["max_stiffness" if name == "min_stiffness" else "min_stiffness"] = value
-            parameters = PotentialFieldParameters(
-                min_stiffness=p["min_stiffness"],
-                max_stiffness=p["max_stiffness"],
-                sigma=p["sigma"],
-                samples=p["samples"],
-            )
-            relearned = learn_field_model(model.demonstrations, parameters, p["lim"])
-            potential_force.set_field(relearned.potential)
+            stiffness[name] = value
+            if (
+                stiffness["min_stiffness"] > stiffness["max_stiffness"]
+            ):  # (5.13) needs K_min ≤ K_max
+                other = "max_stiffness" if name == "min_stiffness" else "min_stiffness"
+                stiffness[other] = value
+            potential_force.set_field(model.relearned(**stiffness).potential)
 
         return apply
 
@@ -136,10 +132,20 @@ def field_tunables(potential_force, velocity_controller, model) -> list[Tunable]
 
     return [
         Tunable(
-            "K_min (N/m)", 50.0, 2000.0, 10.0, p["min_stiffness"], set_stiffness("min_stiffness")
+            "K_min (N/m)",
+            50.0,
+            2000.0,
+            10.0,
+            stiffness["min_stiffness"],
+            set_stiffness("min_stiffness"),
         ),
         Tunable(
-            "K_max (N/m)", 50.0, 6000.0, 10.0, p["max_stiffness"], set_stiffness("max_stiffness")
+            "K_max (N/m)",
+            50.0,
+            6000.0,
+            10.0,
+            stiffness["max_stiffness"],
+            set_stiffness("max_stiffness"),
         ),
         Tunable(
             "c_T (N s/m)",

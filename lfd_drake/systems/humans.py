@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,9 +57,13 @@ class Tremor:
     direction: tuple[float, float] = (0.0, 1.0)
     active_below_x1: float | None = None
 
-    def force(self, t: float, position=None) -> NDArray[np.float64]:
+    @cached_property
+    def _unit_direction(self) -> NDArray[np.float64]:
         direction = np.asarray(self.direction, dtype=float)
-        direction = direction / np.linalg.norm(direction)
+        return direction / np.linalg.norm(direction)
+
+    def force(self, t: float, position=None) -> NDArray[np.float64]:
+        direction = self._unit_direction
         if self.active_below_x1 is not None and position is not None:
             if position[0] >= self.active_below_x1:
                 return np.zeros_like(direction)

@@ -29,6 +29,7 @@ class FrameKinematics:
             raise ValueError(f"axes must be distinct world axes among 0, 1, 2, got {axes}")
         self.plant, self.frame, self.axes = plant, frame, tuple(axes)
         self._context = plant.CreateDefaultContext()
+        self._rows, self._origin, self._world = list(axes), np.zeros(3), plant.world_frame()
         self._last_key, self._last = None, None
 
     def at(self, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -36,12 +37,12 @@ class FrameKinematics:
         key = state.tobytes()
         if key == self._last_key:
             return self._last
-        plant, context, world = self.plant, self._context, self.plant.world_frame()
+        plant, context, world, origin = self.plant, self._context, self._world, self._origin
         plant.SetPositionsAndVelocities(context, state)
-        axes = list(self.axes)
-        position = plant.CalcPointsPositions(context, self.frame, np.zeros(3), world)
+        axes = self._rows
+        position = plant.CalcPointsPositions(context, self.frame, origin, world)
         jacobian = plant.CalcJacobianTranslationalVelocity(
-            context, JacobianWrtVariable.kV, self.frame, np.zeros(3), world, world
+            context, JacobianWrtVariable.kV, self.frame, origin, world, world
         )[axes]
         self._last_key, self._last = (
             key,
