@@ -74,19 +74,32 @@ class Gmr:
             outer(centred, self._gain) + outer(self._gain, centred),
             outer(self._gain, self._gain),
         )
-        # One time t: every output is v @ B with v = [h, h o, h o², ḣ, ḣ o] (5K,) and
-        # B (5K, 2n + n²) holding the blocks above: columns [μ̂ − c, dμ̂/dt, E[x xᵀ] − c cᵀ].
+        # One time t (SPEC §2 in closed form): with u_i = π_i N(t; μ_t,i, Σ_tt,i) unnormalised,
+        # o_i = t − μ_t,i and a_i = o_i/Σ_tt,i, the sums over [h, h o, h o², ḣ, ḣ o] all follow
+        # from r = [u, u o, u o²] (3K,) @ M: ḣ = h (Σ h a − a) is linear in those blocks given
+        # the scalar Σ h a, so M's columns are [B | B' | Σ u | Σ u a] with
+        # outputs [μ̂ − c, dμ̂/dt, E[x xᵀ] − c cᵀ] = (r_B + (Σ u a / Σ u) r_B') / Σ u.
         zero_n, zero_nn = np.zeros((k, n)), np.zeros((k, n * n))
         zeroth, first, second = self._second_moment
-        self._one_time_blocks = np.block(
+        inverse_var = (1.0 / self._var_t)[:, None]
+        ones, none = np.ones((k, 1)), np.zeros((k, 1))
+        self._one_time_product = np.block(
             [
-                [centred, self._gain, zeroth],
-                [self._gain, zero_n, first],
-                [zero_n, zero_n, second],
-                [zero_n, centred, zero_nn],
-                [zero_n, self._gain, zero_nn],
+                [centred, self._gain, zeroth, zero_n, centred, zero_nn, ones, none],
+                [
+                    self._gain,
+                    -inverse_var * centred,
+                    first,
+                    zero_n,
+                    self._gain,
+                    zero_nn,
+                    none,
+                    inverse_var,
+                ],
+                [zero_n, -inverse_var * self._gain, second, zero_n, zero_n, zero_nn, none, none],
             ]
         )
+        self._one_time_width = 2 * n + n * n
         self._half_inverse_var_t = 0.5 / self._var_t
 
     def _times(self, t: ArrayLike) -> tuple[NDArray[np.float64], bool]:
@@ -101,11 +114,12 @@ class Gmr:
 
     def _responsibilities(self, times: NDArray[np.float64]):
         """h (N, K) (3.14) in log space, shifted by the max so that far-away times give no 0/0;
-        and the offsets t − μ_t,i (N, K)."""
-        offset = times[:, None] - self._mean_t
-        log_h = self._log_prior - 0.5 * offset**2 / self._var_t
-        h = np.exp(log_h - log_h.max(axis=1, keepdims=True))
-        return h / h.sum(axis=1, keepdims=True), offset
+        and the offsets t − μ_t,i (N, K). Laid out (K, N) in memory (returned as transposed
+        views), so that the sums over K run across whole rows instead of along short ones."""
+        offset = times[None, :] - self._mean_t[:, None]
+        log_h = self._log_prior[:, None] - (0.5 / self._var_t)[:, None] * offset**2
+        h = np.exp(log_h - log_h.max(axis=0))
+        return (h / h.sum(axis=0)).T, offset.T
 
     def responsibilities(self, t: ArrayLike) -> NDArray[np.float64]:
         """h_i(t) (3.14): ``(K,)`` for a scalar t, ``(N, K)`` for an array."""
@@ -135,6 +149,13 @@ class Gmr:
         if method == "exact" and isinstance(t, float) and math.isfinite(t):
             return self._evaluate_one(t)
         times, scalar = self._times(t)
+        mean, derivative, covariance = self._evaluate_many(times, method)
+        if scalar:
+            return mean[0], derivative[0], covariance[0]
+        return mean, derivative, covariance
+
+    def _evaluate_many(self, times: NDArray[np.float64], method: CovarianceMethod = "exact"):
+        """:meth:`evaluate` at ``times (N,)``, as (N, K) @ (K, ·) products."""
         h, offset = self._responsibilities(times)
         h_offset = h * offset
         centred_mean = h @ self._centred_means + h_offset @ self._gain
@@ -151,26 +172,26 @@ class Gmr:
         else:
             covariance = (h * h) @ self._conditional_covariance.reshape(-1, n * n)
             covariance = covariance.reshape(-1, n, n)
-        mean = centred_mean + self._centre
-        if scalar:
-            return mean[0], derivative[0], covariance[0]
-        return mean, derivative, covariance
+        return centred_mean + self._centre, derivative, covariance
 
     def _evaluate_one(self, t: float):
-        """:meth:`evaluate` at one time, exact covariance, as one (5K,) @ (5K, ·) product."""
+        """:meth:`evaluate` at one time, exact covariance, as one (3K,) @ (3K, ·) product.
+
+        Unnormalised weights are used while their sum is a normal float; a time so far from
+        every component that it underflows takes the log-space path of :meth:`evaluate`.
+        """
         offset = t - self._mean_t
-        log_h = self._log_prior - self._half_inverse_var_t * offset * offset
-        h = np.exp(log_h - log_h.max())
-        h /= h.sum()
-        h_offset = h * offset
-        a = offset / self._var_t  # −a_i of mean_derivative's docstring
-        dh = h * (h @ a - a)
-        n = self.n_outputs
-        out = np.concatenate([h, h_offset, h_offset * offset, dh, dh * offset]) @ (
-            self._one_time_blocks
-        )
+        squared = offset * offset
+        u = np.exp(self._log_prior - self._half_inverse_var_t * squared)
+        r = np.concatenate((u, u * offset, u * squared)) @ self._one_time_product
+        total = r[-2]
+        if not 1e-250 < total < 1e250:
+            mean, derivative, covariance = self._evaluate_many(np.array([t]))
+            return mean[0], derivative[0], covariance[0]
+        n, width = self.n_outputs, self._one_time_width
+        out = (r[:width] + (r[-1] / total) * r[width : 2 * width]) * (1.0 / total)
         centred_mean = out[:n]
-        covariance = out[2 * n :].reshape(n, n) - np.outer(centred_mean, centred_mean)
+        covariance = out[2 * n :].reshape(n, n) - centred_mean[:, None] * centred_mean
         return centred_mean + self._centre, out[n : 2 * n], covariance
 
     @classmethod

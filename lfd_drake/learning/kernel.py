@@ -39,8 +39,10 @@ class KernelAtOnePoint:
 
     def __init__(self, samples: NDArray[np.float64], sigma: float) -> None:
         self.samples = samples
-        self._squared_norms = np.einsum("mi,mi->m", samples, samples)
         self._scale = 1.0 / (2.0 * sigma * sigma)
+        # −‖xᵢ − x‖²/2σ² + ‖x‖²/2σ² = −‖xᵢ‖²/2σ² + xᵢ·x/σ²: one (M, n) @ (n,) product.
+        self._scaled_norms = -self._scale * np.einsum("mi,mi->m", samples, samples)
+        self._scaled_samples = 2.0 * self._scale * samples
         self._last_key, self._last = None, None
 
     @classmethod
@@ -54,12 +56,20 @@ class KernelAtOnePoint:
         return kernel
 
     def weights(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
-        """(w̃ ``(M,)``, the squared distance to the nearest sample); not to be modified."""
+        """(w̃ ``(M,)``, the squared distance to the nearest sample)."""
+        w, total, nearest = self.unnormalised(x)
+        return w / total, nearest
+
+    def unnormalised(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, float]:
+        """(w ``(M,)`` with the nearest sample's weight 1, Σ w, the squared distance to the
+        nearest sample): w̃ = w / Σ w, left to the caller to apply to its (few) sums.
+        Not to be modified."""
         key = x.tobytes()
         if key == self._last_key:
             return self._last
-        shifted = self._squared_norms - 2.0 * (self.samples @ x)
-        nearest = shifted.min()
-        w = np.exp((nearest - shifted) * self._scale)
-        self._last_key, self._last = key, (w / w.sum(), max(float(nearest + x @ x), 0.0))
+        log_w = self._scaled_norms + self._scaled_samples @ x
+        largest = log_w.max()
+        w = np.exp(log_w - largest)
+        nearest = max(float(x @ x) - float(largest) / self._scale, 0.0)
+        self._last_key, self._last = key, (w, float(w.sum()), nearest)
         return self._last

@@ -9,6 +9,7 @@ normal force (5.13). u0 is chosen so that −∇U reproduces the assistive tange
 
 from __future__ import annotations
 
+import operator
 import warnings
 from dataclasses import dataclass
 
@@ -86,14 +87,11 @@ class PotentialField:
         self.sigma = float(sigma)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
-        # For one x: U = Σ w̃ᵢ (cᵢ − x·Kᵢxᵢ + ½ xᵀKᵢx) with cᵢ = u0ᵢ + ½ xᵢᵀKᵢxᵢ, set up once.
         self._kernel = KernelAtOnePoint.shared(self.samples, self.sigma)
         self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
-        self._stiffness_rows = self.stiffness.reshape(-1, self.dimension)  # (M n, n)
-        self._stiffness_samples = np.einsum("mij,mj->mi", self.stiffness, self.samples)
-        self._constant = self.u0 + 0.5 * np.einsum(
-            "mi,mi->m", self.samples, self._stiffness_samples
-        )
+        self._one_point_table = _one_point_table(self.samples, self.stiffness, self.u0)
+        self._centre = self.samples.mean(axis=0)
+        self._one_point_shape = (self.dimension,)
         nearest = int(np.argmin(np.linalg.norm(self.samples - self.target, axis=1)))
         self.residual_force = float(np.linalg.norm(self.force(self.target)))
         # Near x*, F ≈ F(x*) − K*(x − x*): the equilibrium moves by K*⁻¹ F(x*).
@@ -111,6 +109,8 @@ class PotentialField:
 
     def potential_and_force(self, x) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """U(x) (5.9) and F_pot(x) = −∇U(x) (5.16) for ``x (n,)`` or ``(N, n)``."""
+        if type(x) is np.ndarray and x.shape == self._one_point_shape and x.dtype == float:
+            return self._at_one_point(x)  # a controller's query, as fast as it goes
         points, single = self._points(x)
         if single:
             return self._at_one_point(points[0])
@@ -127,23 +127,64 @@ class PotentialField:
         return potential, -gradient
 
     def _at_one_point(self, x: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-        """The same at one point with (M,)-sized products only; since Σ w̃ᵢ (uᵢ − U) = 0,
-        Σ w̃ᵢ (uᵢ − U)(x − xᵢ) = −Σ w̃ᵢ (uᵢ − U) xᵢ."""
-        weights, _ = self._kernel.weights(x)
-        stiffness_x = (self._stiffness_rows @ x).reshape(-1, self.dimension)  # Kᵢ x
-        spring = stiffness_x - self._stiffness_samples  # Kᵢ (x − xᵢ)
-        u = self._constant - self._stiffness_samples @ x + 0.5 * (stiffness_x @ x)
-        potential = weights @ u
-        force = -(weights @ spring) - ((weights * (u - potential)) @ self.samples) * (
-            self._inverse_sigma_squared
+        """The same at one point from one (M,) @ (M, ·) product (see :func:`_one_point_table`),
+        the rest in scalar arithmetic."""
+        weights, total, _ = self._kernel.unnormalised(x)
+        sums = (weights @ self._one_point_table).tolist()
+        y = (x - self._centre).tolist()
+        phi = [1.0, *y, *[a * b for a in y for b in y]]
+        n, p = len(y), len(phi)
+        scale = 1.0 / total
+        potential = sum(map(operator.mul, sums[:p], phi)) * scale
+        stiffness, stiffness_samples, centre, moments = (
+            sums[p : p + n * n],
+            sums[p + n * n : p + n * n + n],
+            sums[p + n * n + n : p + n * n + 2 * n],
+            sums[p + n * n + 2 * n :],
         )
-        return float(potential), force
+        force = [
+            (
+                stiffness_samples[i]
+                - sum(map(operator.mul, stiffness[i * n : (i + 1) * n], y))
+                - (
+                    sum(map(operator.mul, moments[i * p : (i + 1) * p], phi))
+                    - potential * centre[i]
+                )
+                * self._inverse_sigma_squared
+            )
+            * scale
+            for i in range(n)
+        ]
+        return potential, np.array(force)
 
     def potential(self, x):
         return self.potential_and_force(x)[0]
 
     def force(self, x):
         return self.potential_and_force(x)[1]
+
+
+def _one_point_table(samples, stiffness, u0) -> NDArray[np.float64]:
+    """Per-sample rows whose w̃-weighted sum gives U(x) and F_pot(x) at one x (5.9, 5.16).
+
+    About the samples' centre (U, F are unchanged by a common shift of x and xᵢ), with
+    y = x − centre and φ(y) = [1, y, vec(y yᵀ)]: uᵢ = u0ᵢ + ½ (y − yᵢ)ᵀKᵢ(y − yᵢ) = Aᵢ·φ with
+    Aᵢ = [u0ᵢ + ½ yᵢᵀKᵢyᵢ, −Kᵢyᵢ (Kᵢ symmetric), ½ vec Kᵢ]. The columns are [A | vec K | K y |
+    y | y ⊗ A], so F = −(K̄ y − Σ w̃ Kᵢyᵢ) − (Σ w̃ uᵢ yᵢ − U ȳ)/σ², since Σ w̃ᵢ (uᵢ − U) = 0.
+    """
+    m, n = samples.shape
+    centred = samples - samples.mean(axis=0)
+    stiffness_samples = np.einsum("mij,mj->mi", stiffness, centred)
+    flat = stiffness.reshape(m, n * n)
+    a = np.column_stack(
+        [
+            u0 + 0.5 * np.einsum("mi,mi->m", centred, stiffness_samples),
+            -stiffness_samples,
+            0.5 * flat,
+        ]
+    )
+    moments = (centred[:, :, None] * a[:, None, :]).reshape(m, -1)
+    return np.column_stack([a, flat, stiffness_samples, centred, moments])
 
 
 def _affine_gradient(points, samples, stiffness, sigma, cutoff_sigmas):

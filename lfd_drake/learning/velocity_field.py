@@ -53,7 +53,7 @@ class VelocityField:
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
 
     def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        weights, squared = self._kernel.weights(x)
+        weights, total, squared = self._kernel.unnormalised(x)
         offset = x - self.target
         to_target = min(math.sqrt(offset @ offset) / self.lim, 1.0)
         taper = to_target * to_target * (3.0 - 2.0 * to_target)
@@ -61,4 +61,4 @@ class VelocityField:
         transition_value = 0.5 - 0.5 * math.tanh(
             6.0 * (math.sqrt(squared) - 0.5 * self.lim) / self.lim
         )
-        return (transition_value * taper) * (weights @ self.velocities)
+        return (transition_value * taper / total) * (weights @ self.velocities)
