@@ -6,6 +6,8 @@ Where the path is at rest the tangent is undefined, so the last well-defined fra
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -43,7 +45,7 @@ def tangent_angles(velocities: ArrayLike, rest_speed: float) -> NDArray[np.float
 def hold_tangent_angle(previous: float, velocity: NDArray[np.float64], rest_speed: float) -> float:
     """One step of :func:`tangent_angles` for on-line use: a new θ only while the path moves."""
     if velocity[0] * velocity[0] + velocity[1] * velocity[1] > rest_speed * rest_speed:
-        return float(np.arctan2(velocity[1], velocity[0]))
+        return math.atan2(velocity[1], velocity[0])
     return previous
 
 

@@ -71,9 +71,24 @@ def tnvic_schedule(
 
 
 def _one_schedule(covariance, rotation, parameters: TnvicParameters) -> TnvicSchedule:
-    """The same for one time, in scalar arithmetic (a 1 kHz controller calls it each step)."""
-    (a, b), (c, d) = covariance.tolist()
-    (r00, r01), (r10, r11) = rotation.tolist()
+    """The same for one time (a 1 kHz controller calls it each step)."""
+    sigma, stiffness, capped = one_schedule_values(
+        covariance.ravel().tolist(), rotation.ravel().tolist(), parameters
+    )
+    return TnvicSchedule(
+        standard_deviation=np.array(sigma),
+        stiffness=np.array(stiffness),
+        damping=parameters.time_constant * np.array(stiffness),
+        capped=np.array(capped),
+    )
+
+
+def one_schedule_values(covariance, rotation, parameters: TnvicParameters):
+    """:func:`tnvic_schedule` at one time in scalar arithmetic: ``covariance`` and
+    ``rotation`` as row-major lists of 4 floats; returns ([σ_T, σ_N], [k_T, k_N],
+    [capped_T, capped_N]) (damping is τ k)."""
+    a, b, c, d = covariance
+    r00, r01, r10, r11 = rotation
     symmetric = 0.5 * (b + c)
     variance_t = max(r00 * r00 * a + 2.0 * r00 * r01 * symmetric + r01 * r01 * d, 0.0)
     variance_n = max(r10 * r10 * a + 2.0 * r10 * r11 * symmetric + r11 * r11 * d, 0.0)
@@ -83,9 +98,4 @@ def _one_schedule(covariance, rotation, parameters: TnvicParameters) -> TnvicSch
     sigma = [math.sqrt((1.0 - rho_squared) * v) for v in (variance_t, variance_n)]
     uncapped = [parameters.max_patient_force / (3.0 * s) if s > 0.0 else math.inf for s in sigma]
     stiffness = [min(k, parameters.max_stiffness) for k in uncapped]
-    return TnvicSchedule(
-        standard_deviation=np.array(sigma),
-        stiffness=np.array(stiffness),
-        damping=parameters.time_constant * np.array(stiffness),
-        capped=np.array([k > parameters.max_stiffness for k in uncapped]),
-    )
+    return sigma, stiffness, [k > parameters.max_stiffness for k in uncapped]

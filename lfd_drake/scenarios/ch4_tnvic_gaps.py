@@ -33,7 +33,7 @@ from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_gap_game
-from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
+from lfd_drake.systems.gap_game import Gap, GapGame
 from lfd_drake.systems.humans import (
     SampledReference,
     TensPatient,
@@ -226,8 +226,6 @@ def simulate_trial(
     else:
         rig.make_passive(builder)
 
-    monitor = builder.AddNamedSystem("gap_monitor", GapGameMonitor(game, sim.time_step))
-    builder.Connect(rig.end_effector.state_port, monitor.end_effector_state_port)
     if visualizer is not None:
         visualizer.add_to(
             builder,
@@ -252,7 +250,7 @@ def simulate_trial(
         for key in ("tnvic_fault", "controller_fault")
         if key in logs
     )
-    outcome = monitor.outcome(monitor.GetMyContextFromRoot(context), states[-1, :2])
+    outcome = game.outcome(states[:, :2])  # judged from the 1 kHz log, after the trial
     return TrialLog(
         name=name,
         kind=kind,

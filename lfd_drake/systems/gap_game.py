@@ -80,9 +80,26 @@ class GapGame:
             float(np.linalg.norm(np.asarray(position) - np.asarray(self.goal))) <= self.goal_radius
         )
 
+    def outcome(self, path: ArrayLike) -> dict:
+        """Wall contacts along a sampled ``path (N, 2)``, whether its end reached B, success
+        (both) and the least clearance: what :class:`GapGameMonitor` reports, from a log."""
+        path = np.asarray(path, dtype=float)
+        contacts, reached = self.count_contacts(path), self.reached_goal(path[-1])
+        return _outcome(contacts, reached, float(self.clearance(path).min()))
+
+
+def _outcome(contacts: int, reached: bool, min_clearance: float) -> dict:
+    return {
+        "wall_contacts": contacts,
+        "reached_goal": reached,
+        "success": reached and contacts == 0,
+        "min_clearance_m": min_clearance,
+    }
+
 
 class GapGameMonitor(LeafSystem):
-    """Counts wall contacts at every update from ``end_effector_state``.
+    """Counts wall contacts at every update from ``end_effector_state``: for a live display
+    or a robot; a simulated trial judges its logged path with :meth:`GapGame.outcome`.
 
     Outputs ``wall_contacts`` (1), ``touching`` (1) and ``min_clearance`` (1, m).
     """
@@ -109,11 +126,8 @@ class GapGameMonitor(LeafSystem):
 
     def outcome(self, context, final_position) -> dict:
         """Wall contacts, whether B was reached at the end, and success (both)."""
-        contacts = int(self.wall_contacts_port.Eval(context)[0])
-        reached = self.game.reached_goal(final_position)
-        return {
-            "wall_contacts": contacts,
-            "reached_goal": reached,
-            "success": reached and contacts == 0,
-            "min_clearance_m": float(self.min_clearance_port.Eval(context)[0]),
-        }
+        return _outcome(
+            int(self.wall_contacts_port.Eval(context)[0]),
+            self.game.reached_goal(final_position),
+            float(self.min_clearance_port.Eval(context)[0]),
+        )

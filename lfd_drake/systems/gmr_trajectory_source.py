@@ -6,11 +6,14 @@ mean path is at rest the frame is held (SPEC §3).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
+from lfd_drake.systems.ports import declare_state_slice_output
 
 _GRID_POINTS = 2001
 _MAX_TABLE_ROWS = 200_000  # the update times tabulated up front (200 s at 1 kHz)
@@ -81,55 +84,42 @@ class GmrTrajectorySource(LeafSystem):
             )
             derivative[(grid <= start) | (grid >= end)] = 0.0
             self._table = np.column_stack([mean, derivative, covariance.reshape(rows, 4)])
-        # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ].
+        # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
         self._state = self.DeclareDiscreteState(self._values(start, initial_angle))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         for name, indices in (
             ("target", slice(0, 2)),
             ("target_derivative", slice(2, 4)),
             ("covariance", slice(4, 8)),
+            ("frame", slice(9, 11)),
         ):
-            self.DeclareVectorOutputPort(
-                name,
-                indices.stop - indices.start,
-                lambda context, output, s=indices: output.SetFromVector(
-                    context.get_discrete_state(self._state).value()[s]
-                ),
-                prerequisites_of_calc={self.xd_ticket()},
-            )
-        self.DeclareVectorOutputPort(
-            "frame", 2, self._calc_frame, prerequisites_of_calc={self.xd_ticket()}
-        )
+            declare_state_slice_output(self, name, self._state, indices)
 
     @property
     def time_range(self) -> tuple[float, float]:
         return self._time_range
 
-    def _target(self, t: float) -> np.ndarray:
+    def _target(self, t: float) -> list[float]:
         """[μ̂ (2), dμ̂/dt (2), Σ̂ (4)] at ``t``: from the table at the update times."""
         if self._table is not None and t >= 0.0:
             k = int(round(t / self._period))
             if k >= len(self._table):
-                return self._table[-1]
+                return self._table[-1].tolist()
             if abs(t - k * self._period) <= 1e-9:
-                return self._table[k]
+                return self._table[k].tolist()
         start, end = self._time_range
         mean, derivative, covariance = self._gmr.evaluate(
             min(max(t, start), end), self._covariance_method
         )
         if not start < t < end:
             derivative = np.zeros(2)
-        return np.concatenate([mean, derivative, covariance.ravel()])
+        return [*mean.tolist(), *derivative.tolist(), *covariance.ravel().tolist()]
 
-    def _values(self, t: float, previous_angle: float) -> np.ndarray:
+    def _values(self, t: float, previous_angle: float) -> list[float]:
         target = self._target(t)
         angle = hold_tangent_angle(previous_angle, target[2:4], self._rest_speed)
-        return np.concatenate([target, [angle]])
+        return [*target, angle, math.cos(angle), math.sin(angle)]
 
     def _update(self, context, discrete_state) -> None:
         previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)
         discrete_state.set_value(self._state, self._values(context.get_time(), previous_angle))
-
-    def _calc_frame(self, context, output: BasicVector) -> None:
-        angle = context.get_discrete_state(self._state).GetAtIndex(8)
-        output.SetFromVector([np.cos(angle), np.sin(angle)])

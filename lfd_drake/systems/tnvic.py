@@ -8,13 +8,15 @@ zero-order-hold solution, x̃⁺ = a x̃ + (1 − a) F/k with a = exp(−Δt k/c
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from lfd_drake.learning import TnvicParameters, tnvic_schedule
+from lfd_drake.learning import TnvicParameters
+from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.systems.ports import declare_state_slice_output
-from lfd_drake.systems.safety import WorkspaceBox, is_finite
-from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
+from lfd_drake.systems.safety import WorkspaceBox
 
 
 class Tnvic(LeafSystem):
@@ -69,39 +71,37 @@ class Tnvic(LeafSystem):
         context.SetDiscreteState(self._state, state)
 
     def _update(self, context, discrete_state) -> None:
-        force = self.patient_force_port.Eval(context)
-        target = self.target_port.Eval(context)
-        cos, sin = self.frame_port.Eval(context)
-        covariance = self.covariance_port.Eval(context)
-        state = context.get_discrete_state(self._state).CopyToVector()
-        if not (
-            is_finite(force)
-            and is_finite(target)
-            and is_finite(covariance)
-            and is_finite([cos, sin])
-        ):
-            state[4:6] = 0.0
+        # Scalar arithmetic throughout: at 1 kHz, numpy's per-call cost on 2-vectors dominates.
+        f0, f1 = self.patient_force_port.Eval(context).tolist()
+        target = self.target_port.Eval(context).tolist()
+        cos, sin = self.frame_port.Eval(context).tolist()
+        covariance = self.covariance_port.Eval(context).tolist()
+        state = context.get_discrete_state(self._state).value().tolist()
+        if not all(map(math.isfinite, [f0, f1, cos, sin, *target, *covariance])):
+            state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
             state[10] = 1.0
             discrete_state.set_value(self._state, state)
             return
-        frame = np.array([[cos, sin], [-sin, cos]])
-        schedule = tnvic_schedule(covariance.reshape(2, 2), frame, self.parameters)
-        stiffness, damping = schedule.stiffness, schedule.damping
-        decay = np.exp(-self.period * stiffness / damping)
-        deviation = (
-            decay * state[0:2] + (1.0 - decay) * to_tangential_normal(force, cos, sin) / stiffness
+        sigma, stiffness, _ = one_schedule_values(
+            covariance, [cos, sin, -sin, cos], self.parameters
         )
-        desired = self.workspace.clamp(target + to_world(deviation, cos, sin))
+        force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
+        decay = math.exp(-self.period / self.parameters.time_constant)  # a, with k/c = 1/τ (4.12)
+        deviation = [
+            decay * previous + (1.0 - decay) * force / k
+            for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
+        ]
+        d0, d1 = deviation
+        desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
+            min(max(value, low), high)
+            for value, low, high in zip(
+                (target[0] + cos * d0 - sin * d1, target[1] + sin * d0 + cos * d1),
+                self.workspace.lower,
+                self.workspace.upper,
+                strict=True,
+            )
+        ]
+        velocity = [(new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)]
         discrete_state.set_value(
-            self._state,
-            np.concatenate(
-                [
-                    deviation,
-                    desired,
-                    (desired - state[2:4]) / self.period,
-                    schedule.standard_deviation,
-                    stiffness,
-                    [0.0],
-                ]
-            ),
+            self._state, [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0]
         )

@@ -14,6 +14,8 @@ exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ 0), so S stays in 
 
 from __future__ import annotations
 
+import math
+import operator
 from dataclasses import dataclass
 
 import numpy as np
@@ -141,29 +143,26 @@ class VelocityFieldController(LeafSystem):
         return terms
 
     def _compute_terms(self, state, level: float):
+        # Scalar arithmetic: at 1 kHz (twice per step with RK2), numpy's per-call cost on
+        # n-vectors is most of the work.
         p, n = self.parameters, self._n
-        x, velocity = state[:n], state[n:]
-        desired = self._desired_velocity(x)
-        speed = float(np.linalg.norm(desired))
+        desired = self._desired_velocity(state[:n])
+        velocity, wanted = state[n:].tolist(), desired.tolist()
+        speed = math.sqrt(sum(d * d for d in wanted))
         # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
-        blend = _step(speed, 0.0, p.speed_band)
-        tangent = desired / speed if speed > 0.0 else np.zeros(n)
-        damped = (
-            p.normal_damping * velocity
-            + blend * (p.tangential_damping - p.normal_damping) * (tangent @ velocity) * tangent
-        )
-        z = float(velocity @ desired)
+        extra = _step(speed, 0.0, p.speed_band) * (p.tangential_damping - p.normal_damping)
+        tangent = [d / speed for d in wanted] if speed > 0.0 else [0.0] * n
+        along = sum(map(operator.mul, tangent, velocity))
+        damped = [
+            p.normal_damping * v + extra * along * t for v, t in zip(velocity, tangent, strict=True)
+        ]
+        z = sum(map(operator.mul, velocity, wanted))
         alpha, beta, gamma = tank_gains(level, z, p)
         # D ẋ_d = c_T ẋ_d where the blend is complete; the blend keeps D ẋ_d consistent.
-        force = (
-            -damped
-            + gamma
-            * (p.normal_damping + blend * (p.tangential_damping - p.normal_damping))
-            * desired
-        )
-        stored = alpha * float(velocity @ damped)
-        spent = beta * (p.normal_damping + blend * (p.tangential_damping - p.normal_damping)) * z
-        return force, stored, spent, desired
+        tracking = p.normal_damping + extra
+        force = np.array([gamma * tracking * d - f for d, f in zip(wanted, damped, strict=True)])
+        stored = alpha * sum(map(operator.mul, velocity, damped))
+        return force, stored, beta * tracking * z, desired
 
     def _desired_velocity(self, x):
         """ẋ_d(x), reused while x is unchanged (the integrator's stages within one plant

@@ -17,11 +17,31 @@ def test_bic_picks_the_true_number_of_well_separated_components():
     rng = np.random.default_rng(0)
     centres = np.array([[0.0, 0.0], [5.0, 5.0], [10.0, 0.0]])
     data = np.vstack([c + 0.3 * rng.normal(size=(200, 2)) for c in centres])
-    model = fit_gmm(data, k_range=range(1, 7))
+    model = fit_gmm(data, k_range=range(1, 7), init="kmeans")  # not time-indexed data
     assert model.n_components == 3
     assert min(model.bic, key=model.bic.get) == 3
     assert set(model.bic) == set(range(1, 7))
     np.testing.assert_allclose(np.sort(model.means[:, 0]), [0.0, 5.0, 10.0], atol=0.1)
+
+
+def test_the_fit_does_not_depend_on_the_number_of_threads(monkeypatch):
+    data, _, _ = lasa_data("Angle")
+    two = fit_gmm(data[::5], k_range=range(2, 9))
+    monkeypatch.setattr("os.cpu_count", lambda: 1)
+    one = fit_gmm(data[::5], k_range=range(2, 9))
+    np.testing.assert_array_equal(one.means, two.means)
+    assert one.bic == two.bic
+
+
+def test_time_based_start_follows_time():
+    data, _, _ = lasa_data("Sshape")
+    finished = []
+    model = fit_gmm(data[::5], k_range=range(1, 9), progress=finished.append)
+    assert sorted(finished) == list(range(1, 9))
+    # Every component of the kept mixture covers its own stretch of time, in order.
+    assert np.all(np.diff(np.sort(model.means[:, -1])) > 0.02 * np.ptp(data[:, -1]))
+    with pytest.raises(ValueError, match="init must be 'time' or 'kmeans'"):
+        fit_gmm(data, init="random")
 
 
 def test_fit_is_reproducible_for_a_seed():

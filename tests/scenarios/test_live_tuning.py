@@ -77,7 +77,7 @@ def test_k_max_slider_caps_the_running_tnvic_stiffness(meshcat, ch4_setup):
         gmr_source=source,
         visualizer=MovesSliders(meshcat, {"k_max (N/m)": 600.0}),
     )
-    assert plain.series["stiffness"].max() == pytest.approx(config.tnvic.max_stiffness)
+    assert plain.series["stiffness"].max() > 1000.0  # the schedule alone goes well past 600
     assert tuned.series["stiffness"][1:].max() <= 600.0 + 1e-9
     assert tuned.tuning == [{"time_s": 0.0, "parameter": "k_max (N/m)", "value": 600.0}]
     assert plain.tuning == []

@@ -43,6 +43,7 @@ def test_monitor_counts_the_same_contacts_as_the_path_function(game):
         monitor.end_effector_state_port.FixValue(context, [*point, 0.0, 0.0])
         simulator.AdvanceTo((i + 1) * 1e-3)
     outcome = monitor.outcome(context, path[-1])
+    assert outcome == game.outcome(path)
     assert outcome["wall_contacts"] == game.count_contacts(path) == 2
     assert outcome["reached_goal"] and not outcome["success"]
     assert outcome["min_clearance_m"] == pytest.approx(-0.005)  # the cursor centre on a wall
