@@ -55,20 +55,44 @@ def _rss_bytes() -> int:
         return int(stream.read().split()[1]) * resource.getpagesize()
 
 
-def _passive_plant_seconds(duration: float) -> float:
-    """The same MultibodyPlant with a constant zero input, same simulator settings."""
-    from pydrake.systems.framework import DiagramBuilder
+def _bare_plant_seconds(duration: float, integrator: str, python_actuation: bool = False) -> float:
+    """Wall time for ``duration`` of the Quanser plant at 1 kHz with a constant zero input
+    (Drake's C++ source) under ``integrator``; or with that zero computed by one Python output
+    port from the plant state, the least a Python LeafSystem adds to each step."""
+    from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+    from pydrake.systems.framework import DiagramBuilder, LeafSystem
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from lfd_drake.scenarios.quanser_rig import QuanserRig
+    from lfd_drake.robots import QuanserRehabRobot
+    from lfd_drake.scenarios.quanser_rig import configured_simulator
 
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder)
-    rig.connect_human_forces(
-        builder, builder.AddSystem(ConstantVectorSource([0.0, 0.0])).get_output_port()
-    )
-    rig.make_passive(builder)
-    simulator = rig.simulator(builder.Build(), (-0.16, -0.06))
+    plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=1e-3)
+    QuanserRehabRobot.add_to(plant)
+    plant.Finalize()
+    zero = np.zeros(plant.num_actuators())
+    if python_actuation:
+
+        class ZeroActuation(LeafSystem):
+            def __init__(self):
+                super().__init__()
+                state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
+                self.DeclareVectorOutputPort(
+                    "actuation",
+                    len(zero),
+                    lambda context, output: output.SetFromVector(
+                        zero + 0.0 * state.Eval(context)[0]
+                    ),
+                    prerequisites_of_calc={state.ticket()},
+                )
+
+        source = builder.AddSystem(ZeroActuation())
+        builder.Connect(plant.get_state_output_port(), source.get_input_port())
+    else:
+        source = builder.AddSystem(ConstantVectorSource(zero))
+    builder.Connect(source.get_output_port(), plant.get_actuation_input_port())
+    simulator = configured_simulator(builder.Build(), 1e-3, integrator)
+    simulator.Initialize()
     start = time.perf_counter()
     simulator.AdvanceTo(duration)
     return time.perf_counter() - start
@@ -103,24 +127,39 @@ def closed_loop(repeats: int) -> list[Figure]:
             config5, config5.trials[0], fields, np.random.default_rng(0)
         ),
     }
+    integrators = {
+        "TNVIC gap trial": config4.simulation.integrator,
+        "chapter 5 reaching trial": config5.simulation.integrator,
+    }
+    steps = duration / 1e-3
     for name, trial in trials.items():
         ours, plant = [], []
         for _ in range(repeats):
             ours.append(_median_seconds(trial, 1))
-            plant.append(_passive_plant_seconds(duration))
-        figures.append(
-            Figure.at_most(
-                f"{name}: wall time / bare plant",
-                statistics.median(ours) / statistics.median(plant),
-                "×",
-                2.0,
-            )
-        )
-        figures.append(
-            Figure.at_least(
-                f"{name}: real-time factor", duration / statistics.median(ours), "×", 25.0
-            )
-        )
+            plant.append(_bare_plant_seconds(duration, integrators[name]))
+        ours_s, plant_s = statistics.median(ours), statistics.median(plant)
+        figures += [
+            Figure.at_most(f"{name}: wall time / bare plant", ours_s / plant_s, "×", 2.0),
+            Figure.at_least(f"{name}: real-time factor", duration / ours_s, "×", 25.0),
+            Figure.report(
+                f"{name}: cost per 1 ms step above the bare plant",
+                1e6 * (ours_s - plant_s) / steps,
+                "µs",
+            ),
+        ]
+    # What a 1 kHz Python LeafSystem costs at the least, side by side.
+    bare, python = [], []
+    for _ in range(repeats):
+        bare.append(_bare_plant_seconds(duration, "explicit_euler"))
+        python.append(_bare_plant_seconds(duration, "explicit_euler", python_actuation=True))
+    figures += [
+        Figure.report("bare plant, per 1 ms step", 1e6 * statistics.median(bare) / steps, "µs"),
+        Figure.report(
+            "one Python output port evaluated at each step (plant input)",
+            1e6 * (statistics.median(python) - statistics.median(bare)) / steps,
+            "µs",
+        ),
+    ]
     return figures
 
 

@@ -57,22 +57,29 @@ class LiveTuning:
         self.meshcat.AddButton(STOP_BUTTON)
         self._stop_clicks = self.meshcat.GetButtonClicks(STOP_BUTTON)
 
-    def poll(self, time: float) -> None:
-        """Apply any slider change; raise :class:`StoppedFromMeshcat` after a Stop click."""
+    def poll(self, time: float) -> bool:
+        """Apply any slider change (True if there was one); raise :class:`StoppedFromMeshcat`
+        after a Stop click."""
         if self.meshcat.GetButtonClicks(STOP_BUTTON) > self._stop_clicks:
             raise StoppedFromMeshcat(self.trial, time)
+        changed = False
         for t in self.tunables:
             value = self.meshcat.GetSliderValue(t.name)
             if value != t.value:
                 t.apply(value)
                 t.value = value
                 self.changes.append({"time_s": round(time, 6), "parameter": t.name, "value": value})
+                changed = True
+        return changed
 
     def advance(self, simulator, end_time: float) -> None:
         """``simulator.AdvanceTo(end_time)`` in chunks, polling the controls between them."""
         time = simulator.get_context().get_time()
         while time < end_time:
-            self.poll(time)
+            if self.poll(time):
+                # The systems' outputs are cached against their inputs and state, which a
+                # tuned parameter does not touch: mark the state changed so they recompute.
+                simulator.get_mutable_context().get_mutable_state()
             time = min(time + CHUNK, end_time)
             simulator.AdvanceTo(time)
 

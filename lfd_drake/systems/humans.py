@@ -5,6 +5,7 @@ Each outputs ``force`` (2, world): the force the human applies to the robot.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -199,18 +200,22 @@ class SpringArrayPatient(_Human):
         self.stiffness = np.array([s.stiffness for s in springs], dtype=float)
         self.rest_length = np.array([s.rest_length for s in springs], dtype=float)
         self.arm_damping = arm_damping
+        self._springs = [
+            (tuple(a), float(k), float(r))
+            for a, k, r in zip(self.anchors.tolist(), self.stiffness, self.rest_length, strict=True)
+        ]
 
     def force(self, t, position, velocity):
-        offset = self.anchors - position
-        length = np.linalg.norm(offset, axis=1)
-        direction = np.divide(
-            offset, length[:, None], out=np.zeros_like(offset), where=length[:, None] > 0
-        )
-        stretch = (length - self.rest_length)[:, None]
-        return (
-            np.sum(self.stiffness[:, None] * stretch * direction, axis=0)
-            - self.arm_damping * velocity
-        )
+        # Σ k_i (‖a_i − x‖ − l_i) (a_i − x)/‖a_i − x‖ − b ẋ, in scalar arithmetic (few springs).
+        x, y = float(position[0]), float(position[1])
+        fx, fy = -self.arm_damping * float(velocity[0]), -self.arm_damping * float(velocity[1])
+        for (ax, ay), k, rest in self._springs:
+            dx, dy = ax - x, ay - y
+            length = math.hypot(dx, dy)
+            if length > 0.0:
+                pull = k * (length - rest) / length
+                fx, fy = fx + pull * dx, fy + pull * dy
+        return np.array([fx, fy])
 
     def equilibrium(self) -> NDArray[np.float64]:
         """Where the springs balance (solved from the weighted mean of the anchors)."""

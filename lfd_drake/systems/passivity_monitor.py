@@ -33,7 +33,12 @@ class PassivityMonitor(LeafSystem):
         self.DeclareContinuousState(1)  # W = ∫ ẋᵀ(F_pa + F_ext) dt
         self._initial = self.DeclareDiscreteState(1)  # V(0)
         self.DeclareInitializationDiscreteUpdateEvent(self._latch_initial_storage)
-        self.energy_port = self.DeclareVectorOutputPort("energy", 3, self._calc_energy)
+        self.energy_port = self.DeclareVectorOutputPort(
+            "energy",
+            3,
+            self._calc_energy,
+            prerequisites_of_calc={self.all_input_ports_ticket(), self.all_state_ticket()},
+        )
 
     def storage(self, context) -> float:
         """V = kinetic energy + U + S."""

@@ -25,13 +25,23 @@ class PotentialFieldForce(LeafSystem):
         self._n = n
         self._last_key, self._last_value = None, None
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-        self.force_port = self.DeclareVectorOutputPort("force", n, self._calc_force)
-        self.potential_port = self.DeclareVectorOutputPort("potential", 1, self._calc_potential)
-        self.fault_port = self.DeclareVectorOutputPort("fault", 1, self._calc_fault)
+        # Functions of the input alone: not recomputed when only time or other state moves.
+        state_only = {self.end_effector_state_port.ticket()}
+        self.force_port = self.DeclareVectorOutputPort(
+            "force", n, self._calc_force, prerequisites_of_calc=state_only
+        )
+        self.potential_port = self.DeclareVectorOutputPort(
+            "potential", 1, self._calc_potential, prerequisites_of_calc=state_only
+        )
+        self.fault_port = self.DeclareVectorOutputPort(
+            "fault", 1, self._calc_fault, prerequisites_of_calc=state_only
+        )
 
     def set_field(self, field: PotentialField) -> None:
         """Use ``field`` from the next evaluation on (live tuning of K_min, K_max); the stored
-        energy U changes with it, which the passivity monitor will see."""
+        energy U changes with it, which the passivity monitor will see. Outputs already
+        computed in a context keep their value until its state changes (see
+        :meth:`LiveTuning.advance`)."""
         if field.dimension != self._n:
             raise ValueError(f"the new field is {field.dimension}-D, this system is {self._n}-D")
         self.field = field

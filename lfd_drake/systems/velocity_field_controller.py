@@ -98,16 +98,22 @@ class VelocityFieldController(LeafSystem):
         self._last_key, self._last_terms = None, None
         self._last_position, self._last_desired = None, None
         self._tank = self.DeclareContinuousState(BasicVector([parameters.initial_level]))
-        self.force_port = self.DeclareVectorOutputPort("force", n, self._calc_force)
+        # Functions of the input and the tank level alone (not of time).
+        terms = {self.end_effector_state_port.ticket(), self.xc_ticket()}
+        self.force_port = self.DeclareVectorOutputPort(
+            "force", n, self._calc_force, prerequisites_of_calc=terms
+        )
         self.tank_level_port = self.DeclareVectorOutputPort(
             "tank_level",
             1,
             lambda context, output: output.SetAtIndex(0, self._level(context)),
             prerequisites_of_calc={self.xc_ticket()},
         )
-        self.tank_flows_port = self.DeclareVectorOutputPort("tank_flows", 2, self._calc_flows)
+        self.tank_flows_port = self.DeclareVectorOutputPort(
+            "tank_flows", 2, self._calc_flows, prerequisites_of_calc=terms
+        )
         self.desired_velocity_port = self.DeclareVectorOutputPort(
-            "desired_velocity", n, self._calc_desired
+            "desired_velocity", n, self._calc_desired, prerequisites_of_calc=terms
         )
         self.fault_port = self.DeclareVectorOutputPort(
             "fault",
@@ -115,6 +121,7 @@ class VelocityFieldController(LeafSystem):
             lambda context, output: output.SetAtIndex(
                 0, 0.0 if is_finite(self.end_effector_state_port.Eval(context)) else 1.0
             ),
+            prerequisites_of_calc={self.end_effector_state_port.ticket()},
         )
 
     def set_parameters(self, parameters: TankParameters) -> None:
