@@ -66,10 +66,11 @@ BENCH_HELP = """\
 Measure the figures the project targets and print a table (or, with --json, one JSON object:
 for every figure its value, unit, target and met). Times are medians over --repeats, and
 every comparison is measured side by side in this process: closed-loop simulation cost
-against the bare plant, GMR queries against the gmr package, field queries, learning time
-(BIC on a LASA shape, potential fields for M = 100 … 2000), peak RSS and RSS growth over
-100 Diagram rebuilds. Takes a few minutes; run it on a quiet machine. Exit code 0 when
-every target is met, 1 otherwise.
+against the bare plant (the same MultibodyPlant with a constant zero input, same simulator
+settings) and the least one Python output port adds to a step, GMR queries against the gmr
+package, field queries, learning time (BIC on a LASA shape, potential fields for
+M = 100 … 2000), peak RSS and RSS growth over 100 Diagram rebuilds. Takes a few minutes;
+run it on a quiet machine. Exit code 0 when every target is met, 1 otherwise.
 """
 
 

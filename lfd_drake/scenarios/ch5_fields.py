@@ -471,11 +471,23 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
         split = config.patient.tremor.active_below_x1
         log = logs[config.trials[-1].name]
         tank = log.series["tank"][:, 0]
-        section_1 = log.position[:, 0] < split
-        checks["tank_fills_in_section_1"] = bool(tank[section_1].max() > tank[0] + 1e-3)
-        peak = int(np.argmax(np.where(section_1, tank, -np.inf)))
-        checks["tank_drains_in_section_2"] = bool(tank[~section_1].min() < tank[peak] - 1e-3)
+        fills, drains = tank_fills_then_drains(tank, log.position[:, 0] < split)
+        checks["tank_fills_in_section_1"], checks["tank_drains_in_section_2"] = fills, drains
     return checks
+
+
+def tank_fills_then_drains(tank, in_section_1) -> tuple[bool, bool]:
+    """Whether the tank level ``tank (N,)`` rose by > 1 mJ in section 1 (the tremor) and fell
+    by > 1 mJ from its section-1 peak in section 2; a trial that never reaches a section
+    (a stiff field and a strong tremor can hold the patient in section 1) does neither."""
+    tank, in_section_1 = np.asarray(tank, dtype=float), np.asarray(in_section_1, dtype=bool)
+    if not in_section_1.any():
+        return False, False
+    fills = bool(tank[in_section_1].max() > tank[0] + 1e-3)
+    if in_section_1.all():
+        return fills, False
+    peak = float(tank[in_section_1].max())
+    return fills, bool(tank[~in_section_1].min() < peak - 1e-3)
 
 
 def run_and_write(config: Ch5Config, out_dir: Path, **options) -> dict:
