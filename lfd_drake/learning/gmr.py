@@ -117,7 +117,7 @@ class Gmr:
         and the offsets t − μ_t,i (N, K). Laid out (K, N) in memory (returned as transposed
         views), so that the sums over K run across whole rows instead of along short ones."""
         offset = times[None, :] - self._mean_t[:, None]
-        log_h = self._log_prior[:, None] - (0.5 / self._var_t)[:, None] * offset**2
+        log_h = self._log_prior[:, None] - self._half_inverse_var_t[:, None] * offset**2
         h = np.exp(log_h - log_h.max(axis=0))
         return (h / h.sum(axis=0)).T, offset.T
 

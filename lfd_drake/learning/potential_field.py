@@ -89,8 +89,10 @@ class PotentialField:
         self.dimension = self.samples.shape[1]
         self._kernel = KernelAtOnePoint.shared(self.samples, self.sigma)
         self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
-        self._one_point_table = _one_point_table(self.samples, self.stiffness, self.u0)
         self._centre = self.samples.mean(axis=0)
+        self._one_point_table = _one_point_table(
+            self.samples - self._centre, self.stiffness, self.u0
+        )
         self._one_point_shape = (self.dimension,)
         nearest = int(np.argmin(np.linalg.norm(self.samples - self.target, axis=1)))
         self.residual_force = float(np.linalg.norm(self.force(self.target)))
@@ -164,16 +166,16 @@ class PotentialField:
         return self.potential_and_force(x)[1]
 
 
-def _one_point_table(samples, stiffness, u0) -> NDArray[np.float64]:
-    """Per-sample rows whose w̃-weighted sum gives U(x) and F_pot(x) at one x (5.9, 5.16).
+def _one_point_table(centred, stiffness, u0) -> NDArray[np.float64]:
+    """Per-sample rows whose w̃-weighted sum gives U(x) and F_pot(x) at one x (5.9, 5.16),
+    from the samples ``centred`` on their mean.
 
     About the samples' centre (U, F are unchanged by a common shift of x and xᵢ), with
     y = x − centre and φ(y) = [1, y, vec(y yᵀ)]: uᵢ = u0ᵢ + ½ (y − yᵢ)ᵀKᵢ(y − yᵢ) = Aᵢ·φ with
     Aᵢ = [u0ᵢ + ½ yᵢᵀKᵢyᵢ, −Kᵢyᵢ (Kᵢ symmetric), ½ vec Kᵢ]. The columns are [A | vec K | K y |
     y | y ⊗ A], so F = −(K̄ y − Σ w̃ Kᵢyᵢ) − (Σ w̃ uᵢ yᵢ − U ȳ)/σ², since Σ w̃ᵢ (uᵢ − U) = 0.
     """
-    m, n = samples.shape
-    centred = samples - samples.mean(axis=0)
+    m, n = centred.shape
     stiffness_samples = np.einsum("mij,mj->mi", stiffness, centred)
     flat = stiffness.reshape(m, n * n)
     a = np.column_stack(

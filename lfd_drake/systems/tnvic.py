@@ -38,8 +38,8 @@ class Tnvic(LeafSystem):
         super().__init__()
         if not period > 0.0:
             raise ValueError(f"period must be > 0, got {period}")
-        self.parameters = parameters
         self.period = period
+        self.set_parameters(parameters)
         self.workspace = workspace
         self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
         self.target_port = self.DeclareVectorInputPort("target", 2)
@@ -63,6 +63,8 @@ class Tnvic(LeafSystem):
     def set_parameters(self, parameters: TnvicParameters) -> None:
         """Use ``parameters`` (k_max, F_P,max, τ) from the next step on (live tuning)."""
         self.parameters = parameters
+        # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
+        self._decay = math.exp(-self.period / parameters.time_constant)
 
     def set_initial_position(self, context, position) -> None:
         """Start with the desired position at ``position`` (no deviation)."""
@@ -86,7 +88,7 @@ class Tnvic(LeafSystem):
             covariance, [cos, sin, -sin, cos], self.parameters
         )
         force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
-        decay = math.exp(-self.period / self.parameters.time_constant)  # a, with k/c = 1/τ (4.12)
+        decay = self._decay  # a (set with the parameters)
         deviation = [
             decay * previous + (1.0 - decay) * force / k
             for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
