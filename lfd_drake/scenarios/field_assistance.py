@@ -1,5 +1,6 @@
-"""Position-indexed assistance wired onto a robot: F_c = F_pot + F_vel (5.6) as actuation,
-and the passivity monitor on the port (F_pa + F_ext, ẋ) (SPEC §6.5)."""
+"""Position-indexed assistance wired onto a robot: F_c = F_pot + F_vel (5.6) as actuation, on
+plausible readings of the end-effector state, and the passivity monitor on the port
+(F_pa + F_ext, ẋ) (docs/mathematics.md, "Passivity of the discrete loop")."""
 
 from __future__ import annotations
 
@@ -7,11 +8,13 @@ from dataclasses import dataclass
 
 from pydrake.systems.primitives import Adder
 
-from lfd_drake.learning.potential_field import PotentialField
+from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
 from lfd_drake.systems.passivity_monitor import PassivityMonitor
+from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.potential_field_force import PotentialFieldForce
-from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.safety import ForceLimit, SafetyLimits
 from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
 
 
@@ -20,36 +23,79 @@ class FieldAssistance:
     potential: PotentialFieldForce
     velocity: VelocityFieldController
     monitor: PassivityMonitor
+    reading: PlausibleReading
+    command: object  # the task-space force → joint torque adapter
+
+
+def bounded_field(potential_field, safety: SafetyLimits) -> BoundedPotential:
+    """The learned potential bounded by ``safety.field_force_bound`` over the checked
+    workspace (a field already bounded is kept as it is)."""
+    if isinstance(potential_field, BoundedPotential):
+        return potential_field
+    return BoundedPotential(
+        potential_field, safety.field_force_bound, safety.checked_lower, safety.checked_upper
+    )
 
 
 def add_field_assistance(
     builder,
     rig,
-    potential_field: PotentialField,
+    potential_field,
     velocity_field: VelocityField,
     tank: TankParameters,
     port_force,
     limit: ForceLimit = ForceLimit(),
+    safety: SafetyLimits = SafetyLimits(),
+    faults: tuple[SignalFault, ...] = (),
 ) -> FieldAssistance:
-    """Potential and velocity fields on ``rig`` (a QuanserRig-like object with
-    ``end_effector``, ``plant`` and ``command_force``), and the passivity monitor fed the
-    humans' and environment's force ``port_force``."""
-    n = potential_field.dimension
-    potential = builder.AddNamedSystem(
-        "potential_field", PotentialFieldForce(potential_field, limit)
+    """Potential and velocity fields on ``rig`` (with ``end_effector``, ``plant``,
+    ``time_step`` and ``command_force``), reading the end-effector state through a
+    plausibility check (after any injected ``faults`` of its position or velocity), and the
+    passivity monitor fed the humans' and environment's force ``port_force``."""
+    n = velocity_field.dimension
+    field = bounded_field(potential_field, safety)
+    measured = rig.end_effector.state_port
+    state_faults = [
+        (fault, slice(0, n) if fault.signal == "end_effector_position" else slice(n, 2 * n))
+        for fault in faults
+        if fault.signal in ("end_effector_position", "end_effector_velocity")
+    ]
+    if state_faults:
+        injection = builder.AddNamedSystem(
+            "end_effector_faults", FaultInjection(2 * n, state_faults)
+        )
+        builder.Connect(measured, injection.true_port)
+        measured = injection.measured_port
+    bounds = ReadingBounds.end_effector_state(
+        safety.checked_lower[:n], safety.checked_upper[:n], safety.max_speed
     )
+    reading = builder.AddNamedSystem(
+        "end_effector_reading", PlausibleReading(bounds, safety.hold_time, rig.time_step)
+    )
+    builder.Connect(measured, reading.measured_port)
+    potential = builder.AddNamedSystem("potential_field", PotentialFieldForce(field, limit))
     velocity = builder.AddNamedSystem(
-        "velocity_field", VelocityFieldController(velocity_field, tank, limit)
+        "velocity_field", VelocityFieldController(velocity_field, tank, limit, rig.time_step)
     )
+    for system in (potential, velocity):
+        builder.Connect(reading.reading_port, system.end_effector_state_port)
+        builder.Connect(reading.fault_port, system.sensor_fault_port)
+    builder.Connect(potential.potential_port, velocity.potential_port)
+    builder.Connect(potential.force_port, velocity.potential_force_port)
     total = builder.AddNamedSystem("assistance_force", Adder(2, n))
-    for i, system in enumerate((potential, velocity)):
-        builder.Connect(rig.end_effector.state_port, system.end_effector_state_port)
-        builder.Connect(system.force_port, total.get_input_port(i))
-    rig.command_force(builder, total.get_output_port(), limit)
-    monitor = builder.AddNamedSystem("passivity_monitor", PassivityMonitor(rig.plant, n))
+    builder.Connect(potential.force_port, total.get_input_port(0))
+    builder.Connect(velocity.force_port, total.get_input_port(1))
+    command = rig.command_force(builder, total.get_output_port(), limit)
+    monitor = builder.AddNamedSystem(
+        "passivity_monitor",
+        PassivityMonitor(
+            rig.plant,
+            rig.end_effector.kinematics,
+            lambda x: potential.field.potential_and_force(x)[0],
+            rig.time_step,
+        ),
+    )
     builder.Connect(rig.plant.get_state_output_port(), monitor.plant_state_port)
-    builder.Connect(rig.end_effector.state_port, monitor.end_effector_state_port)
     builder.Connect(port_force, monitor.port_force_port)
-    builder.Connect(potential.potential_port, monitor.potential_port)
     builder.Connect(velocity.tank_level_port, monitor.tank_level_port)
-    return FieldAssistance(potential, velocity, monitor)
+    return FieldAssistance(potential, velocity, monitor, reading, command)

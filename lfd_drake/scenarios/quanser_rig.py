@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
@@ -41,9 +41,19 @@ class QuanserRig:
     time_step: float
 
     @classmethod
-    def add_to(cls, builder, time_step: float = 1e-3) -> QuanserRig:
-        """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F."""
-        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
+    def add_to(
+        cls, builder, time_step: float = 1e-3, sampled_output_ports: bool = True
+    ) -> QuanserRig:
+        """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
+
+        With ``sampled_output_ports=False`` (Drake's ``MultibodyPlantConfig`` option) a
+        periodic update at t_k reads the plant state x_k that the step from t_k starts from,
+        and the continuous states integrated over [t_k, t_k+1] see x_k+1: the phase the energy
+        bookkeeping of the chapter 5 loop is written in."""
+        plant, scene_graph = AddMultibodyPlant(
+            MultibodyPlantConfig(time_step=time_step, use_sampled_output_ports=sampled_output_ports),
+            builder,
+        )
         robot = QuanserRehabRobot.add_to(plant)
         plant.Finalize()
         kinematics = FrameKinematics(plant, robot.end_effector)  # shared by every adapter

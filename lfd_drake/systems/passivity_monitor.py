@@ -1,66 +1,95 @@
-"""Passivity checked by simulation (thesis 5.28–5.31; SPEC §6.5).
+"""Passivity checked by simulation, in step with the discrete plant (thesis 5.28–5.31;
+docs/mathematics.md, "Passivity of the discrete loop").
 
-Integrates the port power ẋᵀ(F_pa + F_ext) as continuous state W and evaluates the storage
-V = ½ ẋᵀMẋ (the plant's kinetic energy) + U(x) + S. Passivity is W(t) ≥ V(t) − V(0): the
-output ``margin`` = W − (V − V(0)) must stay ≥ −tol.
+The plant holds the joint torque τ_k of the humans and the environment over step k, so the
+work the robot received from them is ``W_k = τ_kᵀ (q_{k+1} − q_k)`` with ``τ_k = J(q_k)ᵀ F_k``:
+exactly the work of the plant's own update, not a quadrature of ẋᵀF. The storage at each step
+is ``V_k = ½ v_kᵀ M(q_k) v_k`` (the plant's kinetic energy) ``+ U(x_k) + S_k``, all taken at the
+same instant as the positions the work is measured between. Passivity is ``Σ W ≥ V_k − V_0``:
+``margin`` = Σ W − (V_k − V_0) must stay ≥ −tol.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
+import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
+
+from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.task_space import FrameKinematics
 
 
 class PassivityMonitor(LeafSystem):
-    """Inputs ``plant_state``, ``end_effector_state`` [x; ẋ] (2n), ``port_force``
-    F_pa + F_ext (n), ``potential`` U (1), ``tank_level`` S (1).
-    Output ``energy`` = [V, W, margin] (J)."""
+    """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
+    effector whose ``kinematics`` are given) and ``tank_level`` S (1); ``potential(x)`` gives
+    U at the true end-effector position. Output ``energy`` = [V, W, margin] (J) at the last
+    plant step, updated every ``period`` (the plant's step)."""
 
-    def __init__(self, plant: MultibodyPlant, dimension: int) -> None:
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        kinematics: FrameKinematics,
+        potential: Callable[[np.ndarray], float],
+        period: float,
+    ) -> None:
         super().__init__()
         self._plant = plant
         self._plant_context = plant.CreateDefaultContext()
-        self._n = dimension
+        self._kinematics, self._potential = kinematics, potential
+        nq, nv = plant.num_positions(), plant.num_velocities()
+        self._nq = nq
         self.plant_state_port = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
-        self.end_effector_state_port = self.DeclareVectorInputPort(
-            "end_effector_state", 2 * dimension
+        self.port_force_port = self.DeclareVectorInputPort(
+            "port_force", len(kinematics.axes)
         )
-        self.port_force_port = self.DeclareVectorInputPort("port_force", dimension)
-        self.potential_port = self.DeclareVectorInputPort("potential", 1)
         self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
-        self.DeclareContinuousState(1)  # W = ∫ ẋᵀ(F_pa + F_ext) dt
-        self._initial = self.DeclareDiscreteState(1)  # V(0)
-        self.DeclareInitializationDiscreteUpdateEvent(self._latch_initial_storage)
-        self.energy_port = self.DeclareVectorOutputPort(
-            "energy",
-            3,
-            self._calc_energy,
-            prerequisites_of_calc={self.all_input_ports_ticket(), self.all_state_ticket()},
-        )
+        # State: V, W, margin, V_0, then q_k (nq) and τ_k (nv) of the last step.
+        self._state = self.DeclareDiscreteState(4 + nq + nv)
+        self.DeclareInitializationDiscreteUpdateEvent(self._start)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+        self.energy_port = declare_state_slice_output(self, "energy", self._state, slice(0, 3))
 
     def storage(self, context) -> float:
-        """V = kinetic energy + U + S."""
-        self._plant.SetPositionsAndVelocities(
-            self._plant_context, self.plant_state_port.Eval(context)
-        )
+        """V = kinetic energy + U + S at the context's instant."""
+        state = self.plant_state_port.Eval(context)
+        self._plant.SetPositionsAndVelocities(self._plant_context, state)
         kinetic = self._plant.CalcKineticEnergy(self._plant_context)
-        return float(
-            kinetic + self.potential_port.Eval(context)[0] + self.tank_level_port.Eval(context)[0]
-        )
+        position = self._kinematics.at(state)[0]
+        return float(kinetic + self._potential(position) + self.tank_level_port.Eval(context)[0])
 
-    def _latch_initial_storage(self, context, discrete_state) -> None:
-        discrete_state.get_mutable_vector(self._initial).SetAtIndex(0, self.storage(context))
+    def _torque(self, context, state) -> np.ndarray:
+        jacobian = self._kinematics.at(state)[1]
+        return jacobian.T @ self.port_force_port.Eval(context)
 
-    def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
-        velocity = self.end_effector_state_port.Eval(context)[self._n :]
-        derivatives.get_mutable_vector().SetAtIndex(
-            0, float(velocity @ self.port_force_port.Eval(context))
-        )
-
-    def _calc_energy(self, context, output: BasicVector) -> None:
+    def _start(self, context, discrete_state) -> None:
+        state = self.plant_state_port.Eval(context)
         storage = self.storage(context)
-        work = context.get_continuous_state_vector().GetAtIndex(0)
-        initial = context.get_discrete_state(self._initial).GetAtIndex(0)
-        output.SetFromVector([storage, work, work - (storage - initial)])
+        discrete_state.set_value(
+            self._state,
+            np.concatenate(
+                [[storage, 0.0, 0.0, storage], state[: self._nq], self._torque(context, state)]
+            ),
+        )
+
+    def _update(self, context, discrete_state) -> None:
+        previous = context.get_discrete_state(self._state).value()
+        nq = self._nq
+        state = self.plant_state_port.Eval(context)
+        q = state[:nq]
+        work = previous[1] + float(previous[4 + nq :] @ (q - previous[4 : 4 + nq]))
+        storage = self.storage(context)
+        initial = previous[3]
+        discrete_state.set_value(
+            self._state,
+            np.concatenate(
+                [
+                    [storage, work, work - (storage - initial), initial],
+                    q,
+                    self._torque(context, state),
+                ]
+            ),
+        )

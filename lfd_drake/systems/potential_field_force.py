@@ -1,72 +1,86 @@
-"""The learned potential field as a task-space force on the robot: F_pot = −∇U(x) (5.7)."""
+"""The learned potential field as a task-space force on the robot: F_pot = −∇U(x) (5.7).
+
+Given a :class:`~lfd_drake.learning.bounded_potential.BoundedPotential`, the force stays
+within its bound over the workspace without clipping, so U stays its exact storage
+(docs/mathematics.md, "Force limits and storage"); the clamp to ``limit`` remains as a last
+resort, and the tank pays for whatever it removes.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
-from lfd_drake.learning.potential_field import PotentialField
+from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
 
 class PotentialFieldForce(LeafSystem):
-    """Input ``end_effector_state`` [x; ẋ] (2n); outputs ``force`` F_pot (n), ``potential``
-    U(x) (1) and ``fault`` (1).
+    """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs ``force``
+    F_pot (n), ``potential`` U(x) (1) and ``fault`` (1).
 
-    It commands the robot: the force is clamped to ``limit``; a non-finite state gives zero
-    force and ``fault`` = 1.
+    ``field`` is anything with ``potential_and_force(x)`` and ``dimension`` (a learned
+    :class:`~lfd_drake.learning.potential_field.PotentialField` or its bounded form). While
+    ``sensor_fault`` is set, or the state is not finite, the force is zero (no assistance
+    energy injected) and ``fault`` = 1.
     """
 
-    def __init__(self, field: PotentialField, limit: ForceLimit = ForceLimit()) -> None:
+    def __init__(self, field, limit: ForceLimit = ForceLimit()) -> None:
         super().__init__()
         self.field = field
         self.limit = limit
         n = field.dimension
         self._n = n
-        self._last_key, self._last_value = None, None
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-        # Functions of the input alone: not recomputed when only time or other state moves.
+        self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
         state_only = {self.end_effector_state_port.ticket()}
+        # [U, F_pot (n)], a function of the position alone: computed once per step.
+        self._value_port = self.DeclareVectorOutputPort(
+            "potential_and_force", 1 + n, self._calc_value, prerequisites_of_calc=state_only
+        )
+        inputs = {self._value_port.cache_entry().ticket(), self.sensor_fault_port.ticket()}
         self.force_port = self.DeclareVectorOutputPort(
-            "force", n, self._calc_force, prerequisites_of_calc=state_only
+            "force", n, self._calc_force, prerequisites_of_calc=inputs
         )
         self.potential_port = self.DeclareVectorOutputPort(
-            "potential", 1, self._calc_potential, prerequisites_of_calc=state_only
+            "potential",
+            1,
+            lambda context, output: output.SetAtIndex(0, self._value_port.Eval(context)[0]),
+            prerequisites_of_calc={self._value_port.cache_entry().ticket()},
         )
         self.fault_port = self.DeclareVectorOutputPort(
-            "fault", 1, self._calc_fault, prerequisites_of_calc=state_only
+            "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
         )
 
-    def set_field(self, field: PotentialField) -> None:
-        """Use ``field`` from the next evaluation on (live tuning of K_min, K_max); the stored
-        energy U changes with it, which the passivity monitor will see. Outputs already
-        computed in a context keep their value until its state changes (see
-        :meth:`LiveTuning.advance`)."""
+    def set_field(self, field) -> None:
+        """Use ``field`` from the next evaluation on (live tuning of K_min, K_max), bounded as
+        the current one is; the stored energy U changes with it, which the passivity monitor
+        will see. Outputs already computed in a context keep their value until its state
+        changes (see :meth:`LiveTuning.advance`)."""
         if field.dimension != self._n:
             raise ValueError(f"the new field is {field.dimension}-D, this system is {self._n}-D")
+        if isinstance(self.field, BoundedPotential) and not isinstance(field, BoundedPotential):
+            field = self.field.reshaped(field)
         self.field = field
-        self._last_key, self._last_value = None, None
 
-    def _position(self, context):
-        return self.end_effector_state_port.Eval(context)[: self._n]
+    def _calc_value(self, context, output: BasicVector) -> None:
+        x = self.end_effector_state_port.Eval(context)[: self._n]
+        if not is_finite(x):
+            output.SetFromVector(np.zeros(1 + self._n))
+            return
+        potential, force = self.field.potential_and_force(x)
+        output.SetAtIndex(0, float(potential))
+        output.get_mutable_value()[1:] = force
 
-    def _potential_and_force(self, x):
-        """(U, F_pot) at ``x``; both outputs need them each step, so the last pair is reused."""
-        key = x.tobytes()
-        if key != self._last_key:
-            self._last_key, self._last_value = key, self.field.potential_and_force(x)
-        return self._last_value
+    def _faulted(self, context) -> bool:
+        x = self.end_effector_state_port.Eval(context)[: self._n]
+        return self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(x)
 
     def _calc_force(self, context, output: BasicVector) -> None:
-        x = self._position(context)
-        if not is_finite(x):
+        if self._faulted(context):
             output.SetFromVector(np.zeros(self._n))
             return
-        output.SetFromVector(self.limit.clamp(self._potential_and_force(x)[1]))
-
-    def _calc_potential(self, context, output: BasicVector) -> None:
-        x = self._position(context)
-        output.SetAtIndex(0, float(self._potential_and_force(x)[0]) if is_finite(x) else np.nan)
+        output.SetFromVector(self.limit.clamp(self._value_port.Eval(context)[1:]))
 
     def _calc_fault(self, context, output: BasicVector) -> None:
-        output.SetAtIndex(0, 0.0 if is_finite(self._position(context)) else 1.0)
+        output.SetAtIndex(0, 1.0 if self._faulted(context) else 0.0)

@@ -24,7 +24,10 @@ class ForceLimit:
             raise ValueError(f"ForceLimit.max_norm must be > 0, got {self.max_norm}")
 
     def clamp(self, force: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``force`` scaled onto the limit when longer; a non-finite force gives zero."""
         norm = float(np.sqrt(force @ force))
+        if not np.isfinite(norm):
+            return np.zeros_like(force)
         return force * (self.max_norm / norm) if norm > self.max_norm else force
 
 
@@ -57,3 +60,43 @@ def is_finite(values) -> bool:
     if isinstance(values, np.ndarray) and values.dtype != object:
         return bool(np.isfinite(values).all())
     return all(np.isfinite(v.value() if hasattr(v, "value") else v) for v in values)
+
+
+@dataclass(frozen=True)
+class SafetyLimits:
+    """The physical bounds every measured input is checked against, stated (assumed values
+    for the Quanser robot and an ATI Gamma force sensor; docs/mathematics.md, "Sensor faults"):
+
+    - ``workspace`` plus ``margin`` (m) for the end-effector position;
+    - ``max_speed`` (m/s) per velocity component;
+    - ``force_sensor_range`` (N) per axis for a measured patient force;
+    - ``hold_time`` (s): how long a system keeps its safe output after the last bad reading;
+    - ``field_force_bound`` (N): the learned potential is reshaped so that its force stays
+      within this over the checked workspace (≤ the force limit, which leaves the rest of the
+      limit to the velocity field).
+    """
+
+    workspace: WorkspaceBox = WorkspaceBox()
+    margin: float = 0.02
+    max_speed: float = 2.0
+    force_sensor_range: float = 200.0
+    hold_time: float = 0.05
+    field_force_bound: float = 30.0
+
+    def __post_init__(self) -> None:
+        for name in ("margin", "hold_time"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value >= 0.0):
+                raise ValueError(f"safety.{name} must be a finite number ≥ 0, got {value}")
+        for name in ("max_speed", "force_sensor_range", "field_force_bound"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0.0):
+                raise ValueError(f"safety.{name} must be a finite number > 0, got {value}")
+
+    @property
+    def checked_lower(self) -> tuple[float, ...]:
+        return tuple(v - self.margin for v in self.workspace.lower)
+
+    @property
+    def checked_upper(self) -> tuple[float, ...]:
+        return tuple(v + self.margin for v in self.workspace.upper)

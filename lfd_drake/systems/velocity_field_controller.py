@@ -9,7 +9,15 @@ Z ≤ 0, γ = 1 for Z > 0), which is not passive; it exists to show that.
 
 The switches are smooth over small stated bands (``tank_band`` in J, ``power_band`` in m²/s²)
 as in the reference implementation, keeping α, β, γ in [0, 1] and (γ − β) Z ≤ 0, and β = 0
-exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ 0), so S stays in [0, S̄].
+exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ 0).
+
+The tank's flows are the energy the controller actually delivered over each plant step
+(docs/mathematics.md, "The energy tank in discrete time"): with x_k and the delivered forces
+recorded at step k, and Δx = x_{k+1} − x_k, the dissipative part harvested −F_D·Δx, the
+tracking part cost F_γ·Δx, and the potential's own storage error U(x_{k+1}) − U(x_k) + F_pot·Δx
+(a clamped or sampled conservative force) is paid too; gains are scaled by α and the level is
+kept in [0, S̄] by discarding what would overfill it. The rate is held over the step, so the
+integrated level is exact whatever the integrator.
 """
 
 from __future__ import annotations
@@ -76,12 +84,15 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
 
 
 class VelocityFieldController(LeafSystem):
-    """Input ``end_effector_state`` [x; ẋ] (2n); continuous state S (the tank).
+    """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
+    ``potential`` U(x) (1) and ``potential_force`` F_pot (n, as delivered); continuous state
+    S (the tank).
 
-    Outputs ``force`` F_vel (n), ``tank_level`` S (1), ``tank_flows`` [α ẋᵀDẋ, β c_T Z] (2:
-    the power stored from dissipation and the power spent on tracking), ``desired_velocity``
-    ẋ_d (n) and ``fault`` (1). The force is clamped to ``limit``; a non-finite state gives
-    zero force, a frozen tank and ``fault`` = 1.
+    Outputs ``force`` F_vel (n), ``tank_level`` S (1), ``tank_flows`` [harvested, spent] (2,
+    W, over the last step), ``desired_velocity`` ẋ_d (n) and ``fault`` (1). F_vel is scaled
+    down so that |F_pot + F_vel| ≤ ``limit`` (the tank's flows use what was delivered). While
+    ``sensor_fault`` is set or the state is not finite, F_vel = −c_N ẋ (damping kept, on the
+    measured velocity's safe value), the tank is frozen and ``fault`` = 1.
     """
 
     def __init__(
@@ -89,19 +100,35 @@ class VelocityFieldController(LeafSystem):
         field: VelocityField,
         parameters: TankParameters = TankParameters(),
         limit: ForceLimit = ForceLimit(),
+        period: float = 1e-3,
     ) -> None:
         super().__init__()
-        self.field, self.parameters, self.limit = field, parameters, limit
+        if not (math.isfinite(period) and period > 0.0):
+            raise ValueError(f"period must be a finite time > 0 s, got {period}")
+        self.field, self.parameters, self.limit, self.period = field, parameters, limit, period
         n = field.dimension
         self._n = n
         self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-        self._last_key, self._last_terms = None, None
-        self._last_position, self._last_desired = None, None
+        self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
+        self.potential_port = self.DeclareVectorInputPort("potential", 1)
+        self.potential_force_port = self.DeclareVectorInputPort("potential_force", n)
         self._tank = self.DeclareContinuousState(BasicVector([parameters.initial_level]))
-        # Functions of the input and the tank level alone (not of time).
-        terms = {self.end_effector_state_port.ticket(), self.xc_ticket()}
+        # The last step: x_k, F_D, F_γ, F_pot (n each), U_k, S_k, α_k, valid.
+        self._step = self.DeclareDiscreteState(4 * n + 4)
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._record_step)
+        # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time.
+        inputs = {
+            self.end_effector_state_port.ticket(),
+            self.sensor_fault_port.ticket(),
+            self.potential_force_port.ticket(),
+            self.xc_ticket(),
+        }
+        self._terms_port = self.DeclareVectorOutputPort(
+            "terms", 4 * n + 1, self._calc_terms, prerequisites_of_calc=inputs
+        )
+        terms = {self._terms_port.cache_entry().ticket()}
         self.force_port = self.DeclareVectorOutputPort(
-            "force", n, self._calc_force, prerequisites_of_calc=terms
+            "force", n, lambda c, o: o.SetFromVector(self._terms(c)[:n]), prerequisites_of_calc=terms
         )
         self.tank_level_port = self.DeclareVectorOutputPort(
             "tank_level",
@@ -110,24 +137,29 @@ class VelocityFieldController(LeafSystem):
             prerequisites_of_calc={self.xc_ticket()},
         )
         self.tank_flows_port = self.DeclareVectorOutputPort(
-            "tank_flows", 2, self._calc_flows, prerequisites_of_calc=terms
+            "tank_flows",
+            2,
+            lambda c, o: o.SetFromVector(self._flows(c)[:2]),
+            prerequisites_of_calc={
+                self.xd_ticket(),
+                self.end_effector_state_port.ticket(),
+                self.sensor_fault_port.ticket(),
+                self.potential_port.ticket(),
+            },
         )
         self.desired_velocity_port = self.DeclareVectorOutputPort(
-            "desired_velocity", n, self._calc_desired, prerequisites_of_calc=terms
+            "desired_velocity",
+            n,
+            lambda c, o: o.SetFromVector(self._terms(c)[3 * n : 4 * n]),
+            prerequisites_of_calc=terms,
         )
         self.fault_port = self.DeclareVectorOutputPort(
-            "fault",
-            1,
-            lambda context, output: output.SetAtIndex(
-                0, 0.0 if is_finite(self.end_effector_state_port.Eval(context)) else 1.0
-            ),
-            prerequisites_of_calc={self.end_effector_state_port.ticket()},
+            "fault", 1, lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]), prerequisites_of_calc=terms
         )
 
     def set_parameters(self, parameters: TankParameters) -> None:
         """Use ``parameters`` from the next evaluation on (live tuning of c_T, c_N …)."""
         self.parameters = parameters
-        self._last_key, self._last_terms = None, None
 
     def set_initial_level(self, context, level: float) -> None:
         context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
@@ -136,24 +168,35 @@ class VelocityFieldController(LeafSystem):
         return context.get_continuous_state_vector().GetAtIndex(0)
 
     def _terms(self, context):
-        """(F_vel, α ẋᵀDẋ, β c_T Z, ẋ_d), or None for a non-finite state.
+        return self._terms_port.Eval(context)
 
-        Four outputs and the derivative need them at each step; they are a pure function of
-        the input state and S, so the last result is reused when both are unchanged.
-        """
+    def _calc_terms(self, context, output: BasicVector) -> None:
+        n, p = self._n, self.parameters
         state = self.end_effector_state_port.Eval(context)
-        key = (state.tobytes(), self._level(context))
-        if key == self._last_key:
-            return self._last_terms
-        terms = self._compute_terms(state, key[1]) if is_finite(state) else None
-        self._last_key, self._last_terms = key, terms
-        return terms
+        faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
+        if faulted:
+            velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
+            damping = -p.normal_damping * velocity
+            damping *= self._budget_scale(damping, context)
+            output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
+            return
+        damped, tracking, desired = self._nominal(state, self._level(context))
+        scale = self._budget_scale(damped + tracking, context)
+        damped, tracking = scale * damped, scale * tracking
+        output.SetFromVector(np.concatenate([damped + tracking, damped, tracking, desired, [0.0]]))
 
-    def _compute_terms(self, state, level: float):
-        # Scalar arithmetic: at 1 kHz (twice per step with RK2), numpy's per-call cost on
-        # n-vectors is most of the work.
+    def _budget_scale(self, force, context) -> float:
+        """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit − |F_pot|)."""
+        potential = self.potential_force_port.Eval(context)
+        budget = max(self.limit.max_norm - math.sqrt(float(potential @ potential)), 0.0)
+        norm = math.sqrt(float(force @ force))
+        return budget / norm if norm > budget else 1.0
+
+    def _nominal(self, state, level: float):
+        """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
+        # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
         p, n = self.parameters, self._n
-        desired = self._desired_velocity(state[:n])
+        desired = self.field.desired_velocity(state[:n])
         velocity, wanted = state[n:].tolist(), desired.tolist()
         speed = math.sqrt(sum(d * d for d in wanted))
         # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
@@ -161,38 +204,54 @@ class VelocityFieldController(LeafSystem):
         tangent = [d / speed for d in wanted] if speed > 0.0 else [0.0] * n
         along = sum(map(operator.mul, tangent, velocity))
         damped = [
-            p.normal_damping * v + extra * along * t for v, t in zip(velocity, tangent, strict=True)
+            -(p.normal_damping * v + extra * along * t)
+            for v, t in zip(velocity, tangent, strict=True)
         ]
         z = sum(map(operator.mul, velocity, wanted))
-        alpha, beta, gamma = tank_gains(level, z, p)
+        _, _, gamma = tank_gains(level, z, p)
         # D ẋ_d = c_T ẋ_d where the blend is complete; the blend keeps D ẋ_d consistent.
-        tracking = p.normal_damping + extra
-        force = np.array([gamma * tracking * d - f for d, f in zip(wanted, damped, strict=True)])
-        stored = alpha * sum(map(operator.mul, velocity, damped))
-        return force, stored, beta * tracking * z, desired
+        tracking = gamma * (p.normal_damping + extra)
+        return np.array(damped), np.array([tracking * d for d in wanted]), desired
 
-    def _desired_velocity(self, x):
-        """ẋ_d(x), reused while x is unchanged (the integrator's stages within one plant
-        step change only the tank level)."""
-        key = x.tobytes()
-        if key != self._last_position:
-            self._last_position, self._last_desired = key, self.field.desired_velocity(x)
-        return self._last_desired
-
-    def _calc_force(self, context, output: BasicVector) -> None:
+    def _record_step(self, context, discrete_state) -> None:
+        """At each plant step: x_k and the forces delivered over the step, U_k, S_k, α(S_k)."""
+        n, p = self._n, self.parameters
         terms = self._terms(context)
-        output.SetFromVector(np.zeros(self._n) if terms is None else self.limit.clamp(terms[0]))
+        level = self._level(context)
+        alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)  # (5.25)
+        potential_force = self.potential_force_port.Eval(context)
+        record = np.concatenate(
+            [
+                self.end_effector_state_port.Eval(context)[:n],
+                terms[n : 3 * n],
+                potential_force,
+                [self.potential_port.Eval(context)[0], level, alpha, 1.0 - terms[4 * n]],
+            ]
+        )
+        if not is_finite(record):
+            record = np.zeros(4 * n + 4)  # not valid: no flow over this step
+        discrete_state.set_value(self._step, record)
 
-    def _calc_flows(self, context, output: BasicVector) -> None:
-        terms = self._terms(context)
-        output.SetFromVector([0.0, 0.0] if terms is None else [terms[1], terms[2]])
-
-    def _calc_desired(self, context, output: BasicVector) -> None:
-        terms = self._terms(context)
-        output.SetFromVector(np.zeros(self._n) if terms is None else terms[3])
+    def _flows(self, context) -> tuple[float, float, float]:
+        """(α·harvested, spent, Ṡ) over the current plant step, in W (see the module note)."""
+        n, p = self._n, self.parameters
+        record = context.get_discrete_state(self._step).value().tolist()
+        x_k = record[:n]
+        dissipative, tracking = record[n : 2 * n], record[2 * n : 3 * n]
+        potential_force = record[3 * n : 4 * n]
+        u_k, level, alpha, valid = record[4 * n :]
+        state = self.end_effector_state_port.Eval(context)
+        if valid == 0.0 or self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state):
+            return 0.0, 0.0, 0.0
+        dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
+        e_d = -sum(map(operator.mul, dissipative, dx))
+        e_t = sum(map(operator.mul, tracking, dx))
+        e_p = self.potential_port.Eval(context)[0] - u_k + sum(map(operator.mul, potential_force, dx))
+        gain = max(e_d, 0.0) + max(-e_t, 0.0) + max(-e_p, 0.0)
+        cost = max(-e_d, 0.0) + max(e_t, 0.0) + max(e_p, 0.0)
+        change = min(max(alpha * gain - cost, -level), p.capacity - level)
+        h = self.period
+        return alpha * gain / h, cost / h, change / h
 
     def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
-        terms = self._terms(context)
-        derivatives.get_mutable_vector().SetAtIndex(
-            0, 0.0 if terms is None else terms[1] - terms[2]
-        )
+        derivatives.get_mutable_vector().SetAtIndex(0, self._flows(context)[2])

@@ -53,7 +53,7 @@ class RandomPatient(LeafSystem):
 def assisted(fields, start, tank, time_step=1e-3, damping=5.0, patient=None, duration=8.0):
     potential, velocity = fields
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, time_step)
+    rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
     environment = builder.AddSystem(ViscousEnvironment(damping))
     builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
     ports = [environment.force_port] + (

@@ -1,0 +1,61 @@
+"""Sensor faults injected into a simulated measurement: a safety reviewer's campaign.
+
+Each :class:`SignalFault` replaces a measured signal's reading by ``value`` (a number, NaN or
+±inf) from ``start`` for ``duration`` seconds. The true signal still acts on the physics
+(humans, environment, loggers); only what the controllers read is faulted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+SIGNALS = ("end_effector_position", "end_effector_velocity", "patient_force")
+
+
+@dataclass(frozen=True)
+class SignalFault:
+    """One fault: ``signal`` (one of :data:`SIGNALS`), ``start`` and ``duration`` (s), and the
+    reading ``value`` it shows meanwhile (every component)."""
+
+    signal: str
+    start: float
+    duration: float
+    value: float
+
+    def __post_init__(self) -> None:
+        if self.signal not in SIGNALS:
+            raise ValueError(f"signal must be one of {SIGNALS}, got {self.signal!r}")
+        if not (math.isfinite(self.start) and self.start >= 0.0):
+            raise ValueError(f"start must be a finite time ≥ 0 s, got {self.start}")
+        if not (math.isfinite(self.duration) and self.duration > 0.0):
+            raise ValueError(f"duration must be a finite time > 0 s, got {self.duration}")
+
+
+class FaultInjection(LeafSystem):
+    """Input ``true`` (n); output ``measured`` (n): the true signal, with each fault's
+    ``components`` (a slice) replaced by its value while it lasts."""
+
+    def __init__(self, size: int, faults: list[tuple[SignalFault, slice]]) -> None:
+        super().__init__()
+        self._faults = [
+            (fault.start, fault.start + fault.duration, components, fault.value)
+            for fault, components in faults
+        ]
+        self.true_port = self.DeclareVectorInputPort("true", size)
+        self.measured_port = self.DeclareVectorOutputPort(
+            "measured",
+            size,
+            self._calc,
+            prerequisites_of_calc={self.true_port.ticket(), self.time_ticket()},
+        )
+
+    def _calc(self, context, output: BasicVector) -> None:
+        values = self.true_port.Eval(context).copy()
+        t = context.get_time()
+        for start, end, components, value in self._faults:
+            if start <= t < end:
+                values[components] = value
+        output.SetFromVector(values)
