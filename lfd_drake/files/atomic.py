@@ -29,4 +29,5 @@ def write_atomically(path: Path, text: str) -> None:
 
 
 def write_json(path: Path, data) -> None:
-    write_atomically(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
+    """Strict JSON (no NaN or infinity: a value that cannot be computed is written as null)."""
+    write_atomically(path, json.dumps(data, indent=2, sort_keys=False, allow_nan=False) + "\n")

@@ -24,24 +24,29 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import Adder, LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
 
 from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field_model
 from lfd_drake.learning.arc_length import Demonstration
 from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios.ch5_figures import write_figures
 from lfd_drake.scenarios.common import (
+    RunOptions,
     SimulationConfig,
     TrialLog,
     check_model,
+    fault_events,
+    finite_or_null,
     run_and_write_experiment,
 )
-from lfd_drake.scenarios.field_assistance import add_field_assistance
+from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_field
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.fault_injection import SignalFault
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
@@ -50,7 +55,7 @@ from lfd_drake.systems.humans import (
     Therapist,
     Tremor,
 )
-from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.safety import ForceLimit, SafetyLimits
 from lfd_drake.systems.velocity_field_controller import TankParameters
 from lfd_drake.systems.wire_loop import WireLoopMonitor, distance_to_polyline
 
@@ -125,6 +130,8 @@ class Ch5Config:
     learning: FieldConfig = field(default_factory=FieldConfig)
     tank: TankParameters = field(default_factory=TankParameters)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+    safety: SafetyLimits = field(default_factory=SafetyLimits)
+    faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in every assisted trial
 
     def __post_init__(self) -> None:
         if self.experiment not in EXPERIMENTS:
@@ -266,33 +273,58 @@ def simulate_assistance(
     tank: TankParameters | None = None,
     visualizer: TrialVisualizer | None = None,
     duration: float | None = None,
+    patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    potential=None,
 ) -> TrialLog:
-    """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it."""
+    """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it
+    (the patient's force replaced by a recorded profile when ``patient_forces`` is given);
+    ``potential`` is the field's bounded form when already computed."""
     sim = config.simulation
     tank = tank or config.tank
     if trial.tangential_damping is not None:
         tank = replace(tank, tangential_damping=trial.tangential_damping)
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step)
-    patient_ports = _patient(config, builder, rig, rng)
+    rig = QuanserRig.add_to(builder, sim.time_step, sampled_output_ports=False)
+    if patient_forces is None:
+        patient_ports = _patient(config, builder, rig, rng)
+    else:
+        times, forces = patient_forces
+        recorded = builder.AddNamedSystem(
+            "recorded_patient", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, forces.T))
+        )
+        patient_ports = [recorded.get_output_port()]
+    patient_total = _sum(builder, "patient_forces", patient_ports)
     environment = _environment(builder, rig, trial.environment_damping)
-    port_force = rig.connect_human_forces(builder, *patient_ports, environment)
+    port_force = rig.connect_human_forces(builder, patient_total, environment)
     assistance = add_field_assistance(
-        builder, rig, fields.potential, fields.velocity, tank, port_force, ForceLimit()
+        builder,
+        rig,
+        potential if potential is not None else bounded_field(fields.potential, config.safety),
+        fields.velocity,
+        tank,
+        port_force,
+        ForceLimit(),
+        config.safety,
+        config.faults,
     )
-    loggers = {
-        "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
-        "port_force": LogVectorOutput(port_force, builder, sim.time_step),
-        "energy": LogVectorOutput(assistance.monitor.energy_port, builder, sim.time_step),
-        "tank": LogVectorOutput(assistance.velocity.tank_level_port, builder, sim.time_step),
-        "desired_velocity": LogVectorOutput(
-            assistance.velocity.desired_velocity_port, builder, sim.time_step
-        ),
-        "potential_force": LogVectorOutput(assistance.potential.force_port, builder, sim.time_step),
-        "velocity_force": LogVectorOutput(assistance.velocity.force_port, builder, sim.time_step),
-        "fault_potential": LogVectorOutput(assistance.potential.fault_port, builder, sim.time_step),
-        "fault_velocity": LogVectorOutput(assistance.velocity.fault_port, builder, sim.time_step),
+    logged = {
+        "state": rig.end_effector.state_port,
+        "patient_force": patient_total,
+        "environment_force": environment,
+        "energy": assistance.monitor.energy_port,
+        "storage_terms": assistance.monitor.storage_terms_port,
+        "tank": assistance.velocity.tank_level_port,
+        "tank_flows": assistance.velocity.tank_flows_port,
+        "desired_velocity": assistance.velocity.desired_velocity_port,
+        "potential_force": assistance.potential.force_port,
+        "velocity_force": assistance.velocity.force_port,
+        "implausible_reading": assistance.reading.implausible_port,
+        "fault_reading": assistance.reading.fault_port,
+        "fault_potential": assistance.potential.fault_port,
+        "fault_velocity": assistance.velocity.fault_port,
+        "fault_command": assistance.command.fault_port,
     }
+    loggers = {key: LogVectorOutput(port, builder, sim.time_step) for key, port in logged.items()}
     wire = None
     if config.wire_loop_radius is not None:
         wire = builder.AddNamedSystem(
@@ -311,27 +343,50 @@ def simulate_assistance(
         visualizer.start()
     advance(simulator, duration or sim.trial_duration, visualizer)
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+    times = logs["state"].sample_times()
     state = logs["state"].data().T
+    series = {key: logs[key].data().T for key in logs if key != "state"}
     touches = 0
     if wire is not None:
         touches = int(wire.touches_port.Eval(wire.GetMyContextFromRoot(context))[0])
-    faults = int(
-        np.count_nonzero(logs["fault_potential"].data())
-        + np.count_nonzero(logs["fault_velocity"].data())
+    stages = ("fault_reading", "fault_potential", "fault_velocity", "fault_command")
+    faulted = np.any([series[key][:, 0] != 0.0 for key in stages], axis=0)
+    n = state.shape[1] // 2
+    implausible = series["implausible_reading"]
+    events = fault_events(
+        times,
+        {
+            "end_effector_position": implausible[:, :n],
+            "end_effector_velocity": implausible[:, n:],
+            **{key.removeprefix("fault_"): series[key] for key in stages},
+        },
     )
+    terms = series.pop("storage_terms")
+    series["kinetic_energy"], series["potential"] = terms[:, 0], terms[:, 1]
+    series["assistance_force"] = series["potential_force"] + series["velocity_force"]
     return TrialLog(
         name=trial.name,
         kind="assisted",
-        times=logs["state"].sample_times(),
-        position=state[:, :2],
-        velocity=state[:, 2:],
-        patient_force=logs["port_force"].data().T,
-        outcome={"wire_touches": touches},
-        faults=faults,
-        series={key: logs[key].data().T for key in logs if key != "state"},
+        times=times,
+        position=state[:, :n],
+        velocity=state[:, n:],
+        patient_force=series["patient_force"],
+        outcome={"wire_touches": touches, "fault_events": events},
+        faults=int(np.count_nonzero(faulted)),
+        series=series,
         replay_html=visualizer.finish(trial.name) if visualizer is not None else None,
         tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
+
+
+def _sum(builder, name: str, ports):
+    """One port carrying the sum of ``ports``."""
+    if len(ports) == 1:
+        return ports[0]
+    total = builder.AddNamedSystem(name, Adder(len(ports), ports[0].size()))
+    for i, port in enumerate(ports):
+        builder.Connect(port, total.get_input_port(i))
+    return total.get_output_port()
 
 
 def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: TrialLog) -> dict:
@@ -346,7 +401,7 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
     step = 10  # 100 Hz is plenty for the along-path comparison
     demo_index = np.minimum(np.searchsorted(demo.times, log.times[::step]), len(demo.times) - 1)
     along = np.abs(progress(log.position[::step]) - progress(demo.position[demo_index]))
-    energy = log.series["energy"]
+    margin = float(log.series["energy"][:, 2].min())
     tank = log.series["tank"][:, 0]
     moving = np.linalg.norm(log.series["desired_velocity"], axis=1) > 1e-3
     velocity_error = np.linalg.norm(log.velocity - log.series["desired_velocity"], axis=1)
@@ -363,13 +418,15 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "max_normal_deviation_m": float(distance_to_path.max()),
         "max_tangential_deviation_m": float(along.max()),
         "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
+        "peak_speed_mps": float(np.max(np.linalg.norm(log.velocity, axis=1))),
         "tank_min_J": float(tank.min()),
         "tank_max_J": float(tank.max()),
-        "passivity_margin_J": float(energy[:, 2].min()),
+        "passivity_margin_J": finite_or_null(margin, "the energy bookkeeping is not finite"),
         "velocity_tracking_error_mps": float(np.sqrt(np.mean(velocity_error[moving] ** 2)))
         if moving.any()
         else 0.0,
         "faults": log.faults,
+        "fault_events": log.outcome["fault_events"],
     }
 
 
@@ -390,12 +447,17 @@ def run(
     visualizer: TrialVisualizer | None = None,
     progress=None,
     model: FieldModel | None = None,
+    options: RunOptions = RunOptions(),
 ) -> Ch5Result:
-    """The demonstration, learning, then every trial; with a learned ``model`` (a user's)
-    instead of the simulated demonstration (a stiffness scale ≠ 1 re-learns its data)."""
+    """The demonstration, learning, then every trial (or those ``options`` name); with a
+    learned ``model`` (a user's) instead of the simulated demonstration (a stiffness scale ≠ 1
+    re-learns its data)."""
     say = progress or (lambda message: None)
-    seeds = iter(np.random.SeedSequence(config.seed).spawn(1 + len(config.trials)))
-    demo_seed = next(seeds)
+    seeds = np.random.SeedSequence(config.seed).spawn(1 + len(config.trials))
+    demo_seed = seeds[0]
+    trial_seeds = {t.name: seed for t, seed in zip(config.trials, seeds[1:], strict=True)}
+    chosen = options.selected([t.name for t in config.trials])
+    config = replace(config, trials=tuple(t for t in config.trials if t.name in chosen))
     if model is None:
         say("demonstration")
         demo = demonstrate(config, np.random.default_rng(demo_seed))
@@ -403,28 +465,35 @@ def run(
         check_model(model, MODEL_KIND, config.experiment)
         demo = _demonstration_log(model)
     fields: dict[float, FieldModel] = {}
+    bounded: dict[float, object] = {}
     logs: dict[str, TrialLog] = {}
     for trial in config.trials:
-        if trial.stiffness_scale not in fields:
-            say(f"learning (stiffness × {trial.stiffness_scale:g})")
-            fields[trial.stiffness_scale] = (
-                learn_fields(demo, config, trial.stiffness_scale)
+        scale = trial.stiffness_scale
+        if scale not in fields:
+            say(f"learning (stiffness × {scale:g})")
+            fields[scale] = (
+                learn_fields(demo, config, scale)
                 if model is None
-                else relearn_with_scale(model, trial.stiffness_scale)
+                else relearn_with_scale(model, scale)
             )
+            bounded[scale] = bounded_field(fields[scale].potential, config.safety)
         say(trial.name)
         logs[trial.name] = simulate_assistance(
             config,
             trial,
-            fields[trial.stiffness_scale],
-            np.random.default_rng(next(seeds)),
+            fields[scale],
+            np.random.default_rng(trial_seeds[trial.name]),
             visualizer=visualizer,
+            patient_forces=options.patient_forces,
+            potential=bounded[scale],
         )
     trials = [
         trial_summary(logs[t.name], config, fields[t.stiffness_scale], demo) for t in config.trials
     ]
-    first_field_model = fields[config.trials[0].stiffness_scale]
+    first_scale = config.trials[0].stiffness_scale
+    first_field_model = fields[first_scale]
     first_field = first_field_model.potential
+    largest = {scale: field.largest_force()[0] for scale, field in bounded.items()}
     summary = {
         "experiment": config.experiment,
         "seed": config.seed,
@@ -433,10 +502,16 @@ def run(
             "samples": int(len(first_field.samples)),
             "residual_force_at_target_N": first_field.residual_force,
             "equilibrium_shift_m": first_field.equilibrium_shift,
+            "force_bound_N": config.safety.field_force_bound,
+            "largest_force_in_workspace_N": max(largest.values()),
+            "assistance_scaling_on_path": min(b.path_scaling for b in bounded.values()),
         },
         "trials": trials,
+        "faults": sum(t["faults"] for t in trials),
     }
     summary["criteria"] = _criteria(config, trials, logs)
+    # The reshaped field never needs the force limit inside the checked workspace.
+    summary["criteria"]["field_force_within_limit"] = max(largest.values()) <= ForceLimit().max_norm
     summary["passed"] = all(summary["criteria"].values())
     return Ch5Result(summary, demo, fields, logs, config)
 
@@ -444,7 +519,11 @@ def run(
 def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) -> dict:
     c = config.criteria
     checks = {
-        "passive": all(t["passivity_margin_J"] >= -c.passivity_tolerance_J for t in trials),
+        "passive": all(
+            isinstance(t["passivity_margin_J"], float)
+            and t["passivity_margin_J"] >= -c.passivity_tolerance_J
+            for t in trials
+        ),
         "tank_within_bounds": all(
             -1e-6 <= t["tank_min_J"] and t["tank_max_J"] <= config.tank.capacity + 1e-6
             for t in trials

@@ -3,6 +3,7 @@ demonstrations, and the per-trial log and metrics."""
 
 from __future__ import annotations
 
+import io
 import re
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -10,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from lfd_drake.files.atomic import write_atomically, write_json
+from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, write_json
 from lfd_drake.learned_models import GmrModel, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
@@ -60,6 +61,49 @@ class LearningConfig:
     k_min: int = 1
     k_max: int = 12
     covariance: str = "exact"
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """What ``lfd-drake run`` may ask of an experiment beyond its file: only the named
+    ``trials``; a recorded ``patient_forces`` profile (times (N,), forces (N, n), held between
+    samples) in place of the simulated patient in assisted trials; each trial's time series
+    written as ``logs/<trial>.npz``."""
+
+    trials: tuple[str, ...] | None = None
+    patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None
+    logs: bool = False
+
+    def selected(self, names: list[str]) -> list[str]:
+        """The trial names to run, in the file's order; unknown names are an error."""
+        if self.trials is None:
+            return names
+        unknown = [name for name in self.trials if name not in names]
+        if unknown:
+            raise ValueError(f"--trials: no trial named {unknown[0]!r} (trials: {names})")
+        return [name for name in names if name in self.trials]
+
+
+def fault_events(times, flags: dict[str, NDArray[np.float64]]) -> list[dict]:
+    """Each interval in which a signal's flag ``(N,)`` was set: ``{signal, start_s, end_s}``."""
+    events = []
+    for signal, flag in flags.items():
+        on = np.asarray(flag, dtype=float).reshape(len(times), -1).max(axis=1) > 0.0
+        edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
+        for start, end in zip(edges[::2], edges[1::2], strict=True):
+            events.append(
+                {
+                    "signal": signal,
+                    "start_s": float(times[start]),
+                    "end_s": float(times[min(end, len(times) - 1)]),
+                }
+            )
+    return sorted(events, key=lambda e: (e["start_s"], e["signal"]))
+
+
+def finite_or_null(value: float, reason: str) -> dict | float:
+    """``value`` when finite, else ``{"value": null, "reason": reason}`` (strict JSON)."""
+    return float(value) if np.isfinite(value) else {"value": None, "reason": reason}
 
 
 @dataclass
@@ -168,12 +212,15 @@ def run_and_write_experiment(
     progress=None,
     model=None,
     realtime_rate: float = 0.0,
+    options: RunOptions = RunOptions(),
 ) -> tuple[object, dict]:
     """``run(config, …)`` with a Meshcat visualizer when given one, then :func:`write_run` with
     ``write_figures(result, config, out_dir)``; returns (the run's result, the summary)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
-    result = run(config, visualizer=visualizer, progress=progress, model=model)
+    result = run(config, visualizer=visualizer, progress=progress, model=model, options=options)
+    if options.logs:
+        write_logs(out_dir / "logs", result.logs)
     summary = write_run(
         out_dir,
         result.config,
@@ -182,6 +229,28 @@ def run_and_write_experiment(
         lambda d: write_figures(result, result.config, d),
     )
     return result, summary
+
+
+def write_logs(folder: Path, logs: dict[str, TrialLog]) -> None:
+    """Each trial's time series as ``<trial>.npz``: ``t``, ``x``, ``v`` and every logged series
+    (``patient_force``, ``environment_force``, ``assistance_force``, ``tank``, ``potential``,
+    ``kinetic_energy`` … where the experiment has them)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, log in logs.items():
+        arrays = {"t": log.times, "x": log.position, "v": log.velocity}
+        arrays.setdefault("patient_force", log.patient_force)
+        for key, values in log.series.items():
+            arrays.setdefault(
+                key,
+                np.asarray(values).squeeze()
+                if np.ndim(values) == 2 and np.shape(values)[1] == 1
+                else values,
+            )
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, **arrays)
+        write_bytes_atomically(
+            folder / (re.sub(r"[^A-Za-z0-9_.+-]", "_", name) + ".npz"), buffer.getvalue()
+        )
 
 
 def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], figures) -> dict:

@@ -51,7 +51,9 @@ class QuanserRig:
         and the continuous states integrated over [t_k, t_k+1] see x_k+1: the phase the energy
         bookkeeping of the chapter 5 loop is written in."""
         plant, scene_graph = AddMultibodyPlant(
-            MultibodyPlantConfig(time_step=time_step, use_sampled_output_ports=sampled_output_ports),
+            MultibodyPlantConfig(
+                time_step=time_step, use_sampled_output_ports=sampled_output_ports
+            ),
             builder,
         )
         robot = QuanserRehabRobot.add_to(plant)

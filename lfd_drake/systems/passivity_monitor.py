@@ -20,12 +20,15 @@ from pydrake.systems.framework import LeafSystem
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.task_space import FrameKinematics
 
+_Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
+
 
 class PassivityMonitor(LeafSystem):
     """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
     effector whose ``kinematics`` are given) and ``tank_level`` S (1); ``potential(x)`` gives
-    U at the true end-effector position. Output ``energy`` = [V, W, margin] (J) at the last
-    plant step, updated every ``period`` (the plant's step)."""
+    U at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
+    ``storage_terms`` = [kinetic energy, U, S] (J) at the last plant step, updated every
+    ``period`` (the plant's step)."""
 
     def __init__(
         self,
@@ -43,23 +46,28 @@ class PassivityMonitor(LeafSystem):
         self.plant_state_port = self.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
-        self.port_force_port = self.DeclareVectorInputPort(
-            "port_force", len(kinematics.axes)
-        )
+        self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
         self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
-        # State: V, W, margin, V_0, then q_k (nq) and τ_k (nv) of the last step.
-        self._state = self.DeclareDiscreteState(4 + nq + nv)
+        # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
+        self._state = self.DeclareDiscreteState(_Q + nq + nv)
         self.DeclareInitializationDiscreteUpdateEvent(self._start)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         self.energy_port = declare_state_slice_output(self, "energy", self._state, slice(0, 3))
+        self.storage_terms_port = declare_state_slice_output(
+            self, "storage_terms", self._state, slice(4, 7)
+        )
 
-    def storage(self, context) -> float:
-        """V = kinetic energy + U + S at the context's instant."""
+    def storage_terms(self, context) -> list[float]:
+        """[kinetic energy, U, S] at the context's instant; V is their sum."""
         state = self.plant_state_port.Eval(context)
         self._plant.SetPositionsAndVelocities(self._plant_context, state)
         kinetic = self._plant.CalcKineticEnergy(self._plant_context)
         position = self._kinematics.at(state)[0]
-        return float(kinetic + self._potential(position) + self.tank_level_port.Eval(context)[0])
+        return [
+            float(kinetic),
+            float(self._potential(position)),
+            float(self.tank_level_port.Eval(context)[0]),
+        ]
 
     def _torque(self, context, state) -> np.ndarray:
         jacobian = self._kinematics.at(state)[1]
@@ -67,11 +75,16 @@ class PassivityMonitor(LeafSystem):
 
     def _start(self, context, discrete_state) -> None:
         state = self.plant_state_port.Eval(context)
-        storage = self.storage(context)
+        terms = self.storage_terms(context)
+        storage = sum(terms)
         discrete_state.set_value(
             self._state,
             np.concatenate(
-                [[storage, 0.0, 0.0, storage], state[: self._nq], self._torque(context, state)]
+                [
+                    [storage, 0.0, 0.0, storage, *terms],
+                    state[: self._nq],
+                    self._torque(context, state),
+                ]
             ),
         )
 
@@ -80,14 +93,14 @@ class PassivityMonitor(LeafSystem):
         nq = self._nq
         state = self.plant_state_port.Eval(context)
         q = state[:nq]
-        work = previous[1] + float(previous[4 + nq :] @ (q - previous[4 : 4 + nq]))
-        storage = self.storage(context)
-        initial = previous[3]
+        work = previous[1] + float(previous[_Q + nq :] @ (q - previous[_Q : _Q + nq]))
+        terms = self.storage_terms(context)
+        storage, initial = sum(terms), previous[3]
         discrete_state.set_value(
             self._state,
             np.concatenate(
                 [
-                    [storage, work, work - (storage - initial), initial],
+                    [storage, work, work - (storage - initial), initial, *terms],
                     q,
                     self._torque(context, state),
                 ]

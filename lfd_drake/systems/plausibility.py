@@ -31,7 +31,9 @@ class ReadingBounds:
         lower, upper = np.asarray(self.lower, float), np.asarray(self.upper, float)
         if not (lower.shape == upper.shape == (len(self.zero_when_implausible),)):
             raise ValueError("ReadingBounds: lower, upper and zero_when_implausible differ in size")
-        if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)):
+        if not (
+            np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)
+        ):
             raise ValueError(f"ReadingBounds needs finite lower < upper, got {lower}, {upper}")
 
     @classmethod
@@ -52,9 +54,10 @@ class ReadingBounds:
 
 
 class PlausibleReading(LeafSystem):
-    """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value)
-    and ``fault`` (1). Discrete state, updated every ``period``: the last plausible reading and
-    the time of the last implausible one."""
+    """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
+    ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
+    state, updated every ``period``: the last plausible reading and the time of the last
+    implausible one."""
 
     def __init__(self, bounds: ReadingBounds, hold_time: float = 0.05, period: float = 1e-3):
         super().__init__()
@@ -78,8 +81,16 @@ class PlausibleReading(LeafSystem):
         self.fault_port = self.DeclareVectorOutputPort(
             "fault", 1, self._calc_fault, prerequisites_of_calc=inputs | {self.time_ticket()}
         )
+        self.implausible_port = self.DeclareVectorOutputPort(
+            "implausible",
+            n,
+            lambda context, output: output.SetFromVector(
+                [0.0 if ok else 1.0 for ok in self._plausible(self.measured_port.Eval(context))]
+            ),
+            prerequisites_of_calc={self.measured_port.ticket()},
+        )
 
-    def _plausible(self, values: list[float]) -> list[bool]:
+    def _plausible(self, values) -> list[bool]:
         # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
         return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
 

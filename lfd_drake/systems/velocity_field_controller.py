@@ -128,7 +128,10 @@ class VelocityFieldController(LeafSystem):
         )
         terms = {self._terms_port.cache_entry().ticket()}
         self.force_port = self.DeclareVectorOutputPort(
-            "force", n, lambda c, o: o.SetFromVector(self._terms(c)[:n]), prerequisites_of_calc=terms
+            "force",
+            n,
+            lambda c, o: o.SetFromVector(self._terms(c)[:n]),
+            prerequisites_of_calc=terms,
         )
         self.tank_level_port = self.DeclareVectorOutputPort(
             "tank_level",
@@ -154,7 +157,10 @@ class VelocityFieldController(LeafSystem):
             prerequisites_of_calc=terms,
         )
         self.fault_port = self.DeclareVectorOutputPort(
-            "fault", 1, lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]), prerequisites_of_calc=terms
+            "fault",
+            1,
+            lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]),
+            prerequisites_of_calc=terms,
         )
 
     def set_parameters(self, parameters: TankParameters) -> None:
@@ -246,7 +252,9 @@ class VelocityFieldController(LeafSystem):
         dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
         e_d = -sum(map(operator.mul, dissipative, dx))
         e_t = sum(map(operator.mul, tracking, dx))
-        e_p = self.potential_port.Eval(context)[0] - u_k + sum(map(operator.mul, potential_force, dx))
+        e_p = (
+            self.potential_port.Eval(context)[0] - u_k + sum(map(operator.mul, potential_force, dx))
+        )
         gain = max(e_d, 0.0) + max(-e_t, 0.0) + max(-e_p, 0.0)
         cost = max(-e_d, 0.0) + max(e_t, 0.0) + max(e_p, 0.0)
         change = min(max(alpha * gain - cost, -level), p.capacity - level)
