@@ -282,6 +282,25 @@ def _parser() -> argparse.ArgumentParser:
         help="use this learned model (from `lfd-drake learn`) instead of simulated demonstrations",
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    run.add_argument(
+        "--trials",
+        default=None,
+        metavar="NAME[,NAME…]",
+        help="run only these trials (after whatever learning they need)",
+    )
+    run.add_argument(
+        "--patient-forces",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="in the assisted trials, replace the simulated patient's force by this recorded "
+        "profile (columns t, f1 … fn in s and N, held between samples; chapter 5)",
+    )
+    run.add_argument(
+        "--logs",
+        action="store_true",
+        help="write each trial's time series to OUT/logs/<trial>.npz",
+    )
     _add_learn_parser(commands)
     inspect = commands.add_parser(
         "inspect",
@@ -353,11 +372,32 @@ def _run(args) -> int:
     def progress(message: str) -> None:
         print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
+    from lfd_drake.scenarios.common import RunOptions
     from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
 
+    patient_forces = None
+    if args.patient_forces is not None:
+        if not config.experiment.startswith("ch5"):
+            raise ValueError(
+                "--patient-forces: only the chapter 5 experiments take a recorded profile"
+            )
+        from lfd_drake.files.force_profile import load_force_profile
+
+        patient_forces = load_force_profile(args.patient_forces, 2)
+    trials = None
+    if args.trials is not None:
+        trials = tuple(name.strip() for name in args.trials.split(",") if name.strip())
+        if not trials:
+            raise ValueError("--trials: give at least one trial name")
+    options = RunOptions(trials=trials, patient_forces=patient_forces, logs=args.logs)
     try:
         summary = run_and_write(
-            config, args.out, meshcat=meshcat, progress=progress, realtime_rate=args.realtime_rate
+            config,
+            args.out,
+            meshcat=meshcat,
+            progress=progress,
+            realtime_rate=args.realtime_rate,
+            options=options,
         )
     except StoppedFromMeshcat as stop:
         print(f"lfd-drake: {stop}; no results written", file=sys.stderr)

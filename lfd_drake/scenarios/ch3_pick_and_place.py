@@ -24,6 +24,7 @@ from lfd_drake.learning import Gmr
 from lfd_drake.scenarios.ch3_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
+    RunOptions,
     SimulationConfig,
     TherapistConfig,
     TrialLog,
@@ -357,9 +358,12 @@ def run(
     visualizer: TrialVisualizer | None = None,
     progress=None,
     model: GmrModel | None = None,
+    options: RunOptions = RunOptions(),
 ) -> Ch3Result:
     """Child alone, demonstrations, learning, the Table 3.1 sweep and the transparency test;
     with a learned ``model`` (a user's, of the master's motion) instead of the demonstrations."""
+    if options.trials is not None:
+        raise ValueError("--trials: this experiment runs its phases whole; give no --trials")
     say = progress or (lambda message: None)
     seeds = iter(np.random.SeedSequence(config.seed).spawn(config.demonstrations))
     path = SmoothPath.through(config.game.path_waypoints)

@@ -20,6 +20,7 @@ from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.scenarios.ch4_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
+    RunOptions,
     SimulationConfig,
     TherapistConfig,
     TrialLog,
@@ -311,6 +312,7 @@ def run(
     visualizer: TrialVisualizer | None = None,
     progress=None,
     model: GmrModel | None = None,
+    options: RunOptions = RunOptions(),
 ) -> Ch4Result:
     """Run the five phases; ``progress(message)`` is told as each trial starts. With a
     learned ``model`` (a user's), phases (2) and (3) are skipped and the model is used.
@@ -318,6 +320,8 @@ def run(
     Seeds: one child of ``SeedSequence(config.seed)`` per trial, in a fixed order, so each
     trial's randomness depends only on the seed and its place in the experiment.
     """
+    if options.trials is not None:
+        raise ValueError("--trials: this experiment runs its phases whole; give no --trials")
     say = progress or (lambda message: None)
     seeds = iter(
         np.random.SeedSequence(config.seed).spawn(
