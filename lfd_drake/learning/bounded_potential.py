@@ -24,7 +24,9 @@ from numpy.typing import NDArray
 from lfd_drake.learning.potential_field import PotentialField
 
 
-def _grid(lower, upper, spacing: float) -> NDArray[np.float64]:
+def _grid(lower, upper, spacing: float, most: int) -> NDArray[np.float64]:
+    """A grid of ``spacing`` (m) on the box, made coarser if it would exceed ``most`` points."""
+    spacing = max(spacing, float(np.prod(upper - lower) / most) ** (1.0 / len(lower)))
     axes = [
         np.linspace(lo, hi, max(2, int(np.ceil((hi - lo) / spacing)) + 1))
         for lo, hi in zip(lower, upper, strict=True)
@@ -56,7 +58,7 @@ class BoundedPotential:
         self.dimension, self.target, self.samples = field.dimension, field.target, field.samples
         self.residual_force = field.residual_force
         self.equilibrium_shift = field.equilibrium_shift
-        potential, force = field.potential_and_force(_grid(lower, upper, spacing))
+        potential, force = field.potential_and_force(_grid(lower, upper, spacing, 100_000))
         order = np.argsort(potential)
         envelope = np.maximum.accumulate(np.linalg.norm(force, axis=1)[order])  # G(u)
         levels_u = np.linspace(potential[order[0]], potential[order[-1]], levels)
@@ -113,7 +115,7 @@ class BoundedPotential:
     def largest_force(self, spacing: float = 0.002) -> tuple[float, NDArray[np.float64]]:
         """max |F_b| over a grid of ``spacing`` (m) on the box, and where: the check after
         learning that the bound holds between the construction grid's points too."""
-        grid = _grid(self.lower, self.upper, spacing)
+        grid = _grid(self.lower, self.upper, spacing, 400_000)
         norms = np.linalg.norm(self.force(grid), axis=1)
         i = int(np.argmax(norms))
         return float(norms[i]), grid[i]

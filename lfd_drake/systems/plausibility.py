@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.systems.framework import BasicVector, LeafSystem
 
+from lfd_drake.systems.safety import NEVER, held_fault
+
 
 @dataclass(frozen=True)
 class ReadingBounds:
@@ -71,7 +73,7 @@ class PlausibleReading(LeafSystem):
         )
         self.measured_port = self.DeclareVectorInputPort("measured", n)
         # State: last plausible reading (n), time of the last implausible sample.
-        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [-np.inf]]))
+        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
         self.DeclareInitializationDiscreteUpdateEvent(self._start)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         inputs = {self.measured_port.ticket(), self.xd_ticket()}
@@ -105,14 +107,14 @@ class PlausibleReading(LeafSystem):
         plausible = self._plausible(values)
         state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
         discrete_state.set_value(
-            self._state, [*state, -math.inf if all(plausible) else context.get_time()]
+            self._state, [*state, NEVER if all(plausible) else context.get_time()]
         )
 
     def _update(self, context, discrete_state) -> None:
         values = self.measured_port.Eval(context).tolist()
         state = context.get_discrete_state(self._state).value().tolist()
         plausible = self._plausible(values)
-        last_bad = state[-1] if all(plausible) else context.get_time()
+        _, last_bad = held_fault(not all(plausible), context.get_time(), state[-1], self.hold_time)
         held = self._safe(values, plausible, state[: self._n])
         discrete_state.set_value(self._state, [*held, last_bad])
 
@@ -124,7 +126,7 @@ class PlausibleReading(LeafSystem):
     def _calc_fault(self, context, output: BasicVector) -> None:
         values = self.measured_port.Eval(context).tolist()
         last_bad = context.get_discrete_state(self._state).GetAtIndex(self._n)
-        faulted = not all(self._plausible(values)) or (
-            context.get_time() - last_bad < self.hold_time - 1e-12
+        faulted, _ = held_fault(
+            not all(self._plausible(values)), context.get_time(), last_bad, self.hold_time
         )
         output.SetAtIndex(0, 1.0 if faulted else 0.0)

@@ -55,6 +55,17 @@ class WorkspaceBox:
         )
 
 
+NEVER = -1e9  # s: "the last implausible reading" of a system that has not seen one yet
+
+
+def held_fault(bad: bool, now: float, last_bad: float, hold_time: float) -> tuple[bool, float]:
+    """(faulted, time of the last bad reading) after a step at ``now``: a fault lasts while
+    readings are bad and ``hold_time`` after the last bad one, then the system recovers."""
+    if bad:
+        return True, now
+    return now - last_bad < hold_time - 1e-12, last_bad
+
+
 def is_finite(values) -> bool:
     """True when every entry is finite; AutoDiffXd entries are judged by their value."""
     if isinstance(values, np.ndarray) and values.dtype != object:

@@ -16,7 +16,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
 from lfd_drake.systems.ports import declare_state_slice_output
-from lfd_drake.systems.safety import WorkspaceBox, is_finite
+from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 
 
@@ -57,6 +57,11 @@ class ImpedanceParameters:
         return np.sqrt(np.divide(self.stiffness, self.mass))
 
 
+def _value(x) -> float:
+    """The value of a float or an AutoDiffXd."""
+    return x.value() if hasattr(x, "value") else float(x)
+
+
 def _zero_order_hold(mass: float, damping: float, stiffness: float, period: float):
     """Exact discretisation of one axis: [x̃, ẋ̃]⁺ = A [x̃, ẋ̃] + B F."""
     continuous = np.array([[0.0, 1.0], [-stiffness / mass, -damping / mass]])
@@ -72,8 +77,10 @@ def TangentialNormalImpedance_(T):
         outputs ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4),
         ``deviation`` x̃_TN (2) and ``fault`` (1).
 
-        A non-finite input holds the last good desired position (zero desired velocity)
-        and sets ``fault``; the desired position is clamped to ``workspace``.
+        A patient-force reading outside ±``force_range`` (N per axis) or a non-finite input
+        holds the last good desired position (zero desired velocity, the deviation frozen)
+        and sets ``fault`` until ``hold_time`` after the last bad reading; the desired
+        position is clamped to ``workspace``.
         """
 
         def _construct(
@@ -81,19 +88,21 @@ def TangentialNormalImpedance_(T):
             parameters: ImpedanceParameters,
             period: float = 1e-3,
             workspace: WorkspaceBox = WorkspaceBox(),
+            force_range: float = 200.0,
+            hold_time: float = 0.05,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
-            self.period = period
+            self.period, self.force_range, self.hold_time = period, force_range, hold_time
             self.workspace = workspace
             self.set_parameters(parameters)
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault.
-            self._state = self.DeclareDiscreteState(9)
+            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault, last bad time.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(9), [NEVER]]))
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
             for name, indices in (
                 ("desired_position", slice(4, 6)),
@@ -115,12 +124,21 @@ def TangentialNormalImpedance_(T):
             ]
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.parameters, other.period, other.workspace, converter)
+            Impl._construct(
+                self,
+                other.parameters,
+                other.period,
+                other.workspace,
+                other.force_range,
+                other.hold_time,
+                converter,
+            )
 
         def set_initial_position(self, context, position) -> None:
             """Start with the desired position at ``position`` (no deviation)."""
-            state = np.zeros(9)
+            state = np.zeros(10)
             state[4:6] = position
+            state[9] = NEVER
             context.SetDiscreteState(self._state, state)
 
         def _update(self, context, discrete_state):
@@ -129,7 +147,16 @@ def TangentialNormalImpedance_(T):
             cos, sin = self.frame_port.Eval(context)
             state = context.get_discrete_state(self._state).CopyToVector()
             new = state.copy()
-            if not (is_finite(force) and is_finite(target) and is_finite([cos, sin])):
+            bad = not (
+                is_finite(force)
+                and all(abs(_value(f)) <= self.force_range for f in force)
+                and is_finite(target)
+                and is_finite([cos, sin])
+            )
+            faulted, new[9] = held_fault(
+                bad, _value(context.get_time()), _value(state[9]), self.hold_time
+            )
+            if faulted:
                 new[6:8] = 0.0
                 new[8] = 1.0
                 discrete_state.set_value(self._state, new)

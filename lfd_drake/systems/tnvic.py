@@ -16,7 +16,7 @@ from pydrake.systems.framework import LeafSystem
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.systems.ports import declare_state_slice_output
-from lfd_drake.systems.safety import WorkspaceBox
+from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault
 
 
 class Tnvic(LeafSystem):
@@ -25,8 +25,10 @@ class Tnvic(LeafSystem):
     [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
     ``stiffness`` k_TN (2) and ``fault`` (1).
 
-    A non-finite input holds the last good desired position (zero desired velocity) and
-    sets ``fault``; the desired position is clamped to ``workspace``.
+    A patient-force reading outside ±``force_range`` (N per axis, the sensor's range) or any
+    non-finite input holds the last good desired position (zero desired velocity, the
+    deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad reading; the
+    desired position is clamped to ``workspace``.
     """
 
     def __init__(
@@ -34,19 +36,21 @@ class Tnvic(LeafSystem):
         parameters: TnvicParameters = TnvicParameters(),
         period: float = 1e-3,
         workspace: WorkspaceBox = WorkspaceBox(),
+        force_range: float = 200.0,
+        hold_time: float = 0.05,
     ) -> None:
         super().__init__()
         if not period > 0.0:
             raise ValueError(f"period must be > 0, got {period}")
-        self.period = period
+        self.period, self.force_range, self.hold_time = period, force_range, hold_time
         self.set_parameters(parameters)
         self.workspace = workspace
         self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
         self.target_port = self.DeclareVectorInputPort("target", 2)
         self.frame_port = self.DeclareVectorInputPort("frame", 2)
         self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
-        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault.
-        self._state = self.DeclareDiscreteState(11)
+        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad time.
+        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER]]))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         for name, indices in (
             ("deviation", slice(0, 2)),
@@ -68,8 +72,9 @@ class Tnvic(LeafSystem):
 
     def set_initial_position(self, context, position) -> None:
         """Start with the desired position at ``position`` (no deviation)."""
-        state = np.zeros(11)
+        state = np.zeros(12)
         state[2:4] = position
+        state[11] = NEVER
         context.SetDiscreteState(self._state, state)
 
     def _update(self, context, discrete_state) -> None:
@@ -79,7 +84,14 @@ class Tnvic(LeafSystem):
         cos, sin = self.frame_port.Eval(context).tolist()
         covariance = self.covariance_port.Eval(context).tolist()
         state = context.get_discrete_state(self._state).value().tolist()
-        if not all(map(math.isfinite, [f0, f1, cos, sin, *target, *covariance])):
+        # NaN fails the comparison: implausible as well.
+        bad = not (
+            abs(f0) <= self.force_range
+            and abs(f1) <= self.force_range
+            and all(map(math.isfinite, [cos, sin, *target, *covariance]))
+        )
+        faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
+        if faulted:
             state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
             state[10] = 1.0
             discrete_state.set_value(self._state, state)
@@ -105,5 +117,5 @@ class Tnvic(LeafSystem):
         ]
         velocity = [(new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)]
         discrete_state.set_value(
-            self._state, [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0]
+            self._state, [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11]]
         )

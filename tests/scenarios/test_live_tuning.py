@@ -12,6 +12,7 @@ from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios import ch5_fields as ch5
 from lfd_drake.scenarios import load_experiment
+from lfd_drake.scenarios.field_assistance import bounded_field
 from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat, Tunable, table_3_1_scale_tunable
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, start_meshcat
@@ -104,10 +105,9 @@ def test_field_sliders_relearn_the_potential_and_set_c_t(meshcat, reach):
         PotentialFieldParameters(max_stiffness=1500.0, samples=60),
         0.03,
     )
-    k = 20  # 20 ms in: the force on the robot is the relearned field's at its position
-    np.testing.assert_allclose(
-        log.series["potential_force"][k], relearned.potential.force(log.position[k]), atol=1e-9
-    )
+    k = 20  # 20 ms in: the force on the robot is the relearned (bounded) field's at its position
+    expected = bounded_field(relearned.potential, config.safety).force(log.position[k])
+    np.testing.assert_allclose(log.series["potential_force"][k], expected, atol=1e-9)
     assert not np.allclose(
         log.series["potential_force"][k], model.potential.force(log.position[k]), atol=1e-3
     )

@@ -1,13 +1,14 @@
-"""Passivity of the chapter 5 controller, checked by simulation (SPEC §6.5).
+"""Passivity of the chapter 5 controller, checked by simulation (docs/mathematics.md,
+"Passivity of the discrete loop").
 
-Tolerance: the passivity margin min_t [∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0))] must be ≥ −TOL with
-TOL = 1e-4 J; with the 1 kHz discrete plant the measured margin is about −5e-6 J in the worst
-case below, and it shrinks with the step.
+The monitor books the work the discrete plant received, Σ τ_kᵀ(q_k+1 − q_k), against
+V = kinetic energy + U + S at the same steps, and the tank pays for the energy the controller
+delivered over each step: the margin is ≥ 0 to rounding (TOL = 1e-9 J) at every step size.
 """
 
 import numpy as np
 import pytest
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import LogVectorOutput
@@ -18,11 +19,11 @@ from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.scenarios.field_assistance import add_field_assistance
 from lfd_drake.scenarios.quanser_rig import QuanserRig, configured_simulator
 from lfd_drake.systems.environment import ViscousEnvironment
-from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.safety import ForceLimit, SafetyLimits, WorkspaceBox
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 from lfd_drake.systems.velocity_field_controller import TankParameters
 
-TOL = 1e-4
+TOL = 1e-9
 
 
 @pytest.fixture(scope="module")
@@ -90,21 +91,15 @@ def empty_tank_heavy_damping(fields, law, time_step):
     return assisted(fields, (-0.1, 0.0), tank, time_step=time_step, damping=40.0, duration=6.0)
 
 
-def test_the_printed_gamma_law_is_not_passive_and_the_corrected_one_is(fields):
-    corrected = empty_tank_heavy_damping(fields, "corrected", 1e-3)["energy"][:, 2].min()
-    printed = empty_tank_heavy_damping(fields, "thesis", 1e-3)["energy"][:, 2].min()
-    assert corrected >= -TOL
-    assert printed < -0.05  # measured −0.0586 J: energy made from nothing
-
-
-def test_the_tolerance_shrinks_with_the_time_step(fields):
-    margins = [
-        -empty_tank_heavy_damping(fields, "corrected", step)["energy"][:, 2].min()
-        for step in (2e-3, 1e-3, 5e-4)
-    ]
-    # Measured: 1.6e-5, 5.1e-6, 9.7e-7 J.
-    assert margins[0] > margins[1] > margins[2] >= 0.0
-    assert margins[0] < TOL
+@pytest.mark.parametrize("time_step", [2e-3, 1e-3, 5e-4])
+def test_the_printed_gamma_law_is_not_passive_and_the_corrected_one_is(fields, time_step):
+    corrected = empty_tank_heavy_damping(fields, "corrected", time_step)
+    printed = empty_tank_heavy_damping(fields, "thesis", time_step)
+    assert corrected["energy"][:, 2].min() >= -TOL
+    # Measured −0.0150 J at each step: with the tank empty the printed law pushes along the
+    # field (γ = 1 for Z > 0) with energy the tank does not have.
+    assert printed["energy"][:, 2].min() < -0.01
+    assert printed["tank"].min() >= -1e-9  # the tank itself stays in [0, S̄]
 
 
 @pytest.mark.parametrize(
@@ -122,7 +117,9 @@ class PointMassRig:
     field assistance needs."""
 
     def __init__(self, builder, time_step=1e-3):
-        plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
+        plant, _ = AddMultibodyPlant(
+            MultibodyPlantConfig(time_step=time_step, use_sampled_output_ports=False), builder
+        )
         inertia = SpatialInertia(1.0, np.zeros(3), UnitInertia.SolidSphere(0.02))
         bodies = [plant.AddRigidBody(f"link_{i}", inertia) for i in range(3)]
         parent = plant.world_frame()
@@ -162,8 +159,9 @@ def test_a_three_dimensional_field_converges_too(reach, start):
     builder.Connect(
         environment_torque.torque_port, rig.plant.get_applied_generalized_force_input_port()
     )
+    safety = SafetyLimits(workspace=WorkspaceBox((-0.25,) * 3, (0.25,) * 3))
     assistance = add_field_assistance(
-        builder, rig, potential, velocity, TankParameters(), environment.force_port
+        builder, rig, potential, velocity, TankParameters(), environment.force_port, safety=safety
     )
     energy = LogVectorOutput(assistance.monitor.energy_port, builder, 1e-3)
     simulator = configured_simulator(builder.Build(), 1e-3, "runge_kutta2")

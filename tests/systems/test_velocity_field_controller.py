@@ -50,27 +50,60 @@ def controller(reach):
     return field, VelocityFieldController(field, parameters)
 
 
+def fixed_context(system, state, potential_force=(0.0, 0.0), fault=0.0):
+    context = system.CreateDefaultContext()
+    system.end_effector_state_port.FixValue(context, state)
+    system.sensor_fault_port.FixValue(context, [fault])
+    system.potential_port.FixValue(context, [0.0])
+    system.potential_force_port.FixValue(context, potential_force)
+    return context
+
+
 def test_force_is_the_dissipative_field_plus_the_tank_limited_push(controller):
     field, system = controller
-    context = system.CreateDefaultContext()
     x, velocity = field.samples[40], np.array([0.03, -0.02])
-    system.end_effector_state_port.FixValue(context, np.concatenate([x, velocity]))
+    context = fixed_context(system, np.concatenate([x, velocity]))
     desired = field.desired_velocity(x)
     q = tangent_normal_bases(desired[None])[0]
     damping = q @ np.diag([30.0, 10.0]) @ q.T  # D = Q C Qᵀ (5.20)
     _, _, gamma = tank_gains(10.0, velocity @ desired, system.parameters)
     expected = -damping @ velocity + gamma * 30.0 * desired  # (5.23)
     np.testing.assert_allclose(system.force_port.Eval(context), expected, atol=1e-12)
-    stored, spent = system.tank_flows_port.Eval(context)
-    assert stored == pytest.approx(velocity @ damping @ velocity)
-    assert spent == pytest.approx(30.0 * velocity @ desired)
     assert system.tank_level_port.Eval(context)[0] == 10.0
+    # The tank books the energy delivered over the step: record x_k, then move by Δx.
+    context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context).value())
+    step = 1e-3 * velocity
+    system.end_effector_state_port.FixValue(context, np.concatenate([x + step, velocity]))
+    stored, spent = system.tank_flows_port.Eval(context)
+    assert stored == pytest.approx(velocity @ damping @ step / 1e-3)  # −F_D·Δx / h
+    tracking = gamma * 30.0 * desired @ step / 1e-3
+    assert spent == pytest.approx(max(tracking, 0.0))
+    assert stored - spent == pytest.approx(
+        system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0)
+    )
+
+
+def test_the_limit_is_shared_with_the_potential_force(controller):
+    field, system = controller
+    x = field.samples[40]
+    context = fixed_context(system, np.concatenate([x, [2.0, 1.0]]), potential_force=(38.0, 0.0))
+    force = system.force_port.Eval(context)
+    assert np.linalg.norm(force) == pytest.approx(2.0)  # 40 N − |F_pot|
+    assert np.linalg.norm(force + [38.0, 0.0]) <= 40.0
+
+
+def test_a_sensor_fault_keeps_damping_and_freezes_the_tank(controller):
+    field, system = controller
+    velocity = np.array([0.03, -0.02])
+    context = fixed_context(system, np.concatenate([field.samples[40], velocity]), fault=1.0)
+    np.testing.assert_allclose(system.force_port.Eval(context), -10.0 * velocity)  # −c_N ẋ
+    assert system.fault_port.Eval(context)[0] == 1.0
+    assert system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0) == 0.0
 
 
 def test_non_finite_state_is_a_fault_with_zero_force(controller):
     _, system = controller
-    context = system.CreateDefaultContext()
-    system.end_effector_state_port.FixValue(context, [np.nan, 0.0, 0.0, 0.0])
+    context = fixed_context(system, [np.nan, 0.0, 0.0, 0.0])
     np.testing.assert_array_equal(system.force_port.Eval(context), [0.0, 0.0])
     assert system.fault_port.Eval(context)[0] == 1.0
 
@@ -99,6 +132,7 @@ def test_potential_field_force_is_clamped_and_nan_safe(reach):
     )
     system = PotentialFieldForce(field, ForceLimit(max_norm=5.0))
     context = system.CreateDefaultContext()
+    system.sensor_fault_port.FixValue(context, [0.0])
     system.end_effector_state_port.FixValue(context, [0.05, 0.1, 0.0, 0.0])  # far: strong pull
     assert np.linalg.norm(system.force_port.Eval(context)) == pytest.approx(5.0)
     assert system.potential_port.Eval(context)[0] == pytest.approx(field.potential([0.05, 0.1]))
