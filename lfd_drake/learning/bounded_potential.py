@@ -1,5 +1,5 @@
 """The learned potential reshaped so that its force is bounded over a workspace
-(docs/mathematics.md, "Force limits and storage").
+(docs/passivity_and_safety.md, "Force limits and storage").
 
 Far from the path the bowls of (5.8) and the kernel blending of (5.9) make |∇U| grow to many
 times any force limit, and a clipped conservative force makes U a wrong storage: pushing up

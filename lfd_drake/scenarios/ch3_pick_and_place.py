@@ -30,6 +30,7 @@ from lfd_drake.scenarios.common import (
     TrialLog,
     check_model,
     deviation_metrics,
+    fault_events,
     learn,
     run_and_write_experiment,
     therapist_reference,
@@ -39,6 +40,7 @@ from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_pick_and_place
 from lfd_drake.systems.environment import StiffWall
+from lfd_drake.systems.fault_injection import SignalFault, check_signals, faulted_reading
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import Spring, SpringArrayPatient, Therapist
 from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
@@ -131,8 +133,10 @@ class Ch3Config:
     table_3_1: SweepConfig = field(default_factory=SweepConfig)
     transparency: TransparencyConfig = field(default_factory=TransparencyConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+    faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
 
     def __post_init__(self) -> None:
+        check_signals(self.faults, ("patient_force",), self.experiment)
         if self.experiment != "ch3_pick_and_place":
             raise ValueError(f"experiment must be 'ch3_pick_and_place', got {self.experiment!r}")
         if self.demonstrations < 2:
@@ -200,7 +204,10 @@ def simulate_trial(
                 WorkspaceBox(teleop.workspace_lower, teleop.workspace_upper),
             ),
         )
-        builder.Connect(child.force_port, impedance_system.patient_force_port)
+        measured_force = faulted_reading(
+            builder, child.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
+        )
+        builder.Connect(measured_force, impedance_system.patient_force_port)
         builder.Connect(source.GetOutputPort("target"), impedance_system.target_port)
         builder.Connect(source.GetOutputPort("frame"), impedance_system.frame_port)
         controller = rig.master_position_control(
@@ -261,6 +268,14 @@ def simulate_trial(
         if key in logs
     )
     outcome = monitor.outcome(monitor.GetMyContextFromRoot(context))
+    outcome["fault_events"] = fault_events(
+        logs["master"].sample_times(),
+        {
+            stage: logs[key].data().T
+            for stage, key in (("impedance", "fault"), ("position_controller", "controller_fault"))
+            if key in logs
+        },
+    )
     return TrialLog(
         name=name,
         kind=kind,
@@ -424,6 +439,7 @@ def run(
             "wall_contacts": 0,  # the pick-and-place board has no walls
             **deviation_metrics(log, gmr, time_range),
             "faults": int(log.faults),
+            "fault_events": log.outcome["fault_events"],
         }
         trials.append(summary)
     summary = {

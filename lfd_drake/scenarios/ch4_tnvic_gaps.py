@@ -26,6 +26,7 @@ from lfd_drake.scenarios.common import (
     TrialLog,
     check_model,
     deviation_metrics,
+    fault_events,
     learn,
     run_and_write_experiment,
     therapist_reference,
@@ -34,6 +35,7 @@ from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_gap_game
+from lfd_drake.systems.fault_injection import SignalFault, check_signals, faulted_reading
 from lfd_drake.systems.gap_game import Gap, GapGame
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -122,8 +124,10 @@ class Ch4Config:
     tnvic: TnvicParameters = field(default_factory=TnvicParameters)  # Table 4.1
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+    faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
 
     def __post_init__(self) -> None:
+        check_signals(self.faults, ("patient_force",), self.experiment)
         if self.experiment != "ch4_tnvic_gaps":
             raise ValueError(f"experiment must be 'ch4_tnvic_gaps', got {self.experiment!r}")
         if self.demonstrations < 2:
@@ -204,11 +208,14 @@ def simulate_trial(
     if kind in ("assisted", "worst_case"):
         gmr, time_range = gmr_source
         c = config.controller
+        measured_force = faulted_reading(
+            builder, patient.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
+        )
         assistance = rig.add_tnvic_assistance(
             builder,
             gmr,
             time_range,
-            patient.force_port,
+            measured_force,
             config.tnvic,
             config.learning.covariance,
             c.pid,
@@ -252,6 +259,17 @@ def simulate_trial(
         if key in logs
     )
     outcome = game.outcome(states[:, :2])  # judged from the 1 kHz log, after the trial
+    outcome["fault_events"] = fault_events(
+        logs["state"].sample_times(),
+        {
+            stage: logs[key].data().T
+            for stage, key in (
+                ("tnvic", "tnvic_fault"),
+                ("position_controller", "controller_fault"),
+            )
+            if key in logs
+        },
+    )
     return TrialLog(
         name=name,
         kind=kind,
@@ -282,6 +300,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
         "final_distance_to_goal_m": float(np.linalg.norm(log.position[-1] - np.asarray(goal))),
         **deviation_metrics(log, gmr, time_range),
         "faults": int(log.faults),
+        "fault_events": log.outcome["fault_events"],
     }
 
 

@@ -46,7 +46,7 @@ from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
-from lfd_drake.systems.fault_injection import SignalFault
+from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
@@ -60,6 +60,7 @@ from lfd_drake.systems.velocity_field_controller import TankParameters
 from lfd_drake.systems.wire_loop import WireLoopMonitor, distance_to_polyline
 
 EXPERIMENTS = ("ch5_exp1_reaching", "ch5_exp2_wire_loop", "ch5_exp3_tens")
+STATE_SIGNALS = ("end_effector_position", "end_effector_velocity")  # what the fields read
 
 
 @dataclass(frozen=True)
@@ -138,6 +139,7 @@ class Ch5Config:
             raise ValueError(f"experiment must be one of {EXPERIMENTS}, got {self.experiment!r}")
         if not self.trials:
             raise ValueError("trials: give at least one trial")
+        check_signals(self.faults, STATE_SIGNALS, self.experiment)
 
     @property
     def start(self) -> NDArray[np.float64]:

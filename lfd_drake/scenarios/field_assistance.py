@@ -1,6 +1,6 @@
 """Position-indexed assistance wired onto a robot: F_c = F_pot + F_vel (5.6) as actuation, on
 plausible readings of the end-effector state, and the passivity monitor on the port
-(F_pa + F_ext, ẋ) (docs/mathematics.md, "Passivity of the discrete loop")."""
+(F_pa + F_ext, ẋ) (docs/passivity_and_safety.md, "Passivity of the discrete loop")."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from pydrake.systems.primitives import Adder
 
 from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.learning.velocity_field import VelocityField
-from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
+from lfd_drake.systems.fault_injection import SignalFault, faulted_reading
 from lfd_drake.systems.passivity_monitor import PassivityMonitor
 from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.potential_field_force import PotentialFieldForce
@@ -54,18 +54,13 @@ def add_field_assistance(
     passivity monitor fed the humans' and environment's force ``port_force``."""
     n = velocity_field.dimension
     field = bounded_field(potential_field, safety)
-    measured = rig.end_effector.state_port
-    state_faults = [
-        (fault, slice(0, n) if fault.signal == "end_effector_position" else slice(n, 2 * n))
-        for fault in faults
-        if fault.signal in ("end_effector_position", "end_effector_velocity")
-    ]
-    if state_faults:
-        injection = builder.AddNamedSystem(
-            "end_effector_faults", FaultInjection(2 * n, state_faults)
-        )
-        builder.Connect(measured, injection.true_port)
-        measured = injection.measured_port
+    measured = faulted_reading(
+        builder,
+        rig.end_effector.state_port,
+        faults,
+        {"end_effector_position": slice(0, n), "end_effector_velocity": slice(n, 2 * n)},
+        "end_effector_faults",
+    )
     bounds = ReadingBounds.end_effector_state(
         safety.checked_lower[:n], safety.checked_upper[:n], safety.max_speed
     )

@@ -59,3 +59,25 @@ class FaultInjection(LeafSystem):
             if start <= t < end:
                 values[components] = value
         output.SetFromVector(values)
+
+
+def faulted_reading(builder, true_port, faults, components: dict[str, slice], name: str):
+    """The port a controller reads: ``true_port`` itself, or, when ``faults`` hit any of the
+    signals in ``components`` (signal → the slice of the port it covers), a
+    :class:`FaultInjection` named ``name`` in between."""
+    hits = [(fault, components[fault.signal]) for fault in faults if fault.signal in components]
+    if not hits:
+        return true_port
+    injection = builder.AddNamedSystem(name, FaultInjection(true_port.size(), hits))
+    builder.Connect(true_port, injection.true_port)
+    return injection.measured_port
+
+
+def check_signals(faults, readable: tuple[str, ...], experiment: str) -> None:
+    """Every fault must be of a signal this experiment's controllers read."""
+    for i, fault in enumerate(faults):
+        if fault.signal not in readable:
+            raise ValueError(
+                f"faults[{i}].signal: {experiment}'s controllers do not read "
+                f"{fault.signal!r}; they read {', '.join(readable)}"
+            )

@@ -1,5 +1,5 @@
 """Passivity checked by simulation, in step with the discrete plant (thesis 5.28–5.31;
-docs/mathematics.md, "Passivity of the discrete loop").
+docs/passivity_and_safety.md, "Passivity of the discrete loop").
 
 The plant holds the joint torque τ_k of the humans and the environment over step k, so the
 work the robot received from them is ``W_k = τ_kᵀ (q_{k+1} − q_k)`` with ``τ_k = J(q_k)ᵀ F_k``:

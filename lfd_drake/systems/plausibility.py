@@ -1,5 +1,5 @@
 """Plausible readings only: a measured signal checked against stated physical bounds
-(docs/mathematics.md, "Sensor faults").
+(docs/passivity_and_safety.md, "Sensor faults").
 
 A reading outside its bounds (or not finite) is a fault: the output holds a safe value
 (per component, the last plausible reading or zero), ``fault`` = 1 while any component is

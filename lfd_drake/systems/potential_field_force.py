@@ -2,7 +2,7 @@
 
 Given a :class:`~lfd_drake.learning.bounded_potential.BoundedPotential`, the force stays
 within its bound over the workspace without clipping, so U stays its exact storage
-(docs/mathematics.md, "Force limits and storage"); the clamp to ``limit`` remains as a last
+(docs/passivity_and_safety.md, "Force limits and storage"); the clamp to ``limit`` remains as a last
 resort, and the tank pays for whatever it removes.
 """
 

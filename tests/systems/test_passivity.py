@@ -1,4 +1,4 @@
-"""Passivity of the chapter 5 controller, checked by simulation (docs/mathematics.md,
+"""Passivity of the chapter 5 controller, checked by simulation (docs/passivity_and_safety.md,
 "Passivity of the discrete loop").
 
 The monitor books the work the discrete plant received, Σ τ_kᵀ(q_k+1 − q_k), against
