@@ -76,7 +76,8 @@ def is_finite(values) -> bool:
 @dataclass(frozen=True)
 class SafetyLimits:
     """The physical bounds every measured input is checked against, stated (assumed values
-    for the Quanser robot and an ATI Gamma force sensor; docs/passivity_and_safety.md, "Sensor faults"):
+    for the Quanser robot and an ATI Gamma force sensor; docs/passivity_and_safety.md,
+    "Sensor faults"):
 
     - ``workspace`` plus ``margin`` (m) for the end-effector position;
     - ``max_speed`` (m/s) per velocity component;

@@ -101,8 +101,9 @@ def TangentialNormalImpedance_(T):
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault, last bad time.
-            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(9), [NEVER]]))
+            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault, last bad
+            # time, and whether the deviation is still to be set from a start position.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(9), [NEVER, 0.0]]))
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
             for name, indices in (
                 ("desired_position", slice(4, 6)),
@@ -135,10 +136,12 @@ def TangentialNormalImpedance_(T):
             )
 
         def set_initial_position(self, context, position) -> None:
-            """Start with the desired position at ``position`` (no deviation)."""
-            state = np.zeros(10)
+            """Start with the desired position at ``position``: the first step sets the
+            deviation x̃ = R (position − μ̂) at rest, so a start away from the target is
+            approached along the virtual mass–spring–damper instead of snapped to."""
+            state = np.zeros(11)
             state[4:6] = position
-            state[9] = NEVER
+            state[9], state[10] = NEVER, 1.0
             context.SetDiscreteState(self._state, state)
 
         def _update(self, context, discrete_state):
@@ -161,6 +164,9 @@ def TangentialNormalImpedance_(T):
                 new[8] = 1.0
                 discrete_state.set_value(self._state, new)
                 return
+            if _value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
+                state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
+                new[10] = 0.0
             force_tn = to_tangential_normal(force, cos, sin)
             for i, (a, b) in enumerate(self._axes):
                 new[2 * i : 2 * i + 2] = a @ state[2 * i : 2 * i + 2] + b * force_tn[i]

@@ -49,8 +49,9 @@ class Tnvic(LeafSystem):
         self.target_port = self.DeclareVectorInputPort("target", 2)
         self.frame_port = self.DeclareVectorInputPort("frame", 2)
         self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
-        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad time.
-        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER]]))
+        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad time,
+        # and whether the deviation is still to be set from a start position.
+        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER, 0.0]]))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
         for name, indices in (
             ("deviation", slice(0, 2)),
@@ -71,10 +72,12 @@ class Tnvic(LeafSystem):
         self._decay = math.exp(-self.period / parameters.time_constant)
 
     def set_initial_position(self, context, position) -> None:
-        """Start with the desired position at ``position`` (no deviation)."""
-        state = np.zeros(12)
+        """Start with the desired position at ``position``: the first step sets the deviation
+        x̃ = R (position − μ̂), which then decays with τ, so a start away from the target is
+        approached gently instead of snapped to."""
+        state = np.zeros(13)
         state[2:4] = position
-        state[11] = NEVER
+        state[11], state[12] = NEVER, 1.0
         context.SetDiscreteState(self._state, state)
 
     def _update(self, context, discrete_state) -> None:
@@ -100,6 +103,9 @@ class Tnvic(LeafSystem):
             covariance, [cos, sin, -sin, cos], self.parameters
         )
         force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
+        if state[12] != 0.0:
+            d0, d1 = state[2] - target[0], state[3] - target[1]
+            state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
         decay = self._decay  # a (set with the parameters)
         deviation = [
             decay * previous + (1.0 - decay) * force / k
@@ -117,5 +123,6 @@ class Tnvic(LeafSystem):
         ]
         velocity = [(new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)]
         discrete_state.set_value(
-            self._state, [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11]]
+            self._state,
+            [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
         )

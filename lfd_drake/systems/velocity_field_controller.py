@@ -12,8 +12,8 @@ as in the reference implementation, keeping α, β, γ in [0, 1] and (γ − β)
 exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ 0).
 
 The tank's flows are the energy the controller actually delivered over each plant step
-(docs/passivity_and_safety.md, "The energy tank in discrete time"): with x_k and the delivered forces
-recorded at step k, and Δx = x_{k+1} − x_k, the dissipative part harvested −F_D·Δx, the
+(docs/passivity_and_safety.md, "Passivity of the discrete loop"): with x_k and the delivered
+forces recorded at step k, and Δx = x_{k+1} − x_k, the dissipative part harvested −F_D·Δx, the
 tracking part cost F_γ·Δx, and the potential's own storage error U(x_{k+1}) − U(x_k) + F_pot·Δx
 (a clamped or sampled conservative force) is paid too; gains are scaled by α and the level is
 kept in [0, S̄] by discarding what would overfill it. The rate is held over the step, so the

@@ -1,0 +1,251 @@
+"""A campaign of seeded adversarial patients on the assisted loops, for safety reviewers
+(docs/passivity_and_safety.md).
+
+Chapter 5 loop (the Quanser robot, the bounded potential, the velocity field and its tank):
+each case is booked independently of the passivity monitor, from the logged plant state and
+the logged force of the humans and the environment: W_k = (J(q_k)ᵀ F_k)ᵀ (q_k+1 − q_k) and
+V_k = kinetic energy (the plant's) + U_b(x_k) + S_k, up to the first step at which a reading
+left its bounds. TNVIC loop: the same patients on the chapter 4 assistance, for bounded
+speed and finite states.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.primitives import LogVectorOutput
+
+from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
+from lfd_drake.learning.potential_field import PotentialFieldParameters, learn_potential_field
+from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_field
+from lfd_drake.scenarios.quanser_rig import QuanserRig
+from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.safety import SafetyLimits
+from lfd_drake.systems.velocity_field_controller import TankParameters
+
+DURATION = 0.6  # s per case
+SPRING_MAX_FORCE = 60.0  # N: a stiff arm still pulls no harder than this
+KINDS = ("multisine", "impulses", "push", "bang_bang", "spring", "far_start")
+
+
+class AdversarialPatient(LeafSystem):
+    """One seeded nasty patient: a force on the end effector (N, world)."""
+
+    def __init__(self, kind: str, rng: np.random.Generator, path: np.ndarray):
+        super().__init__()
+        self.kind = kind
+        direction = rng.normal(size=2)
+        self.direction = direction / np.linalg.norm(direction)
+        if kind == "multisine":  # up to 20 N in all and 15 Hz
+            self.amplitude = rng.uniform(0.0, 20.0 / 4, size=(4, 2))
+            self.frequency = rng.uniform(0.5, 15.0, size=4)
+            self.phase = rng.uniform(0.0, 2 * np.pi, size=4)
+        elif kind == "impulses":  # 150 N for 1–5 ms at random times
+            self.times = np.sort(rng.uniform(0.0, DURATION, size=3))
+            self.widths = rng.uniform(1e-3, 5e-3, size=3)
+            self.peak = rng.uniform(50.0, 150.0)
+        elif kind == "push":  # against the limits: 25–60 N away from the path
+            self.magnitude = rng.uniform(25.0, 60.0)
+        elif kind == "bang_bang":  # ±20 N switched at random
+            self.switches = np.sort(rng.uniform(0.0, DURATION, size=8))
+            self.magnitude = rng.uniform(5.0, 20.0)
+        elif kind == "spring":  # a stiff spring to a point off the path
+            self.anchor = path[rng.integers(len(path))] + rng.uniform(0.03, 0.1) * self.direction
+            self.stiffness = rng.uniform(300.0, 2000.0)
+        self.state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+        self.DeclareVectorOutputPort("force", 2, self._calc)
+
+    def _calc(self, context, output):
+        t = context.get_time()
+        if self.kind == "multisine":
+            force = np.sin(2 * np.pi * self.frequency * t + self.phase) @ self.amplitude
+        elif self.kind == "impulses":
+            on = np.any((self.times <= t) & (t < self.times + self.widths))
+            force = self.peak * self.direction * float(on)
+        elif self.kind == "push":
+            force = self.magnitude * self.direction
+        elif self.kind == "bang_bang":
+            sign = 1.0 if np.searchsorted(self.switches, t) % 2 == 0 else -1.0
+            force = sign * self.magnitude * self.direction
+        elif self.kind == "spring":
+            x = self.state_port.Eval(context)[:2]
+            force = self.stiffness * (self.anchor - x)
+            norm = float(np.linalg.norm(force))
+            force *= min(1.0, SPRING_MAX_FORCE / norm) if norm > 0.0 else 1.0
+        else:
+            force = np.zeros(2)
+        output.SetFromVector(force)
+
+
+def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
+    rng = np.random.default_rng(seed)
+    kind = KINDS[seed % len(KINDS)]
+    potential, velocity = fields
+    path = potential.samples
+    start = path[rng.integers(len(path))] + rng.normal(0.0, 0.005, size=2)
+    if kind == "far_start":
+        start = path[rng.integers(len(path))] + rng.uniform(0.05, 0.12) * np.array([0.0, 1.0])
+    tank = TankParameters(
+        tangential_damping=rng.uniform(0.0, 40.0),
+        normal_damping=rng.uniform(0.0, 40.0),
+        capacity=2.0,
+        initial_level=rng.uniform(0.0, 2.0),
+    )
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
+    patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
+    builder.Connect(rig.end_effector.state_port, patient.state_port)
+    environment = builder.AddSystem(ViscousEnvironment(rng.uniform(0.0, 10.0)))
+    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    port = rig.connect_human_forces(builder, patient.get_output_port(), environment.force_port)
+    assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
+    logs = {
+        "plant": LogVectorOutput(rig.plant.get_state_output_port(), builder, time_step),
+        "force": LogVectorOutput(port, builder, time_step),
+        "patient": LogVectorOutput(patient.get_output_port(), builder, time_step),
+        "tank": LogVectorOutput(assistance.velocity.tank_level_port, builder, time_step),
+        "fault": LogVectorOutput(assistance.reading.fault_port, builder, time_step),
+        "state": LogVectorOutput(rig.end_effector.state_port, builder, time_step),
+        "monitor": LogVectorOutput(assistance.monitor.energy_port, builder, time_step),
+        "command": LogVectorOutput(assistance.command.torque_port, builder, time_step),
+        "potential_force": LogVectorOutput(assistance.potential.force_port, builder, time_step),
+        "velocity_force": LogVectorOutput(assistance.velocity.force_port, builder, time_step),
+    }
+    simulator = rig.simulator(builder.Build(), start, "runge_kutta2")
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    data = {key: log.FindLog(context).data().T for key, log in logs.items()}
+    return kind, rig, data, tank
+
+
+def independent_margin(rig, potential, data) -> tuple[float, int]:
+    """(min_k Σ W − (V_k − V_0), its step k) up to the first fault, booked from the logs
+    alone."""
+    plant, kinematics = rig.plant, rig.end_effector.kinematics
+    plant_context = plant.CreateDefaultContext()
+    states, forces, tank = data["plant"], data["force"], data["tank"][:, 0]
+    faulted = np.flatnonzero(data["fault"][:, 0] > 0.0)
+    end = int(faulted[0]) if len(faulted) else len(states)
+    work, margins, initial = 0.0, [0.0], None
+    for k in range(end):
+        plant.SetPositionsAndVelocities(plant_context, states[k])
+        position, jacobian, _ = kinematics.at(states[k])
+        storage = plant.CalcKineticEnergy(plant_context) + potential.potential(position) + tank[k]
+        if initial is None:
+            initial = storage
+        else:
+            margins.append(work - (storage - initial))
+        if k + 1 < end:
+            work += float((jacobian.T @ forces[k]) @ (states[k + 1][:2] - states[k][:2]))
+    worst = int(np.argmin(margins))
+    return float(margins[worst]), worst
+
+
+@dataclass(frozen=True)
+class CaseResult:
+    kind: str
+    seed: int
+    time_step: float
+    margin_J: float  # the independent bookkeeping's worst margin up to the first fault
+    worst_step: int
+    tank_min_J: float
+    tank_max_J: float
+    peak_assistance_N: float
+    peak_speed_mps: float
+    peak_patient_force_N: float
+
+
+def field_case(fields, seed: int, time_step: float, duration: float = DURATION) -> CaseResult:
+    """One seeded adversarial case on the chapter 5 loop, booked independently."""
+    kind, rig, data, _ = run_case(fields, seed, time_step, duration)
+    margin, worst = independent_margin(rig, fields[0], data)
+    level = data["tank"][:, 0]
+    assistance = data["potential_force"] + data["velocity_force"]
+    return CaseResult(
+        kind,
+        seed,
+        time_step,
+        margin,
+        worst,
+        float(level.min()),
+        float(level.max()),
+        float(np.linalg.norm(assistance, axis=1).max()),
+        float(np.linalg.norm(data["state"][:, 2:], axis=1).max()),
+        float(np.linalg.norm(data["patient"], axis=1).max()),
+    )
+
+
+def tnvic_case(setup, seed: int, duration: float = 2.0) -> CaseResult:
+    """One seeded adversarial patient on the chapter 4 TNVIC loop (``setup`` = (config, (gmr,
+    time range))): the robot's peak speed and whether every state stayed finite."""
+    from lfd_drake.learning import TnvicParameters
+    from lfd_drake.systems.position_controller import PidGains
+
+    config, (gmr, time_range) = setup
+    rng = np.random.default_rng(seed)
+    kind = KINDS[seed % len(KINDS)]
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, config.simulation.time_step)
+    path = gmr.mean(np.linspace(*time_range, 100))
+    patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
+    builder.Connect(rig.end_effector.state_port, patient.state_port)
+    rig.connect_human_forces(builder, patient.get_output_port())
+    assistance = rig.add_tnvic_assistance(
+        builder, gmr, time_range, patient.get_output_port(), TnvicParameters(), "exact", PidGains()
+    )
+    step = config.simulation.time_step
+    state = LogVectorOutput(rig.end_effector.state_port, builder, step)
+    force = LogVectorOutput(patient.get_output_port(), builder, step)
+    desired = LogVectorOutput(
+        assistance.tnvic.desired_state_port, builder, config.simulation.time_step
+    )
+    start = path[0] if kind != "far_start" else path[0] + np.array([0.0, 0.08])
+    simulator = rig.simulator(builder.Build(), start, "explicit_euler", assistance)
+    simulator.AdvanceTo(duration)
+    context = simulator.get_context()
+    states, targets = state.FindLog(context).data().T, desired.FindLog(context).data().T
+    finite = bool(np.all(np.isfinite(states)) and np.all(np.isfinite(targets)))
+    speed = float(np.linalg.norm(states[:, 2:], axis=1).max()) if finite else float("inf")
+    peak_force = float(np.linalg.norm(force.FindLog(context).data(), axis=0).max())
+    return CaseResult(kind, seed, step, 0.0, 0, 0.0, 0.0, 0.0, speed, peak_force)
+
+
+def curved_reach(n: int = 2, samples: int = 2000) -> Demonstration:
+    """A 20 cm reach with one bend in 4 s (minimum-jerk timing), at rest at both ends, with
+    an assistive tangential force (3 N peak) and a normal force (±2 N) along it."""
+    t = np.linspace(0.0, 4.0, samples)
+    s = 3 * (t / 4) ** 2 - 2 * (t / 4) ** 3
+    columns = [-0.1 + 0.2 * s, 0.06 * np.sin(np.pi * s)] + ([0.03 * s] if n == 3 else [])
+    x = np.column_stack(columns)
+    v = np.gradient(x, t, axis=0)
+    tangent = v / np.maximum(np.linalg.norm(v, axis=1, keepdims=True), 1e-12)
+    normal = np.zeros_like(x)
+    normal[:, 1] = 2.0 * np.sin(2 * np.pi * s)
+    forces = (3.0 * np.sin(np.pi * s))[:, None] * tangent + normal
+    return Demonstration.checked(x, v, forces)
+
+
+def learned_fields(samples: int = 100):
+    """The chapter 5 loop's fields (the potential in its bounded form) from
+    :func:`curved_reach`."""
+    demo = curved_reach()
+    potential = learn_potential_field([demo], PotentialFieldParameters(samples=samples))
+    velocity = VelocityField.from_demonstrations(
+        [resample_by_arc_length(demo, samples)], 0.02, 0.03
+    )
+    return bounded_field(potential, SafetyLimits()), velocity
+
+
+def run_campaign(cases: int, time_steps, duration: float = DURATION, progress=None) -> list:
+    """``cases`` seeded chapter 5 cases at each of ``time_steps``; seeds 1000·(step in ms) + i."""
+    fields = learned_fields()
+    rows = []
+    for step in time_steps:
+        for case in range(cases):
+            rows.append(field_case(fields, int(round(1000 * step * 1e3)) + case, step, duration))
+            if progress is not None:
+                progress(rows[-1])
+    return rows
