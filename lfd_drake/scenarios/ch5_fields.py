@@ -291,9 +291,11 @@ def simulate_assistance(
         patient_ports = _patient(config, builder, rig, rng)
     else:
         times, forces = patient_forces
-        recorded = builder.AddNamedSystem(
-            "recorded_patient", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, forces.T))
+        # Each sample held until the next; the last held for good (one more break after it).
+        held = PiecewisePolynomial.ZeroOrderHold(
+            np.append(times, times[-1] + 1.0), np.vstack([forces, forces[-1:]]).T
         )
+        recorded = builder.AddNamedSystem("recorded_patient", TrajectorySource(held))
         patient_ports = [recorded.get_output_port()]
     patient_total = _sum(builder, "patient_forces", patient_ports)
     environment = _environment(builder, rig, trial.environment_damping)

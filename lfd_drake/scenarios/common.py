@@ -253,6 +253,18 @@ def write_logs(folder: Path, logs: dict[str, TrialLog]) -> None:
         )
 
 
+def _yaml_spelling(value):
+    """``value`` with each non-finite number as the experiment file spells it (``.nan``,
+    ``.inf``, ``-.inf``): a fault campaign's values, kept in strict JSON."""
+    if isinstance(value, dict):
+        return {key: _yaml_spelling(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_yaml_spelling(item) for item in value]
+    if isinstance(value, float) and not np.isfinite(value):
+        return ".nan" if np.isnan(value) else (".inf" if value > 0 else "-.inf")
+    return value
+
+
 def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], figures) -> dict:
     """Write a run: the figures (``figures(out_dir)`` returns their names), one Meshcat
     replay per trial that recorded one, and ``result.json`` with the configuration used."""
@@ -267,6 +279,6 @@ def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], f
     tuned = {name: log.tuning for name, log in logs.items() if log.tuning}
     if tuned:
         summary["live_tuning"] = tuned  # the run no longer follows the configuration alone
-    summary["config"] = asdict(config)
+    summary["config"] = _yaml_spelling(asdict(config))
     write_json(out_dir / "result.json", summary)
     return summary
