@@ -178,11 +178,15 @@ def field_case(fields, seed: int, time_step: float, duration: float = DURATION) 
     )
 
 
-def tnvic_case(setup, seed: int, duration: float = 2.0) -> CaseResult:
-    """One seeded adversarial patient on the chapter 4 TNVIC loop (``setup`` = (config, (gmr,
-    time range))): the robot's peak speed and whether every state stayed finite."""
+def time_indexed_case(
+    setup, seed: int, controller: str = "tnvic", duration: float = 2.0
+) -> CaseResult:
+    """One seeded adversarial patient on a time-indexed loop, the chapter 4 TNVIC
+    (``controller="tnvic"``) or the chapter 3 T–N impedance (``"impedance"``, Table 3.1
+    T<N S=2), on the Quanser robot (``setup`` = (config, (gmr, time range))): the robot's
+    peak speed, inf when any state did not stay finite."""
     from lfd_drake.learning import TnvicParameters
-    from lfd_drake.systems.position_controller import PidGains
+    from lfd_drake.systems.tangential_normal_impedance import ImpedanceParameters
 
     config, (gmr, time_range) = setup
     rng = np.random.default_rng(seed)
@@ -193,15 +197,22 @@ def tnvic_case(setup, seed: int, duration: float = 2.0) -> CaseResult:
     patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
     builder.Connect(rig.end_effector.state_port, patient.state_port)
     rig.connect_human_forces(builder, patient.get_output_port())
-    assistance = rig.add_tnvic_assistance(
-        builder, gmr, time_range, patient.get_output_port(), TnvicParameters(), "exact", PidGains()
-    )
+    if controller == "tnvic":
+        assistance = rig.add_tnvic_assistance(
+            builder, gmr, time_range, patient.get_output_port(), TnvicParameters()
+        )
+    else:
+        assistance = rig.add_impedance_assistance(
+            builder,
+            gmr,
+            time_range,
+            patient.get_output_port(),
+            ImpedanceParameters.table_3_1("T<N", 2.0),
+        )
     step = config.simulation.time_step
     state = LogVectorOutput(rig.end_effector.state_port, builder, step)
     force = LogVectorOutput(patient.get_output_port(), builder, step)
-    desired = LogVectorOutput(
-        assistance.tnvic.desired_state_port, builder, config.simulation.time_step
-    )
+    desired = LogVectorOutput(assistance.impedance.GetOutputPort("desired_state"), builder, step)
     start = path[0] if kind != "far_start" else path[0] + np.array([0.0, 0.08])
     simulator = rig.simulator(builder.Build(), start, "explicit_euler", assistance)
     simulator.AdvanceTo(duration)

@@ -16,6 +16,10 @@ from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
+from lfd_drake.systems.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+)
 from lfd_drake.systems.task_space import (
     CartesianForceToJointTorque,
     EndEffectorState,
@@ -28,6 +32,18 @@ from lfd_drake.systems.tnvic import Tnvic
 class TnvicAssistance:
     source: GmrTrajectorySource
     tnvic: Tnvic
+    controller: TaskSpacePositionController
+
+    @property
+    def impedance(self) -> Tnvic:
+        """The system that sets the desired state (the TNVIC here)."""
+        return self.tnvic
+
+
+@dataclass
+class ImpedanceAssistance:
+    source: GmrTrajectorySource
+    impedance: TangentialNormalImpedance
     controller: TaskSpacePositionController
 
 
@@ -127,25 +143,56 @@ class QuanserRig:
             "gmr_source", GmrTrajectorySource(gmr, time_range, self.time_step, covariance_method)
         )
         tnvic = builder.AddNamedSystem("tnvic", Tnvic(parameters, self.time_step, workspace))
-        builder.Connect(patient_force_port, tnvic.patient_force_port)
-        for name in ("target", "frame", "covariance"):
-            builder.Connect(source.GetOutputPort(name), tnvic.GetInputPort(name))
+        builder.Connect(source.GetOutputPort("covariance"), tnvic.GetInputPort("covariance"))
+        controller = self._position_chain(
+            builder, source, tnvic, patient_force_port, gains, force_limit
+        )
+        return TnvicAssistance(source, tnvic, controller)
+
+    def add_impedance_assistance(
+        self,
+        builder,
+        gmr: Gmr,
+        time_range: tuple[float, float],
+        patient_force_port,
+        parameters: ImpedanceParameters,
+        gains: PidGains = PidGains(),
+        force_limit: ForceLimit = ForceLimit(),
+        workspace: WorkspaceBox = WorkspaceBox(),
+    ) -> ImpedanceAssistance:
+        """GMR source → T–N impedance (3.23–3.29) → task-space PID → actuation."""
+        source = builder.AddNamedSystem(
+            "gmr_source", GmrTrajectorySource(gmr, time_range, self.time_step)
+        )
+        impedance = builder.AddNamedSystem(
+            "tangential_normal_impedance",
+            TangentialNormalImpedance(parameters, self.time_step, workspace),
+        )
+        controller = self._position_chain(
+            builder, source, impedance, patient_force_port, gains, force_limit
+        )
+        return ImpedanceAssistance(source, impedance, controller)
+
+    def _position_chain(self, builder, source, impedance, patient_force_port, gains, limit):
+        """The measured patient force, the target and its frame into ``impedance``, its desired
+        state into a task-space PID, the PID's torque as actuation."""
+        builder.Connect(patient_force_port, impedance.GetInputPort("patient_force"))
+        for name in ("target", "frame"):
+            builder.Connect(source.GetOutputPort(name), impedance.GetInputPort(name))
         controller = builder.AddNamedSystem(
             "position_controller",
             TaskSpacePositionController(
-                self.plant,
-                self.robot.end_effector,
-                gains,
-                force_limit,
-                kinematics=self.kinematics,
+                self.plant, self.robot.end_effector, gains, limit, kinematics=self.kinematics
             ),
         )
         builder.Connect(self.plant.get_state_output_port(), controller.GetInputPort("plant_state"))
-        builder.Connect(tnvic.desired_state_port, controller.GetInputPort("desired_state"))
+        builder.Connect(
+            impedance.GetOutputPort("desired_state"), controller.GetInputPort("desired_state")
+        )
         builder.Connect(
             controller.GetOutputPort("actuation"), self.plant.get_actuation_input_port()
         )
-        return TnvicAssistance(source, tnvic, controller)
+        return controller
 
     def simulator(
         self, diagram, start, integrator: str = "explicit_euler", assistance=None
@@ -158,8 +205,8 @@ class QuanserRig:
             self.robot.joint_positions_for(np.asarray(start, dtype=float)),
         )
         if assistance is not None:
-            tnvic = assistance.tnvic
-            tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(context), start)
+            impedance = assistance.impedance
+            impedance.set_initial_position(impedance.GetMyMutableContextFromRoot(context), start)
         return simulator
 
 

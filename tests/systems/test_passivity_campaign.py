@@ -11,7 +11,7 @@ safe output, and the claim is safety, checked separately: finite states, bounded
 import numpy as np
 import pytest
 
-from lfd_drake.campaign import independent_margin, learned_fields, run_case, tnvic_case
+from lfd_drake.campaign import independent_margin, learned_fields, run_case, time_indexed_case
 
 STEPS = (5e-4, 1e-3, 2e-3)
 CASES_PER_STEP = 100
@@ -62,8 +62,9 @@ def tnvic_setup():
 
 
 @pytest.mark.slow
-def test_tnvic_loop_stays_bounded_under_adversarial_patients(tnvic_setup):
-    results = [tnvic_case(tnvic_setup, seed, duration=1.0) for seed in range(24)]
+@pytest.mark.parametrize("controller", ["tnvic", "impedance"])
+def test_time_indexed_loops_stay_bounded_under_adversarial_patients(tnvic_setup, controller):
+    results = [time_indexed_case(tnvic_setup, seed, controller, duration=1.0) for seed in range(24)]
     assert all(np.isfinite(r.peak_speed_mps) for r in results)  # no NaN or inf anywhere
     # Within the controller's 40 N authority the robot stays slow (measured ≤ 0.55 m/s);
     # a start 8 cm from the target is approached with the TNVIC's τ, not snapped to
