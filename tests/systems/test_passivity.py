@@ -171,3 +171,42 @@ def test_a_three_dimensional_field_converges_too(reach, start):
     final = rig.plant.GetPositions(rig.plant.GetMyContextFromRoot(context))
     assert np.linalg.norm(final - potential.target) < 1e-3
     assert energy.FindLog(context).data()[2].min() >= -TOL
+
+
+class Push(LeafSystem):
+    """A constant push (N)."""
+
+    def __init__(self, force):
+        super().__init__()
+        self.DeclareVectorOutputPort("force", 2, lambda c, o: o.SetFromVector(force))
+
+
+def test_the_tank_pays_for_a_clipped_potential_force(fields):
+    """With the field's clamp engaged (a 10 N limit, a 15 N push away from the path), the
+    storage U grows faster than the work done against the clipped force; the tank pays the
+    difference, so the loop stays passive while the tank lasts."""
+    potential, velocity = fields
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, 1e-3, sampled_output_ports=False)
+    push = builder.AddSystem(Push(np.array([0.0, -15.0])))
+    environment = builder.AddSystem(ViscousEnvironment(20.0))
+    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    port = rig.connect_human_forces(builder, push.get_output_port(), environment.force_port)
+    tank = TankParameters(capacity=5.0, initial_level=5.0)
+    assistance = add_field_assistance(
+        builder, rig, potential, velocity, tank, port, ForceLimit(10.0)
+    )
+    energy = LogVectorOutput(assistance.monitor.energy_port, builder, 1e-3)
+    force = LogVectorOutput(assistance.potential.force_port, builder, 1e-3)
+    level = LogVectorOutput(assistance.velocity.tank_level_port, builder, 1e-3)
+    simulator = rig.simulator(builder.Build(), (0.0, 0.06), "runge_kutta2")
+    simulator.AdvanceTo(0.8)  # the push leaves the checked workspace (a fault) at 0.82 s
+    context = simulator.get_context()
+    assert not assistance.reading.fault_port.Eval(assistance.reading.GetMyContextFromRoot(context))[
+        0
+    ]
+    clipped = np.linalg.norm(force.FindLog(context).data(), axis=0) >= 10.0 - 1e-9
+    tank_level = level.FindLog(context).data()[0]
+    assert clipped.mean() > 0.5  # the clamp was engaged most of the time
+    assert tank_level[-1] < tank_level[0] - 0.01  # and the tank paid for it
+    assert energy.FindLog(context).data()[2].min() >= -TOL

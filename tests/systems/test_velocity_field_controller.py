@@ -139,3 +139,19 @@ def test_potential_field_force_is_clamped_and_nan_safe(reach):
     system.end_effector_state_port.FixValue(context, [np.nan, 0.1, 0.0, 0.0])
     np.testing.assert_array_equal(system.force_port.Eval(context), [0.0, 0.0])
     assert system.fault_port.Eval(context)[0] == 1.0
+
+
+@pytest.mark.parametrize("level", [0.0, 1e-6, 10.0, 20.0 - 1e-6, 20.0])
+@pytest.mark.parametrize("speed", [0.01, 1.0, 100.0, 1e5])
+def test_the_tank_stays_within_its_bounds_whatever_the_speed(reach, level, speed):
+    field = VelocityField.from_demonstrations([resample_by_arc_length(reach(), 100)], 0.02, 0.03)
+    system = VelocityFieldController(field, TankParameters(initial_level=level))
+    x, direction = field.samples[40], np.array([0.6, -0.8])
+    for sign in (1.0, -1.0):  # with and against the field
+        velocity = sign * speed * direction
+        context = fixed_context(system, np.concatenate([x, velocity]))
+        context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context).value())
+        moved = np.concatenate([x + 1e-3 * velocity, velocity])
+        system.end_effector_state_port.FixValue(context, moved)
+        change = 1e-3 * system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0)
+        assert -1e-12 <= level + change <= 20.0 + 1e-12
