@@ -117,7 +117,9 @@ def _run_page(folder: Path) -> str:
             cells = []
             for key, _, scale, form in shown:
                 value = trial.get(key)
-                if value is None:
+                if isinstance(value, dict):  # a metric that could not be computed, and why
+                    cells.append(f'<td title="{e(str(value.get("reason", "")))}">—</td>')
+                elif value is None:
                     cells.append("<td>—</td>")
                 else:
                     cells.append(f"<td>{e(form.format(value * scale if scale else value))}</td>")
