@@ -34,7 +34,9 @@ def test_linearised_closed_loop_has_table_3_1_damping_ratio_and_frequency(orderi
     )
     assert linear.time_period() == pytest.approx(1e-3)
     z = np.linalg.eigvals(linear.A())
-    s = np.log(z[np.abs(z) > 1e-9].astype(complex)) / 1e-3
+    # Drop the fault bookkeeping: the time of the last bad reading is held (z = 1), the
+    # start flag cleared (z = 0), like the desired position and velocity it copies (z = 0).
+    s = np.log(z[(np.abs(z) > 1e-9) & (np.abs(z - 1.0) > 1e-12)].astype(complex)) / 1e-3
     assert len(s) == 4  # two virtual mass–spring–dampers
     np.testing.assert_allclose(np.abs(s), 2.0, rtol=1e-9)
     np.testing.assert_allclose(-s.real / np.abs(s), 0.7, rtol=1e-9)
