@@ -36,7 +36,10 @@ def load_experiment(path: str | Path, seed: int | None = None, model: str | Path
     """
     data = load_yaml(path)
     module = experiment_module(data.get("experiment"), path)
-    config = from_mapping(module.Config, data)
+    try:
+        config = from_mapping(module.Config, data)
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
     if seed is not None:
         config = replace(config, seed=seed)
     if model is None:

@@ -1,7 +1,10 @@
 """Experiment parameters as typed dataclasses read from ``diagrams/*.yaml``.
 
 Unknown keys, missing keys and values of the wrong type are reported with their dotted path
-(``therapist.stiffness``), so a typo in a YAML file never passes silently.
+(``therapist.stiffness``), so a typo in a YAML file never passes silently. A key given twice
+in one mapping is refused (YAML would keep the last silently), and aliases may not expand a
+small file into a huge one. Values are then checked against their physical bounds
+(:mod:`lfd_drake.scenarios.bounds`).
 """
 
 from __future__ import annotations
@@ -15,6 +18,48 @@ from typing import Any, TypeVar
 import yaml
 
 T = TypeVar("T")
+MAX_FILE_BYTES = 1_000_000  # an experiment file is a few kB
+MAX_NODES = 100_000  # values after alias expansion
+
+
+class _Loader(yaml.SafeLoader):
+    """Safe YAML that refuses duplicate keys."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if isinstance(key, str | int | float | bool) and key in seen:
+                raise ConfigError(
+                    f"line {key_node.start_mark.line + 1}: key {short(key)} appears twice in one "
+                    f"mapping (first on line {seen[key] + 1}); remove one"
+                )
+            if isinstance(key, str | int | float | bool):
+                seen[key] = key_node.start_mark.line
+        return super().construct_mapping(node, deep=deep)
+
+
+def short(value: Any, limit: int = 60) -> str:
+    """``repr`` for a message: numpy scalars as plain numbers, long values cut."""
+    if hasattr(value, "item") and getattr(value, "ndim", None) == 0:
+        value = value.item()
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 5] + " …" + text[-3:]
+
+
+def _expanded_size(node, sizes: dict) -> int:
+    """How many values the composed YAML ``node`` stands for once aliases are expanded."""
+    if id(node) in sizes:
+        return sizes[id(node)]
+    sizes[id(node)] = 1  # a recursive alias counts once here; the size check still bounds it
+    if isinstance(node, yaml.SequenceNode):
+        size = 1 + sum(_expanded_size(child, sizes) for child in node.value)
+    elif isinstance(node, yaml.MappingNode):
+        size = 1 + sum(_expanded_size(k, sizes) + _expanded_size(v, sizes) for k, v in node.value)
+    else:
+        size = 1
+    sizes[id(node)] = min(size, MAX_NODES + 1)
+    return sizes[id(node)]
 
 
 class ConfigError(ValueError):
@@ -26,13 +71,42 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     path = Path(path)
     if not path.is_file():
         raise ConfigError(f"{path}: no such file")
+    if path.stat().st_size > MAX_FILE_BYTES:
+        raise ConfigError(
+            f"{path}: {path.stat().st_size} bytes; an experiment file is at most "
+            f"{MAX_FILE_BYTES} bytes"
+        )
     try:
-        data = yaml.safe_load(path.read_text())
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        raise ConfigError(f"{path}: not a UTF-8 text file ({error.reason})") from None
+    try:
+        data = _load(text, path)
+    except ConfigError as error:
+        raise ConfigError(f"{path}: {error}") from None
     except yaml.YAMLError as error:
-        raise ConfigError(f"{path}: not valid YAML: {error}") from None
+        raise ConfigError(f"{path}: not valid YAML: {short(str(error), 300)}") from None
+    except RecursionError:
+        raise ConfigError(f"{path}: nested too deeply (or a recursive alias)") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at the top level")
     return data
+
+
+def _load(text: str, path: Path) -> Any:
+    loader = _Loader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        if _expanded_size(node, {}) > MAX_NODES:
+            raise ConfigError(
+                f"its aliases (*name) expand to more than {MAX_NODES} values; write the "
+                "values out or use fewer aliases"
+            )
+        return loader.construct_document(node)
+    finally:
+        loader.dispose()
 
 
 def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
@@ -58,9 +132,25 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
             continue
         values[name] = _convert(hints[name], data[name], key)
     try:
-        return cls(**values)
-    except ValueError as error:
+        built = cls(**values)
+    except (ValueError, TypeError, ZeroDivisionError) as error:
         raise ConfigError(f"{where or cls.__name__}: {error}") from None
+    if not where and "experiment" in fields:  # a whole experiment: bounds, unique names
+        from lfd_drake.scenarios.bounds import check_bounds
+
+        try:
+            check_bounds(built)
+        except ValueError as error:
+            raise ConfigError(str(error)) from None
+    return built
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _join(where: str, name: str) -> str:
@@ -78,7 +168,7 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
         return _convert(inner, value, where)
     if origin is tuple:
         if not isinstance(value, list | tuple):
-            raise ConfigError(f"{where}: expected a list, got {value!r}")
+            raise ConfigError(f"{where}: expected a list, got {short(value)}")
         if len(args) == 2 and args[1] is Ellipsis:
             return tuple(_convert(args[0], v, f"{where}[{i}]") for i, v in enumerate(value))
         if len(value) != len(args):
@@ -89,22 +179,27 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
         )
     if origin is dict:
         if not isinstance(value, dict):
-            raise ConfigError(f"{where}: expected a mapping, got {value!r}")
+            raise ConfigError(f"{where}: expected a mapping, got {short(value)}")
         return {str(k): _convert(args[1], v, _join(where, str(k))) for k, v in value.items()}
     if hint is float:
+        if isinstance(value, str) and _is_number(value):
+            raise ConfigError(
+                f"{where}: expected a number, got the text {short(value)} (YAML reads a number "
+                "in exponent notation without a decimal point as text: write it like 1.0e-3)"
+            )
         if isinstance(value, bool) or not isinstance(value, int | float):
-            raise ConfigError(f"{where}: expected a number, got {value!r}")
+            raise ConfigError(f"{where}: expected a number, got {short(value)}")
         return float(value)
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
-            raise ConfigError(f"{where}: expected an integer, got {value!r}")
+            raise ConfigError(f"{where}: expected an integer, got {short(value)}")
         return value
     if hint is bool:
         if not isinstance(value, bool):
-            raise ConfigError(f"{where}: expected true or false, got {value!r}")
+            raise ConfigError(f"{where}: expected true or false, got {short(value)}")
         return value
     if hint is str:
         if not isinstance(value, str):
-            raise ConfigError(f"{where}: expected a string, got {value!r}")
+            raise ConfigError(f"{where}: expected a string, got {short(value)}")
         return value
     raise TypeError(f"{where}: unsupported field type {hint!r}")
