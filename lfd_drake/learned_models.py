@@ -26,6 +26,12 @@ from lfd_drake.learning.potential_field import (
 from lfd_drake.learning.velocity_field import VelocityField
 
 COVARIANCES = ("exact", "thesis")
+KIND_NAMES = {"gmr": "gmr", "field": "potential"}  # as files store them → as users name them
+
+
+def kind_name(kind: str) -> str:
+    """The name users know a model kind by (``lfd-drake learn potential`` makes a field)."""
+    return KIND_NAMES.get(kind, kind)
 
 
 @dataclass(frozen=True)

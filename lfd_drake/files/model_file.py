@@ -1,9 +1,12 @@
 """Saving and loading learned models: one NPZ file per model, with a format version.
 
-Every file holds ``format`` (``"lfd_drake model"``), ``format_version``, ``kind`` (``"gmr"``
-or ``"field"``), ``parameters`` (JSON: what it was learned with and from) and the model's
+Every file holds ``format`` (``"lfd_drake model"``), ``format_version`` (an integer),
+``kind`` (``"gmr"``, or ``"field"`` for what the command line calls a ``potential`` model),
+``parameters`` (JSON: what it was learned with and from, and its task) and the model's
 arrays. Files are written to a temporary file and renamed, so a crash never leaves half a
-model; loading never unpickles. Every problem is a :class:`ModelFileError` naming the file.
+model; loading never unpickles, checks the sizes before decompressing and every array
+before use (:mod:`lfd_drake.files.model_checks`). Every problem is a
+:class:`ModelFileError` naming the file.
 """
 
 from __future__ import annotations
@@ -16,7 +19,19 @@ from pathlib import Path
 import numpy as np
 
 from lfd_drake.files.atomic import write_bytes_atomically
-from lfd_drake.learned_models import FieldModel, GmrModel, TimedDemonstration
+from lfd_drake.files.model_checks import (
+    check_archive,
+    check_field_arrays,
+    check_gmr_arrays,
+    format_version,
+)
+from lfd_drake.learned_models import (
+    KIND_NAMES,
+    FieldModel,
+    GmrModel,
+    TimedDemonstration,
+    kind_name,
+)
 from lfd_drake.learning import Gmm
 from lfd_drake.learning.arc_length import Demonstration
 from lfd_drake.learning.potential_field import PotentialField
@@ -63,6 +78,15 @@ def load_model(path: str | Path, kind: str | None = None) -> GmrModel | FieldMod
     if not path.is_file():
         raise ModelFileError(f"{path}: no such model file")
     try:
+        check_archive(path)
+    except ValueError as error:  # zipfile.BadZipFile is caught below, with np.load's errors
+        if not isinstance(error, zipfile.BadZipFile):
+            raise ModelFileError(f"{path}: {error}") from None
+    except (zipfile.BadZipFile, OSError, EOFError) as error:
+        raise ModelFileError(
+            f"{path}: not a readable model file (truncated or another format: {error})"
+        ) from None
+    try:
         with np.load(path, allow_pickle=False) as archive:
             arrays = {name: archive[name] for name in archive.files}
     except (zipfile.BadZipFile, OSError, EOFError, ValueError) as error:
@@ -71,7 +95,10 @@ def load_model(path: str | Path, kind: str | None = None) -> GmrModel | FieldMod
         ) from None
     if "format" not in arrays or str(arrays["format"]) != FORMAT:
         raise ModelFileError(f"{path}: not an lfd_drake model file (no format marker)")
-    version = int(arrays.get("format_version", -1))
+    try:
+        version = format_version(arrays.get("format_version", -1))
+    except ValueError as error:
+        raise ModelFileError(f"{path}: {error}") from None
     if version != FORMAT_VERSION:
         raise ModelFileError(
             f"{path}: model format version {version}; this lfd_drake reads version "
@@ -79,16 +106,26 @@ def load_model(path: str | Path, kind: str | None = None) -> GmrModel | FieldMod
         )
     found = str(arrays.get("kind", ""))
     if found not in KINDS:
-        raise ModelFileError(f"{path}: unknown model kind {found!r}")
+        raise ModelFileError(
+            f"{path}: unknown model kind {found!r} (known: "
+            f"{', '.join(map(repr, KIND_NAMES.values()))})"
+        )
     if kind is not None and found != kind:
-        raise ModelFileError(f"{path}: this is a {found!r} model, a {kind!r} model is needed here")
+        raise ModelFileError(
+            f"{path}: this is a {kind_name(found)!r} model, a {kind_name(kind)!r} model is "
+            "needed here"
+        )
+    name = kind_name(found)
     try:
         parameters = json.loads(str(arrays["parameters"]))
+        if not isinstance(parameters, dict):
+            raise ValueError("parameters must be a JSON object")
+        (check_gmr_arrays if found == "gmr" else check_field_arrays)(arrays)
         return (_gmr_model if found == "gmr" else _field_model)(arrays, parameters)
     except KeyError as error:
-        raise ModelFileError(f"{path}: incomplete {found} model, missing {error}") from None
-    except ValueError as error:
-        raise ModelFileError(f"{path}: inconsistent {found} model: {error}") from None
+        raise ModelFileError(f"{path}: incomplete {name} model, missing {error}") from None
+    except (ValueError, TypeError, np.linalg.LinAlgError) as error:
+        raise ModelFileError(f"{path}: inconsistent {name} model: {error}") from None
 
 
 def _gmr_arrays(model: GmrModel) -> dict:

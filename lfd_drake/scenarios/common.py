@@ -11,7 +11,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.files.atomic import write_atomically, write_json
-from lfd_drake.learned_models import GmrModel, learn_gmr_model
+from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
@@ -141,7 +141,10 @@ def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrMode
 def check_model(model, kind: str, experiment: str, dimension: int = 2) -> None:
     """A user's learned model must be of the kind and dimension the experiment runs on."""
     if model.kind != kind:
-        raise ValueError(f"{experiment} runs on a {kind!r} model, the file holds a {model.kind!r}")
+        raise ValueError(
+            f"{experiment} runs on a {kind_name(kind)!r} model, the file holds a "
+            f"{kind_name(model.kind)!r} model"
+        )
     if model.dimension != dimension:
         raise ValueError(
             f"{experiment} is {dimension}-D, the model was learned from "

@@ -90,7 +90,9 @@ def test_truncated_wrong_kind_and_foreign_files(tmp_path, gmr_model):
     truncated.write_bytes(good.read_bytes()[: len(good.read_bytes()) // 2])
     with pytest.raises(ModelFileError, match="truncated or another format"):
         load_model(truncated)
-    with pytest.raises(ModelFileError, match="this is a 'gmr' model, a 'field' model is needed"):
+    with pytest.raises(
+        ModelFileError, match="this is a 'gmr' model, a 'potential' model is needed"
+    ):
         load_model(good, kind="field")
     foreign = tmp_path / "foreign.npz"
     np.savez(foreign, a=np.zeros(3))
@@ -98,7 +100,7 @@ def test_truncated_wrong_kind_and_foreign_files(tmp_path, gmr_model):
         load_model(foreign)
     pickled = tmp_path / "pickled.npz"
     np.savez(pickled, format=np.array([{"a": 1}], dtype=object))
-    with pytest.raises(ModelFileError, match="not a readable model file"):
+    with pytest.raises(ModelFileError, match="holds Python objects"):
         load_model(pickled)
     with pytest.raises(ModelFileError, match="no such model file"):
         load_model(tmp_path / "absent.npz")
