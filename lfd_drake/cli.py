@@ -337,8 +337,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _run(args) -> int:
+    from lfd_drake.files.output_folder import check_output_folder, output_folder
     from lfd_drake.scenarios import load_experiment
 
+    check_output_folder(args.out)
     config, run_and_write = load_experiment(args.config, seed=args.seed, model=args.model)
     meshcat = None
     if args.meshcat:
@@ -356,18 +358,23 @@ def _run(args) -> int:
     from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
 
     try:
-        summary = run_and_write(
-            config, args.out, meshcat=meshcat, progress=progress, realtime_rate=args.realtime_rate
-        )
+        with output_folder(args.out) as folder:
+            summary = run_and_write(
+                config, folder, meshcat=meshcat, progress=progress, realtime_rate=args.realtime_rate
+            )
     except StoppedFromMeshcat as stop:
         print(f"lfd-drake: {stop}; no results written", file=sys.stderr)
         return 3
     for trial in summary["trials"]:
-        outcome = (
-            f"reached_b={trial['reached_b']!s:<5}"
-            if "reached_b" in trial
-            else f"contacts={trial['wall_contacts']}"
-        )
+        if "reached_b" in trial:
+            outcome = f"reached_b={trial['reached_b']!s:<5}"
+        elif "final_distance_to_goal_m" in trial:
+            outcome = (
+                f"end to goal {1000 * trial['final_distance_to_goal_m']:.1f} mm "
+                f"contacts={trial['wall_contacts']}"
+            )
+        else:
+            outcome = f"contacts={trial['wall_contacts']}"
         print(
             f"{trial['name']:<28} success={trial['success']!s:<5} {outcome} "
             f"normal={1000 * trial['max_normal_deviation_m']:.1f} mm "
@@ -388,16 +395,29 @@ COMMANDS = {
 }
 
 
+def _warn(message, category, filename, lineno, file=None, line=None) -> None:
+    print(f"lfd-drake: warning: {message}", file=sys.stderr, flush=True)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    try:
-        return COMMANDS[args.command](args)
-    except ValueError as error:  # ConfigError and input validation: one clear line
-        print(f"lfd-drake: error: {error}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("lfd-drake: interrupted", file=sys.stderr)
-        return 130
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("default")
+        warnings.showwarning = _warn
+        try:
+            return COMMANDS[args.command](args)
+        except ValueError as error:  # ConfigError and input validation: one clear line
+            print(f"lfd-drake: error: {error}", file=sys.stderr)
+            return 2
+        except OSError as error:  # a path the system refused: say which and why
+            where = f"{error.filename}: " if error.filename else ""
+            print(f"lfd-drake: error: {where}{error.strerror or error}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("lfd-drake: interrupted", file=sys.stderr)
+            return 130
 
 
 if __name__ == "__main__":

@@ -5,6 +5,10 @@
 - :class:`FieldModel` — position-indexed (chapter 5): the potential field (5.14–5.17) and the
   velocity field (5.18) with the demonstrations they came from.
 
+Each carries its :class:`Task`: where the demonstrations start and end, the path they take,
+the time range they cover and the units they were recorded in, so that a run with a user's
+model is judged against the user's task rather than an experiment file's geometry.
+
 Both are saved and loaded by :mod:`lfd_drake.files.model_file`.
 """
 
@@ -26,6 +30,8 @@ from lfd_drake.learning.potential_field import (
 from lfd_drake.learning.velocity_field import VelocityField
 
 COVARIANCES = ("exact", "thesis")
+TIME_SPANS = ("all", "shortest")
+SI_UNITS = {"time": "s", "position": "m", "velocity": "m/s", "force": "N"}
 KIND_NAMES = {"gmr": "gmr", "field": "potential"}  # as files store them → as users name them
 
 
@@ -35,8 +41,35 @@ def kind_name(kind: str) -> str:
 
 
 @dataclass(frozen=True)
+class Task:
+    """What was demonstrated: ``start``/``goal (n,)`` (m, the mean first and last positions),
+    ``path (P, n)`` (the learned path from start to goal), ``time_range`` (s) and the units
+    the logs were given in (they are stored converted to SI)."""
+
+    start: NDArray[np.float64]
+    goal: NDArray[np.float64]
+    path: NDArray[np.float64]
+    time_range: tuple[float, float]
+    units: dict
+
+    def as_json(self) -> dict:
+        return {
+            "start": [float(v) for v in self.start],
+            "goal": [float(v) for v in self.goal],
+            "time_range": [float(t) for t in self.time_range],
+            "units": dict(self.units),
+        }
+
+
+def _stated_units(parameters: dict) -> dict:
+    return dict(parameters.get("task", {}).get("units", {"stored": SI_UNITS}))
+
+
+@dataclass(frozen=True)
 class GmrModel:
-    """``time_range`` (s): the span every demonstration covers, from 0; ``data (N, n + 1)``."""
+    """``time_range`` (s): from 0 to the end of the longest demonstration (shorter ones are
+    held at their last position; ``parameters["time_span"]``) or, with ``time_span =
+    "shortest"``, the span every demonstration covers; ``data (N, n + 1)``."""
 
     gmm: Gmm
     time_range: tuple[float, float]
@@ -53,6 +86,12 @@ class GmrModel:
     @property
     def dimension(self) -> int:
         return int(self.gmm.means.shape[1] - 1)
+
+    @cached_property
+    def task(self) -> Task:
+        """The GMR mean over the time range: its ends are the start and goal."""
+        path = self.gmr.mean(np.linspace(*self.time_range, 400))
+        return Task(path[0], path[-1], path, self.time_range, _stated_units(self.parameters))
 
 
 @dataclass(frozen=True)
@@ -82,6 +121,21 @@ class FieldModel:
     def dimension(self) -> int:
         return int(self.potential.dimension)
 
+    @cached_property
+    def task(self) -> Task:
+        """Start: the mean first position; goal: the field's target; path: the first
+        demonstration re-sampled in arc length, ending at the target."""
+        start = np.mean([d.demonstration.positions[0] for d in self.demonstrations], axis=0)
+        path = np.vstack([self.resampled.positions, self.potential.target])
+        longest = max(float(d.times[-1] - d.times[0]) for d in self.demonstrations)
+        return Task(
+            start,
+            self.potential.target.copy(),
+            path,
+            (0.0, longest),
+            _stated_units(self.parameters),
+        )
+
     def relearned(self, min_stiffness: float, max_stiffness: float) -> FieldModel:
         """The same demonstrations learned again with other K_min, K_max (5.13)."""
         p = self.parameters
@@ -91,7 +145,8 @@ class FieldModel:
             sigma=p["sigma"],
             samples=p["samples"],
         )
-        return learn_field_model(self.demonstrations, parameters, p["lim"], p["sources"])
+        units = p.get("task", {}).get("units")
+        return learn_field_model(self.demonstrations, parameters, p["lim"], p["sources"], units)
 
 
 def time_samples(
@@ -117,9 +172,15 @@ def learn_gmr_model(
     seed: int = 0,
     sources: list[str] | None = None,
     progress=None,
+    time_span: str = "all",
+    units: dict | None = None,
 ) -> GmrModel:
     """GMM (K by BIC) and GMR over ``trials``, a sequence of ``(times (N,), positions (N, n))``;
-    ``progress(k)`` is told as each K is fitted."""
+    ``progress(k)`` is told as each K is fitted. ``time_span="all"``: the model covers the
+    longest trial, the shorter ones held at their last position after they end;
+    ``"shortest"``: only the span every trial covers. ``units``: as the logs gave them."""
+    if time_span not in TIME_SPANS:
+        raise ValueError(f"time_span must be one of {TIME_SPANS}, got {time_span!r}")
     if covariance not in COVARIANCES:
         raise ValueError(f"covariance must be one of {COVARIANCES}, got {covariance!r}")
     if not sample_period > 0.0:
@@ -129,10 +190,14 @@ def learn_gmr_model(
         raise ValueError(
             f"GMR needs at least two demonstrations (variability across trials), got {len(trials)}"
         )
+    durations = [float(t[-1] - t[0]) for t, _ in trials]
+    end = max(durations) if time_span == "all" else min(durations)
+    if time_span == "all":
+        trials = [_held_until(t, x, end, sample_period) for t, x in trials]
     data = np.vstack([time_samples(t, x, sample_period) for t, x in trials])
     ks = sorted(set(k_range))
     gmm = fit_gmm(data, k_range=ks, random_state=seed, progress=progress)
-    time_range = (0.0, float(min(t[-1] - t[0] for t, _ in trials)))
+    time_range = (0.0, end)
     parameters = {
         "k_min": ks[0],
         "k_max": ks[-1],
@@ -140,8 +205,22 @@ def learn_gmr_model(
         "seed": seed,
         "demonstrations": len(trials),
         "sources": list(sources or []),
+        "time_span": time_span,
+        "durations_s": durations,
     }
-    return GmrModel(gmm, time_range, covariance, data, parameters)
+    model = GmrModel(gmm, time_range, covariance, data, parameters)
+    parameters["task"] = model.task.as_json() | {"units": dict(units or {"stored": SI_UNITS})}
+    return model
+
+
+def _held_until(times, positions, end: float, period: float):
+    """A trial that ends before ``end`` held at its last position until then."""
+    times, positions = np.asarray(times, dtype=float), np.asarray(positions, dtype=float)
+    extra = np.arange(times[-1] - times[0] + period, end - times[0] + 0.5 * period, period)
+    if not extra.size:
+        return times, positions
+    held = np.repeat(positions[-1:], len(extra), axis=0)
+    return np.concatenate([times, times[0] + extra]), np.vstack([positions, held])
 
 
 def learn_field_model(
@@ -149,6 +228,7 @@ def learn_field_model(
     potential: PotentialFieldParameters,
     lim: float = 0.03,
     sources: list[str] | None = None,
+    units: dict | None = None,
 ) -> FieldModel:
     """Potential field (5.14–5.17) and velocity field (5.18) from ``trials``, a sequence of
     :class:`TimedDemonstration`, with Table 5.1's K_min, K_max, σ, Lim and M samples each."""
@@ -166,4 +246,6 @@ def learn_field_model(
         "demonstrations": len(trials),
         "sources": list(sources or []),
     }
-    return FieldModel(potential_field, velocity, trials, parameters)
+    model = FieldModel(potential_field, velocity, trials, parameters)
+    parameters["task"] = model.task.as_json() | {"units": dict(units or {"stored": SI_UNITS})}
+    return model

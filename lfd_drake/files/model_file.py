@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import io
 import json
+import tempfile
 import zipfile
 from pathlib import Path
 
@@ -49,10 +50,17 @@ class ModelFileError(ValueError):
 def check_model_path(path: str | Path) -> Path:
     """Where a model can be saved: a ``.npz`` name in an existing folder."""
     path = Path(path)
+    if path.is_dir():
+        raise ModelFileError(f"{path}: is a folder; give a file name ending in .npz")
     if path.suffix != ".npz":
         raise ModelFileError(f"{path}: a model file must end in .npz")
     if not path.parent.is_dir():
         raise ModelFileError(f"{path}: folder {path.parent} does not exist")
+    try:  # before a long learning run: can a file be written there at all?
+        with tempfile.TemporaryFile(dir=path.parent):
+            pass
+    except OSError as error:
+        raise ModelFileError(f"{path}: cannot write in {path.parent} ({error.strerror})") from None
     return path
 
 

@@ -6,7 +6,9 @@ from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
+from lfd_drake.scenarios.bounds import check_bounds
 from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
+from lfd_drake.scenarios.model_task import ModelTaskWarning, fit_to_model
 
 DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"  # the shipped experiment files
 
@@ -32,7 +34,9 @@ def load_experiment(path: str | Path, seed: int | None = None, model: str | Path
     """Read an experiment YAML file; return ``(config, runner)`` for its ``experiment`` key.
 
     With ``model`` (a file from ``lfd-drake learn``), the runner uses that learned model
-    instead of simulated demonstrations; the file is checked before anything runs.
+    instead of simulated demonstrations; the file is checked before anything runs, and the
+    experiment's set-up is placed on the model's task when the two disagree
+    (:mod:`lfd_drake.scenarios.model_task`, with a :class:`ModelTaskWarning`).
     """
     data = load_yaml(path)
     module = experiment_module(data.get("experiment"), path)
@@ -49,7 +53,12 @@ def load_experiment(path: str | Path, seed: int | None = None, model: str | Path
 
     learned = load_model(model, kind=module.MODEL_KIND)
     check_model(learned, module.MODEL_KIND, config.experiment)
+    try:
+        config = fit_to_model(config, learned, where=f"{model}: ")
+        check_bounds(config)
+    except ValueError as error:
+        raise ConfigError(f"{path} with {model}: {error}") from None
     return config, partial(module.run_and_write, model=learned)
 
 
-__all__ = ["DIAGRAMS", "ConfigError", "experiment_module", "load_experiment"]
+__all__ = ["DIAGRAMS", "ConfigError", "ModelTaskWarning", "experiment_module", "load_experiment"]

@@ -127,7 +127,8 @@ def deviations_from_target(
 
 
 def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrModel:
-    """GMM (K by BIC) and GMR over the simulated demonstrations (4.1–4.3)."""
+    """GMM (K by BIC) and GMR over the simulated demonstrations (4.1–4.3), over the time
+    every demonstration covers (as in the thesis; stated in the model's ``time_span``)."""
     return learn_gmr_model(
         [(demo.times, demo.position) for demo in demos],
         range(learning.k_min, learning.k_max + 1),
@@ -135,6 +136,7 @@ def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrMode
         learning.covariance,
         seed,
         ["simulated demonstrations"],
+        time_span="shortest",
     )
 
 
