@@ -95,29 +95,37 @@ Learn a model from demonstration logs and save it as one .npz file.
   lfd-drake learn potential LOGS... -o field.npz  position-indexed: potential + velocity field
 
 LOGS are CSV or NPZ files, folders of them, or lasa:<Shape> for a LASA handwriting shape.
-Columns (SI units): t (s), x1 x2 [x3] (m), optional v1 v2 [v3] (m/s; derived from x and t
-when absent), f1 f2 [f3] (N, the demonstrator's force; needed by `potential`), optional
-trial (several trials in one file). A CSV's first line names the columns, e.g.
-  t,x1,x2,f1,f2
-  0.0,-0.16,-0.06,0.0,0.0
-Each trial's time is taken from its first sample. The model file records the format version,
-the parameters and the sources; it is written to a temporary file and renamed, so a failed
-run leaves nothing behind. Use it with `lfd-drake run CONFIG --model FILE`.
+Columns: t (s), x1 x2 [x3] (m), optional v1 v2 [v3] (m/s; derived from x and t when
+absent), f1 f2 [f3] (N, the demonstrator's force; needed by `potential`), optional trial
+(several trials in one file); time, x, y, z, vx …, fx … are read as t, x1 … . A CSV's
+first line names the columns, with units in brackets when not SI, e.g.
+  t [ms];x [mm];y [mm];f1;f2
+  0;-160,0;-60,0;0;0
+(a units row under the header, decimal commas in ';' files and empty trailing columns are
+fine), or give the units with --units t=ms,x=mm. Values are converted to SI; a log whose
+positions span over 2 m, speeds exceed 5 m/s or trials last over 10 min is refused with the
+unit it is likely in. Each trial's time is taken from its first sample; a gmr model covers
+the longest trial (shorter ones held at their end). The model file records the format
+version, the parameters, the sources and the task (start, goal, time range, units); it is
+written to a temporary file and renamed, so a failed run leaves nothing behind. Use it with
+`lfd-drake run CONFIG --model FILE`: the experiment's set-up is placed on the model's task.
 """
 
 
 def _learn(args) -> int:
     from lfd_drake.files import read_demonstrations, save_model
     from lfd_drake.files.model_file import check_model_path
+    from lfd_drake.files.units import SI, parse_units_option
     from lfd_drake.learned_models import TimedDemonstration, learn_field_model, learn_gmr_model
 
     check_model_path(args.out)  # before the learning, which can take a while
-    logs = read_demonstrations(args.logs)
+    _check_learn_options(args)
+    units = parse_units_option(args.units)
+    logs = read_demonstrations(args.logs, units)
     sources = [str(source) for source in args.logs]
+    stated = {"given": units or {}, "stored": SI}
     print(f"read {len(logs)} demonstration(s), {logs[0].dimension}-D", file=sys.stderr)
     if args.model == "gmr":
-        if args.min_components < 1 or args.max_components < args.min_components:
-            raise ValueError("need 1 ≤ --min-components ≤ --max-components")
         from tqdm import tqdm
 
         ks = range(args.min_components, args.max_components + 1)
@@ -130,8 +138,18 @@ def _learn(args) -> int:
                 args.seed,
                 sources,
                 progress=lambda k: bar.update(),
+                units=stated,
             )
-        detail = f"K = {model.gmm.n_components} by BIC, time range 0–{model.time_range[1]:.2f} s"
+        durations = model.parameters["durations_s"]
+        held = (
+            f" (shorter trials, from {min(durations):.2f} s, held at their end)"
+            if max(durations) - min(durations) > args.sample_period
+            else ""
+        )
+        detail = (
+            f"K = {model.gmm.n_components} by BIC, time range 0–{model.time_range[1]:.2f} s over "
+            f"all {len(durations)} trials{held}"
+        )
     else:
         from lfd_drake.learning.potential_field import PotentialFieldParameters
 
@@ -151,6 +169,7 @@ def _learn(args) -> int:
             ),
             args.lim,
             sources,
+            units=stated,
         )
         detail = (
             f"M = {len(model.potential.samples)} samples, residual force at the target "
@@ -159,6 +178,36 @@ def _learn(args) -> int:
     save_model(model, args.out)
     print(f"{args.model} model: {detail}; written to {args.out}")
     return 0
+
+
+LEARN_BOUNDS = {  # option: (low, high), both allowed
+    "min_components": (1, 50),
+    "max_components": (1, 50),
+    "sample_period": (1e-4, 1.0),
+    "min_stiffness": (1e-3, 1e5),
+    "max_stiffness": (1e-3, 1e5),
+    "sigma": (1e-4, 1.0),
+    "lim": (1e-4, 1.0),
+    "samples": (2, 10_000),
+}
+
+
+def _check_learn_options(args) -> None:
+    """Every numeric option finite and within its range; the pairs in order."""
+    import math
+
+    for name, (low, high) in LEARN_BOUNDS.items():
+        value = getattr(args, name, None)
+        if value is not None and not (math.isfinite(value) and low <= value <= high):
+            raise ValueError(
+                f"--{name.replace('_', '-')}: {value:g} is outside [{low:g}, {high:g}]"
+            )
+    for low, high in (("min_components", "max_components"), ("min_stiffness", "max_stiffness")):
+        if hasattr(args, low) and getattr(args, low) > getattr(args, high):
+            raise ValueError(
+                f"--{low.replace('_', '-')} ({getattr(args, low):g}) is above "
+                f"--{high.replace('_', '-')} ({getattr(args, high):g})"
+            )
 
 
 def _add_learn_parser(commands) -> None:
@@ -182,6 +231,13 @@ def _add_learn_parser(commands) -> None:
         kind.add_argument("logs", nargs="+", metavar="LOGS", help="files, folders or lasa:<Shape>")
         kind.add_argument(
             "-o", "--out", type=Path, required=True, metavar="FILE.npz", help="model file to write"
+        )
+        kind.add_argument(
+            "--units",
+            default=None,
+            metavar="Q=UNIT,…",
+            help="units of columns whose header declares none, e.g. t=ms,x=mm (t: s ms min; "
+            "x: m cm mm; v: m/s cm/s mm/s; f: N mN); default SI",
         )
         if name == "gmr":
             kind.add_argument("--min-components", type=int, default=1, help="smallest K (1)")

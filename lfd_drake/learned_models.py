@@ -31,6 +31,7 @@ from lfd_drake.learning.velocity_field import VelocityField
 
 COVARIANCES = ("exact", "thesis")
 TIME_SPANS = ("all", "shortest")
+MAX_EM_SAMPLES = 200_000  # EM over more takes minutes per K
 SI_UNITS = {"time": "s", "position": "m", "velocity": "m/s", "force": "N"}
 KIND_NAMES = {"gmr": "gmr", "field": "potential"}  # as files store them → as users name them
 
@@ -194,6 +195,13 @@ def learn_gmr_model(
     end = max(durations) if time_span == "all" else min(durations)
     if time_span == "all":
         trials = [_held_until(t, x, end, sample_period) for t, x in trials]
+    samples = sum(int((t[-1] - t[0]) / sample_period) + 1 for t, _ in trials)
+    if samples > MAX_EM_SAMPLES:
+        raise ValueError(
+            f"{samples} samples of ξ = [x; t] at {sample_period:g} s over {sum(durations):.4g} s "
+            f"of demonstrations; EM is bounded to {MAX_EM_SAMPLES} (a larger sample period, "
+            "or check the times are in s)"
+        )
     data = np.vstack([time_samples(t, x, sample_period) for t, x in trials])
     ks = sorted(set(k_range))
     gmm = fit_gmm(data, k_range=ks, random_state=seed, progress=progress)

@@ -7,14 +7,14 @@ from pathlib import Path
 import numpy as np
 
 from lfd_drake.files.model_file import FORMAT_VERSION
-from lfd_drake.learned_models import FieldModel, GmrModel
+from lfd_drake.learned_models import FieldModel, GmrModel, kind_name
 
 
 def describe(model: GmrModel | FieldModel) -> str:
     """A few lines: the kind, what it was learned from and with, and its main numbers."""
     p = model.parameters
     lines = [
-        f"kind: {model.kind} (format version {FORMAT_VERSION}), {model.dimension}-D",
+        f"kind: {kind_name(model.kind)} (format version {FORMAT_VERSION}), {model.dimension}-D",
         f"learned from: {', '.join(map(str, p.get('sources', []))) or '(not recorded)'}"
         f" — {p.get('demonstrations', '?')} demonstration(s)",
     ]
@@ -39,6 +39,14 @@ def describe(model: GmrModel | FieldModel) -> str:
             f"{potential.residual_force:.3g} N (equilibrium shift "
             f"{1000 * potential.equilibrium_shift:.2f} mm)",
         ]
+    task = model.task
+    given = task.units.get("given") or {}
+    lines.append(
+        f"task: start {np.array2string(task.start, precision=4, suppress_small=True)} m, goal "
+        f"{np.array2string(task.goal, precision=4, suppress_small=True)} m, "
+        f"{task.time_range[1] - task.time_range[0]:.3g} s; logs in "
+        + (", ".join(f"{q}: {u}" for q, u in given.items()) + ", else SI" if given else "SI units")
+    )
     return "\n".join(lines)
 
 

@@ -93,7 +93,7 @@ MALFORMED = [
     ("backwards.csv", "t,x1,x2\n0,0,0\n2,1,1\n1,2,2\n", "sample 3 (t = 1 s) does not come after"),
     ("repeat.csv", "t,x1,x2\n0,0,0\n0,1,1\n1,2,2\n", "time must increase"),
     ("short.csv", "t,x1,x2\n0,0,0\n1,1,1\n", "2 sample(s); a demonstration needs at least 3"),
-    ("header_only.csv", "t,x1,x2\n", "0 sample(s)"),
+    ("header_only.csv", "t,x1,x2\n", "no data rows under the header"),
     ("half_velocity.csv", "t,x1,x2,v1\n0,0,0,0\n1,1,1,1\n2,2,2,2\n", "1 v column(s) for 2"),
     ("half_force.csv", "t,x1,x2,f2\n0,0,0,0\n1,1,1,1\n2,2,2,2\n", "missing column(s) ['f1']"),
     ("split_trial.csv", "t,x1,x2,trial\n0,0,0,a\n1,1,1,b\n2,2,2,a\n3,3,3,b\n", "together"),
