@@ -134,6 +134,10 @@ def read_demonstration_file(
 
 def _to_si(path: Path, columns: dict[str, NDArray], declared: dict, given: dict) -> None:
     """Convert every column to SI in place: its declared unit, else the caller's."""
+    if declared.get("trial"):
+        raise DemonstrationFileError(
+            f"{path}: column 'trial' takes no unit, got {declared['trial']!r}; remove it"
+        )
     for name in columns:
         if name == "trial":
             continue

@@ -94,8 +94,8 @@ RULES: tuple[tuple[str, Range], ...] = (
     ("*cursor_radius", positive(0.1, "m")),
     ("*box_half_size", positive(0.2, "m")),
     ("*wire_loop_radius", positive(0.5, "m")),
-    ("*gaps[].width", positive(0.5, "m")),
-    ("*gaps[].wall_length", positive(1.0, "m")),
+    ("*gaps.*.width", positive(0.5, "m")),
+    ("*gaps.*.wall_length", positive(1.0, "m")),
     ("*wall_angle_deg", Range(-360.0, 360.0, "°")),
     ("*rest_length", non_negative(WORKSPACE, "m")),
     ("*tremor.amplitude", non_negative(100.0, "N")),
@@ -189,6 +189,10 @@ def _check_pairs(config) -> None:
         direction = getattr(tremor, "direction", None)
         if direction is not None and math.hypot(*direction) == 0.0:
             raise ValueError(f"{where}.direction: must not be the zero vector (it is normalised)")
+    for where in ("patient", "child"):
+        springs = getattr(getattr(config, where, None), "springs", None)
+        if springs is not None and not springs:
+            raise ValueError(f"{where}.springs: give at least one spring (anchor, stiffness)")
     waypoints = _find(config, "path_waypoints")
     if waypoints is not None and len(waypoints) < 2:
         raise ValueError("path_waypoints: give at least two points (start and goal)")
