@@ -1,4 +1,4 @@
-"""Even re-sampling of a demonstration in arc length (thesis §5.2; SPEC §1)."""
+"""Even re-sampling of a demonstration in arc length (thesis §5.2; docs §1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tangential–normal frames of a 2-D path (thesis 3.18–3.19, 4.7–4.8; SPEC §3).
+"""Tangential–normal frames of a 2-D path (thesis 3.18–3.19, 4.7–4.8; docs §3).
 
 ``R(θ) = [[cos θ, sin θ], [−sin θ, cos θ]]`` maps world vectors to T–N: ``v_TN = R v``.
 Where the path is at rest the tangent is undefined, so the last well-defined frame is kept.
@@ -50,7 +50,7 @@ def hold_tangent_angle(previous: float, velocity: NDArray[np.float64], rest_spee
 
 
 def tangent_normal_bases(tangents: ArrayLike) -> NDArray[np.float64]:
-    """Orthonormal bases ``(M, n, n)`` whose first column is the unit tangent (SPEC §3, n-D).
+    """Orthonormal bases ``(M, n, n)`` whose first column is the unit tangent (docs §3, n-D).
 
     The normals complete the tangent by a Householder reflection (any orthonormal completion
     serves; the thesis's Euler-angle product (5.4) is one). Rows of ``tangents (M, n)`` must

@@ -1,4 +1,4 @@
-"""Gaussian mixture model over demonstrations, K chosen by BIC (thesis 4.2–4.3, SPEC §2)."""
+"""Gaussian mixture model over demonstrations, K chosen by BIC (thesis 4.2–4.3, docs §2)."""
 
 from __future__ import annotations
 

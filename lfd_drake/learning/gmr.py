@@ -1,4 +1,4 @@
-"""Gaussian mixture regression of position on time (thesis 3.12–3.17, 4.4; SPEC §2).
+"""Gaussian mixture regression of position on time (thesis 3.12–3.17, 4.4; docs §2).
 
 The last dimension of the mixture is the input (time); the others are the output.
 """
@@ -56,7 +56,7 @@ class Gmr:
         self._var_t = covariances[:, -1, -1]  # (K,)
         # Regression gain Σ_xt Σ_tt⁻¹ (3.12), (K, n).
         self._gain = covariances[:, :-1, -1] / self._var_t[:, None]
-        # Conditional covariance Σ_xx − Σ_xt Σ_tt⁻¹ Σ_tx, (K, n, n); SPEC §2 fixes 3.13's sign.
+        # Conditional covariance Σ_xx − Σ_xt Σ_tt⁻¹ Σ_tx, (K, n, n); docs §2 fixes 3.13's sign.
         self._conditional_covariance = covariances[:, :-1, :-1] - np.einsum(
             "ki,kj->kij", self._gain, covariances[:, :-1, -1]
         )
@@ -74,7 +74,7 @@ class Gmr:
             outer(centred, self._gain) + outer(self._gain, centred),
             outer(self._gain, self._gain),
         )
-        # One time t (SPEC §2 in closed form): with u_i = π_i N(t; μ_t,i, Σ_tt,i) unnormalised,
+        # One time t (docs §2 in closed form): with u_i = π_i N(t; μ_t,i, Σ_tt,i) unnormalised,
         # o_i = t − μ_t,i and a_i = o_i/Σ_tt,i, the sums over [h, h o, h o², ḣ, ḣ o] all follow
         # from r = [u, u o, u o²] (3K,) @ M: ḣ = h (Σ h a − a) is linear in those blocks given
         # the scalar Σ h a, so M's columns are [B | B' | Σ u | Σ u a] with
@@ -132,7 +132,7 @@ class Gmr:
         return self.evaluate(t)[0]
 
     def mean_derivative(self, t: ArrayLike) -> NDArray[np.float64]:
-        """dμ̂/dt in closed form (SPEC §2): Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), with
+        """dμ̂/dt in closed form (docs §2): Σ (dh_i/dt μ_i + h_i Σ_xt,i/Σ_tt,i), with
         dh_i/dt = h_i (a_i − Σ_j h_j a_j), a_i = −(t − μ_t,i)/Σ_tt,i."""
         return self.evaluate(t)[1]
 

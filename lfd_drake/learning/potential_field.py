@@ -1,5 +1,5 @@
 """A potential field learned from demonstration by convex optimisation (thesis 5.7–5.17;
-SPEC §6.1).
+docs §6.1).
 
 ``U(x) = Σ w̃_i(x) u^i(x)``, ``u^i(x) = u0^i + ½ (x − x^i)ᵀ K^i (x − x^i)``; ``F_pot = −∇U``.
 K^i is diagonal in sample i's T–N frame, its normal entries mapped from the demonstrated
@@ -27,7 +27,7 @@ from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
 class PotentialFieldParameters:
     """Table 5.1 defaults: K_min, K_max (N/m), σ (m); samples per demonstration (M).
 
-    ``tangential_stiffness`` (K_T) is not given in the thesis: K_min unless set (SPEC §6.1).
+    ``tangential_stiffness`` (K_T) is not given in the thesis: K_min unless set (docs §6.1).
     Kernel weights below ``exp(−cutoff_sigmas²/2)`` of the largest are dropped while
     learning (sparse formulation). ``target_slack`` relaxes the stage-2 bound on the
     residual force at the target; ``shift_tolerance`` (m) is when to warn about the
@@ -223,7 +223,7 @@ def learn_potential_field(
 ) -> PotentialField:
     """Solve (5.14–5.17) for u0 with an open-source conic solver (Clarabel), two-stage:
     first the smallest residual force at the target r* under the monotone-u0 constraints,
-    then the tangential-force error with the residual held at r* (1 + slack) (SPEC §6.1).
+    then the tangential-force error with the residual held at r* (1 + slack) (docs §6.1).
 
     Raises ValueError for bad demonstrations and when the solver finds no solution.
     """

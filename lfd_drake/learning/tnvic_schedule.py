@@ -1,4 +1,4 @@
-"""TNVIC stiffness and damping from the GMR covariance (thesis 4.9–4.12; SPEC §5)."""
+"""TNVIC stiffness and damping from the GMR covariance (thesis 4.9–4.12; docs §5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The desired velocity field learned from demonstration (thesis 5.18–5.19; SPEC §6.2)."""
+"""The desired velocity field learned from demonstration (thesis 5.18–5.19; docs §6.2)."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ def transition(distance, lim: float):
 
 class VelocityField:
     """ẋ_d(x) = Π(dis(x)) Σ w̃_i(x) ẋ^i (5.18), brought smoothly to zero within ``lim`` of the
-    target so that it does not shift the potential field's equilibrium (SPEC §6.2)."""
+    target so that it does not shift the potential field's equilibrium (docs §6.2)."""
 
     def __init__(self, samples, velocities, sigma: float, lim: float, target) -> None:
         if not sigma > 0.0:

@@ -285,7 +285,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
 
 
 def worst_case_directions(force: float) -> list[NDArray[np.float64]]:
-    """F_P,max along the four T–N diagonals: (±F/√2, ±F/√2) (fig. 4.10; SPEC: 7.07 N, not 7.14)."""
+    """F_P,max along the four T–N diagonals: (±F/√2, ±F/√2) (fig. 4.10; docs §5: 7.07, not 7.14)."""
     component = force / np.sqrt(2.0)
     return [component * np.array(signs) for signs in ((1, 1), (1, -1), (-1, 1), (-1, -1))]
 

@@ -1,5 +1,5 @@
 """Position-indexed assistance wired onto a robot: F_c = F_pot + F_vel (5.6) as actuation,
-and the passivity monitor on the port (F_pa + F_ext, ẋ) (SPEC §6.5)."""
+and the passivity monitor on the port (F_pa + F_ext, ẋ) (docs §6.5)."""
 
 from __future__ import annotations
 

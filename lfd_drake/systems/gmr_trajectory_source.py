@@ -1,7 +1,7 @@
 """A moving target from GMR: μ̂(t), dμ̂/dt, Σ̂(t) and the T–N frame (thesis 3.16–3.19, 4.4, 4.7–4.8).
 
-Outside the demonstrated time range the target holds its end values (SPEC §2); where the
-mean path is at rest the frame is held (SPEC §3).
+Outside the demonstrated time range the target holds its end values (docs §2); where the
+mean path is at rest the frame is held (docs §3).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Simulated humans acting on the robot's end-effector (SPEC §7).
+"""Simulated humans acting on the robot's end-effector (docs §7).
 
 Each outputs ``force`` (2, world): the force the human applies to the robot.
 """
@@ -188,7 +188,7 @@ class Spring:
 
 class SpringArrayPatient(_Human):
     """A child with muscle stiffness and poor coordination as a passive spring array
-    (thesis §3.4, fig. 3.6(c); SPEC §7), plus viscous arm damping ``−b ẋ``."""
+    (thesis §3.4, fig. 3.6(c); docs §7), plus viscous arm damping ``−b ẋ``."""
 
     uses_time = False
 

@@ -1,4 +1,4 @@
-"""Passivity checked by simulation (thesis 5.28–5.31; SPEC §6.5).
+"""Passivity checked by simulation (thesis 5.28–5.31; docs §6.5).
 
 Integrates the port power ẋᵀ(F_pa + F_ext) as continuous state W and evaluates the storage
 V = ½ ẋᵀMẋ (the plant's kinetic energy) + U(x) + S. Passivity is W(t) ≥ V(t) − V(0): the

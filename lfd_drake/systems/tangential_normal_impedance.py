@@ -1,7 +1,7 @@
 """Tangential–normal impedance: a virtual mass–spring–damper per T–N axis (thesis 3.23–3.29).
 
 ``m_ς ẍ̃_ς + c_ς ẋ̃_ς + k_ς x̃_ς = F_pa,ς`` with F_pa the force the patient applies to the robot
-in T–N (SPEC §4 uses this sign), and ``x_des = μ̂ + Rᵀ x̃`` (3.29). Each axis is discretised
+in T–N (docs §4 uses this sign), and ``x_des = μ̂ + Rᵀ x̃`` (3.29). Each axis is discretised
 exactly (zero-order hold on the force) at the update period.
 """
 
@@ -53,7 +53,7 @@ class ImpedanceParameters:
 
     @property
     def natural_frequency(self) -> np.ndarray:
-        """ω_n = √(k / m) (SPEC §4 fixes the typo in 3.32)."""
+        """ω_n = √(k / m) (docs §4 fixes the typo in 3.32)."""
         return np.sqrt(np.divide(self.stiffness, self.mass))
 
 

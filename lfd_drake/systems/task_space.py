@@ -1,4 +1,4 @@
-"""Task-space adapters for an end-effector robot in a MultibodyPlant (SPEC §6).
+"""Task-space adapters for an end-effector robot in a MultibodyPlant (docs §6).
 
 ``EndEffectorState`` reads [p; ṗ] of a frame out of the plant state, on chosen world axes
 (x–y for a planar robot, x–y–z for the Phantom); ``CartesianForceToJointTorque`` maps a

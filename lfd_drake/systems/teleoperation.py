@@ -1,4 +1,4 @@
-"""Master–slave teleoperation (thesis §3.2–3.3, figs. 3.2 and 3.5; SPEC §4).
+"""Master–slave teleoperation (thesis §3.2–3.3, figs. 3.2 and 3.5; docs §4).
 
 The master (Quanser, planar, held by the child) and the slave (Phantom, in the play
 environment) are linked by position: the slave tracks the master, ``x_des,s = x_m`` (3.30),

@@ -1,6 +1,6 @@
-"""Tangential–normal varying impedance controller, TNVIC (thesis 4.5–4.13; SPEC §5).
+"""Tangential–normal varying impedance controller, TNVIC (thesis 4.5–4.13; docs §5).
 
-Per T–N axis a spring–damper ``c_ς(t) ẋ̃_ς + k_ς(t) x̃_ς = F_pa,ς`` (first order: SPEC fixes
+Per T–N axis a spring–damper ``c_ς(t) ẋ̃_ς + k_ς(t) x̃_ς = F_pa,ς`` (first order: docs §5 fixes
 the ``c ẍ̃`` typo of 4.5–4.6), with k_ς(t), c_ς(t) from the GMR covariance by
 :func:`~lfd_drake.learning.tnvic_schedule`; ``x_des = μ̂ + Rᵀ x̃`` (4.13). Each step is the exact
 zero-order-hold solution, x̃⁺ = a x̃ + (1 − a) F/k with a = exp(−Δt k/c).

@@ -1,9 +1,9 @@
 """Velocity-field controller with a variable dissipative field and an energy tank
-(thesis 5.20–5.27; SPEC §6.3–6.4).
+(thesis 5.20–5.27; docs §6.3–6.4).
 
 ``F_vel = −D(x) ẋ + γ c_T ẋ_d(x)``, ``D = Q C Qᵀ`` with Q's first column ẋ_d/‖ẋ_d‖ (5.20–5.23).
 The tank S is continuous state: ``Ṡ = α ẋᵀDẋ − β c_T Z``, ``Z = ẋᵀẋ_d`` (5.24–5.26).
-SPEC §6.4 fixes the sign error of (5.27): γ = β when Z ≥ 0 and γ = 1 ≥ β when Z < 0, so
+docs §6.4 fixes the sign error of (5.27): γ = β when Z ≥ 0 and γ = 1 ≥ β when Z < 0, so
 that (γ − β) c_T Z ≤ 0 always. ``gamma_law="thesis"`` reproduces the printed law (γ = β for
 Z ≤ 0, γ = 1 for Z > 0), which is not passive; it exists to show that.
 

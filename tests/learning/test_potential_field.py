@@ -76,7 +76,7 @@ def test_normal_stiffness_follows_the_normal_force(learned):
     )
     expected = 200 + 400 * (force_normal - force_normal.min()) / np.ptp(force_normal)
     np.testing.assert_allclose(stiffness_normal, expected, rtol=1e-9)
-    np.testing.assert_allclose(stiffness_tangential, 200.0)  # K_T = K_min (SPEC §6.1)
+    np.testing.assert_allclose(stiffness_tangential, 200.0)  # K_T = K_min (docs §6.1)
 
 
 def test_u0_decreases_along_the_path_to_zero_at_the_target(learned):

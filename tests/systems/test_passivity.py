@@ -1,4 +1,4 @@
-"""Passivity of the chapter 5 controller, checked by simulation (SPEC §6.5).
+"""Passivity of the chapter 5 controller, checked by simulation (docs §6.5).
 
 Tolerance: the passivity margin min_t [∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0))] must be ≥ −TOL with
 TOL = 1e-4 J; with the 1 kHz discrete plant the measured margin is about −5e-6 J in the worst
