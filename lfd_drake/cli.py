@@ -123,7 +123,8 @@ def _learn(args) -> int:
     units = parse_units_option(args.units)
     logs = read_demonstrations(args.logs, units)
     sources = [str(source) for source in args.logs]
-    stated = {"given": units or {}, "stored": SI}
+    given = {column: unit for log in logs for column, unit in log.units.items()}
+    stated = {"given": given, "stored": SI}
     print(f"read {len(logs)} demonstration(s), {logs[0].dimension}-D", file=sys.stderr)
     if args.model == "gmr":
         from tqdm import tqdm

@@ -27,7 +27,7 @@ import csv
 import io
 import re
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -63,6 +63,7 @@ class DemonstrationLog:
     velocities: NDArray[np.float64]
     forces: NDArray[np.float64] | None
     velocities_derived: bool = False
+    units: dict[str, str] = field(default_factory=dict)  # column → unit it was given in
 
     @property
     def dimension(self) -> int:
@@ -128,16 +129,18 @@ def read_demonstration_file(
         columns, declared = _read_csv(path)
     else:
         columns, declared = _read_npz(path), {}
-    _to_si(path, columns, declared, units or {})
-    return _trials(path, columns)
+    given = _to_si(path, columns, declared, units or {})
+    return _trials(path, columns, given)
 
 
-def _to_si(path: Path, columns: dict[str, NDArray], declared: dict, given: dict) -> None:
-    """Convert every column to SI in place: its declared unit, else the caller's."""
+def _to_si(path: Path, columns: dict[str, NDArray], declared: dict, given: dict) -> dict:
+    """Convert every column to SI in place: its declared unit, else the caller's; return
+    the units the columns were in (those given)."""
     if declared.get("trial"):
         raise DemonstrationFileError(
             f"{path}: column 'trial' takes no unit, got {declared['trial']!r}; remove it"
         )
+    used = {}
     for name in columns:
         if name == "trial":
             continue
@@ -148,6 +151,8 @@ def _to_si(path: Path, columns: dict[str, NDArray], declared: dict, given: dict)
             except ValueError as error:
                 raise DemonstrationFileError(str(error)) from None
             columns[name] = columns[name] * factor
+            used[name] = unit
+    return used
 
 
 def _read_csv(path: Path) -> tuple[dict[str, NDArray], dict[str, str]]:
@@ -340,7 +345,9 @@ def _group_size(path: Path, header: list[str], prefix: str, dimension: int | Non
     return len(numbers)
 
 
-def _trials(path: Path, columns: dict[str, NDArray]) -> list[DemonstrationLog]:
+def _trials(
+    path: Path, columns: dict[str, NDArray], units: dict[str, str] | None = None
+) -> list[DemonstrationLog]:
     n = sum(1 for name in columns if name.startswith("x"))
     labels = columns.get("trial")
     if labels is None:
@@ -392,7 +399,9 @@ def _trials(path: Path, columns: dict[str, NDArray]) -> list[DemonstrationLog]:
         derived = "v1" not in values
         velocities = np.gradient(positions, times, axis=0) if derived else _stack(values, "v", n)
         forces = _stack(values, "f", n) if "f1" in values else None
-        logs.append(DemonstrationLog(name, times, positions, velocities, forces, derived))
+        logs.append(
+            DemonstrationLog(name, times, positions, velocities, forces, derived, dict(units or {}))
+        )
     return logs
 
 
