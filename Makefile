@@ -18,7 +18,9 @@ EXPERIMENTS := ch3_pick_and_place ch4_tnvic_gaps ch5_exp1_reaching ch5_exp2_wire
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 demo: $(VENV)/.installed
-	for name in $(EXPERIMENTS); do \
+	@set -- $(EXPERIMENTS); i=0; start=$$(date +%s); for name in $(EXPERIMENTS); do \
+	  i=$$((i + 1)); \
+	  echo "== experiment $$i of $$#: $$name ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
 	  $(BIN)/lfd-drake run diagrams/$$name.yaml --out results/$$name --meshcat || exit $$?; \
 	done
 	$(BIN)/lfd-drake report results
