@@ -409,7 +409,11 @@ def _run(args) -> int:
         raise ValueError("--realtime-rate needs --meshcat")
     start = time.monotonic()
 
+    trials = [trial.name for trial in getattr(config, "trials", ())]
+
     def progress(message: str) -> None:
+        if message in trials:  # the experiment's own list of trials: say where it is
+            message = f"trial {trials.index(message) + 1} of {len(trials)}: {message}"
         print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
     from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
