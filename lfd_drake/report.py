@@ -55,7 +55,9 @@ def write_report(folder: str | Path) -> Path:
     if (folder / "result.json").is_file():
         page = _run_page(folder)
     else:
-        runs = sorted(p.parent for p in folder.glob("*/result.json"))
+        runs = sorted(  # not the hidden folders of a run still writing (or killed)
+            p.parent for p in folder.glob("*/result.json") if not p.parent.name.startswith(".")
+        )
         if not runs:
             raise ReportError(
                 f"{folder}: no result.json here or in its sub-folders (write one with "
