@@ -88,6 +88,61 @@ def _bench(args) -> int:
     return 0 if all(f.met for f in figures) else 1
 
 
+CAMPAIGN_HELP = """\
+Run seeded adversarial patients on the chapter 5 loop (the Quanser robot, the bounded
+potential field, the velocity field and its tank) and book each case's energy from its logs,
+independently of the passivity monitor: W_k = (J(q_k)ᵀF_k)ᵀ(q_k+1 − q_k) against
+V = kinetic energy + U + S, up to the first sensor fault. Patients: multi-sines to 20 N and
+15 Hz, impulses to 150 N, pushes of 25–60 N, bang-bang, stiff springs, far starts.
+
+  lfd-drake campaign --cases 100 --steps 0.5,1,2,5
+
+prints, per step (ms): cases, the worst margin with its case and step, the tank's range and
+the largest assistance force; --json prints every case. Exit 0 when every case at steps
+≤ 2 ms has margin ≥ −1e-9 J and the tank stayed in [0, S̄].
+"""
+
+
+def _campaign(args) -> int:
+    import dataclasses
+    import json
+
+    from lfd_drake.campaign import run_campaign
+
+    if args.cases < 1:
+        raise ValueError("--cases must be ≥ 1")
+    try:
+        steps = [float(v) * 1e-3 for v in args.steps.split(",")]
+    except ValueError:
+        raise ValueError(
+            f"--steps: expected milliseconds like 0.5,1,2, got {args.steps!r}"
+        ) from None
+    if not all(0.1e-3 <= h <= 10e-3 for h in steps):
+        raise ValueError("--steps: each step must be within 0.1–10 ms")
+    rows = run_campaign(args.cases, steps, progress=None)
+    good = True
+    lines = [
+        f"{'step':>6} {'cases':>5} {'worst margin (J)':>17} {'case':>16} {'at':>6} "
+        f"{'tank min..max (J)':>19} {'max |F_c| (N)':>13}"
+    ]
+    for h in steps:
+        mine = [r for r in rows if r.time_step == h]
+        worst = min(mine, key=lambda r: r.margin_J)
+        low, high = min(r.tank_min_J for r in mine), max(r.tank_max_J for r in mine)
+        lines.append(
+            f"{1e3 * h:>4g}ms {len(mine):>5} {worst.margin_J:>17.3g} "
+            f"{worst.kind + ' ' + str(worst.seed):>16} {worst.worst_step * h:>5.3f}s "
+            f"{low:>9.4f}..{high:<9.4f} {max(r.peak_assistance_N for r in mine):>13.2f}"
+        )
+        if h <= 2e-3:
+            good &= worst.margin_J >= -1e-9 and low >= -1e-9 and high <= 2.0 + 1e-9
+    if args.json:
+        print(json.dumps([dataclasses.asdict(r) for r in rows], indent=2))
+    else:
+        print("\n".join(lines))
+    return 0 if good else 1
+
+
 LEARN_HELP = """\
 Learn a model from demonstration logs and save it as one .npz file.
 
@@ -339,6 +394,36 @@ def _parser() -> argparse.ArgumentParser:
         help="use this learned model (from `lfd-drake learn`) instead of simulated demonstrations",
     )
     run.add_argument("--meshcat-port", type=int, default=None, help="Meshcat port (default: free)")
+    run.add_argument(
+        "--trials",
+        default=None,
+        metavar="NAME[,NAME…]",
+        help="run only these trials (after whatever learning they need)",
+    )
+    run.add_argument(
+        "--patient-forces",
+        type=Path,
+        default=None,
+        metavar="FILE.csv",
+        help="in the assisted trials, replace the simulated patient's force by this recorded "
+        "profile (columns t, f1 … fn in s and N, held between samples; chapter 5)",
+    )
+    run.add_argument(
+        "--logs",
+        action="store_true",
+        help="write each trial's time series to OUT/logs/<trial>.npz",
+    )
+    campaign = commands.add_parser(
+        "campaign",
+        help="adversarial patients on the chapter 5 loop, energy booked independently",
+        description=CAMPAIGN_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    campaign.add_argument("--cases", type=int, default=100, help="cases per step (100)")
+    campaign.add_argument(
+        "--steps", default="0.5,1,2", metavar="MS[,MS…]", help="plant steps in ms (0.5,1,2)"
+    )
+    campaign.add_argument("--json", action="store_true", help="print every case as JSON")
     _add_learn_parser(commands)
     inspect = commands.add_parser(
         "inspect",
@@ -409,19 +494,41 @@ def _run(args) -> int:
         raise ValueError("--realtime-rate needs --meshcat")
     start = time.monotonic()
 
-    trials = [trial.name for trial in getattr(config, "trials", ())]
+    trial_names = [trial.name for trial in getattr(config, "trials", ())]
 
     def progress(message: str) -> None:
-        if message in trials:  # the experiment's own list of trials: say where it is
-            message = f"trial {trials.index(message) + 1} of {len(trials)}: {message}"
+        if message in trial_names:  # the experiment's own list of trials: say where it is
+            place = trial_names.index(message) + 1
+            message = f"trial {place} of {len(trial_names)}: {message}"
         print(f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True)
 
+    from lfd_drake.scenarios.common import RunOptions
     from lfd_drake.scenarios.live_tuning import StoppedFromMeshcat
 
+    patient_forces = None
+    if args.patient_forces is not None:
+        if not config.experiment.startswith("ch5"):
+            raise ValueError(
+                "--patient-forces: only the chapter 5 experiments take a recorded profile"
+            )
+        from lfd_drake.files.force_profile import load_force_profile
+
+        patient_forces = load_force_profile(args.patient_forces, 2)
+    trials = None
+    if args.trials is not None:
+        trials = tuple(name.strip() for name in args.trials.split(",") if name.strip())
+        if not trials:
+            raise ValueError("--trials: give at least one trial name")
+    options = RunOptions(trials=trials, patient_forces=patient_forces, logs=args.logs)
     try:
         with output_folder(args.out) as folder:
             summary = run_and_write(
-                config, folder, meshcat=meshcat, progress=progress, realtime_rate=args.realtime_rate
+                config,
+                folder,
+                meshcat=meshcat,
+                progress=progress,
+                realtime_rate=args.realtime_rate,
+                options=options,
             )
     except StoppedFromMeshcat as stop:
         print(f"lfd-drake: {stop}; no results written", file=sys.stderr)
@@ -448,6 +555,7 @@ def _run(args) -> int:
 
 COMMANDS = {
     "bench": _bench,
+    "campaign": _campaign,
     "inspect": _inspect,
     "learn": _learn,
     "report": _report,

@@ -4,8 +4,10 @@ A value that type-checks can still be meaningless for a rehabilitation robot (a 
 stiffness, a 0.5 s time step, a tank of 10¹² J) or make the simulation run for days
 (``trial_duration: 1e9``). :func:`check_bounds` walks a loaded experiment configuration and
 refuses the first value outside its range with the dotted key, the value and the range.
-Every number must be finite; the ranges below are by key (shell patterns on the dotted
-path, list items as ``[]``), the first matching pattern applies. Units are SI.
+Every number must be finite (but for an injected fault's reading, which may be NaN or ∞ on
+purpose); the ranges below are by key (shell patterns on the dotted path, list items as
+``[]``), the first matching pattern applies; a number no pattern names need only be finite.
+Units are SI.
 """
 
 from __future__ import annotations
@@ -63,7 +65,17 @@ def non_negative(high: float, unit: str = "") -> Range:
 
 
 COORDINATE = Range(-WORKSPACE, WORKSPACE, "m")
-RULES: tuple[tuple[str, Range], ...] = (
+FINITE = Range(-math.inf, math.inf)
+ANY = None  # a value taken as it is (a fault's reading may be NaN or ∞ on purpose)
+RULES: tuple[tuple[str, Range | None], ...] = (
+    ("faults[].value", ANY),
+    ("faults[].start", non_negative(MAX_DURATION, "s")),
+    ("faults[].duration", positive(MAX_DURATION, "s")),
+    ("safety.margin", non_negative(0.5, "m")),
+    ("safety.max_speed", positive(10.0, "m/s")),
+    ("safety.force_sensor_range", positive(1e4, "N")),
+    ("safety.hold_time", non_negative(10.0, "s")),
+    ("safety.field_force_bound", positive(1e3, "N")),
     ("seed", Range(0, 2**32 - 1)),
     ("simulation.time_step", Range(MIN_TIME_STEP, MAX_TIME_STEP, "s")),
     ("simulation.trial_duration", positive(MAX_DURATION, "s")),
@@ -114,11 +126,14 @@ RULES: tuple[tuple[str, Range], ...] = (
     ("criteria.*", Range(0, 1e6)),
     ("teleoperation.slave_offset[]", Range(-5.0, 5.0, "m")),
     ("transparency.wall_x", Range(-5.0, 5.0, "m")),
-    ("*", COORDINATE),  # what is left are positions: starts, goals, anchors, waypoints, …
+    ("*plane_height", COORDINATE),
+    ("*active_below_x1", COORDINATE),
+    ("*[]", COORDINATE),  # the components of points: starts, goals, anchors, waypoints, …
+    ("*", FINITE),
 )
 
 
-def _rule(path: str) -> Range:
+def _rule(path: str) -> Range | None:
     generic = re.sub(r"\[\d+\]", "[]", path)
     return next(rule for pattern, rule in RULES if fnmatchcase(generic, pattern))
 
@@ -148,9 +163,11 @@ def check_bounds(config) -> None:
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             continue
+        rule = _rule(path)
+        if rule is ANY:
+            continue
         if not math.isfinite(value):
             raise ValueError(f"{path}: {value} is not a finite number")
-        rule = _rule(path)
         if not rule.holds(value):
             raise ValueError(f"{path}: {value:g} is outside the allowed range {rule}")
     _check_names(config, "")

@@ -20,11 +20,13 @@ from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.scenarios.ch4_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
+    RunOptions,
     SimulationConfig,
     TherapistConfig,
     TrialLog,
     check_model,
     deviation_metrics,
+    fault_events,
     learn,
     run_and_write_experiment,
     therapist_reference,
@@ -33,6 +35,7 @@ from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_gap_game
+from lfd_drake.systems.fault_injection import SignalFault, check_signals, faulted_reading
 from lfd_drake.systems.gap_game import Gap, GapGame
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -121,8 +124,10 @@ class Ch4Config:
     tnvic: TnvicParameters = field(default_factory=TnvicParameters)  # Table 4.1
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+    faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
 
     def __post_init__(self) -> None:
+        check_signals(self.faults, ("patient_force",), self.experiment)
         if self.experiment != "ch4_tnvic_gaps":
             raise ValueError(f"experiment must be 'ch4_tnvic_gaps', got {self.experiment!r}")
         if self.demonstrations < 2:
@@ -203,11 +208,14 @@ def simulate_trial(
     if kind in ("assisted", "worst_case"):
         gmr, time_range = gmr_source
         c = config.controller
+        measured_force = faulted_reading(
+            builder, patient.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
+        )
         assistance = rig.add_tnvic_assistance(
             builder,
             gmr,
             time_range,
-            patient.force_port,
+            measured_force,
             config.tnvic,
             config.learning.covariance,
             c.pid,
@@ -251,6 +259,17 @@ def simulate_trial(
         if key in logs
     )
     outcome = game.outcome(states[:, :2])  # judged from the 1 kHz log, after the trial
+    outcome["fault_events"] = fault_events(
+        logs["state"].sample_times(),
+        {
+            stage: logs[key].data().T
+            for stage, key in (
+                ("tnvic", "tnvic_fault"),
+                ("position_controller", "controller_fault"),
+            )
+            if key in logs
+        },
+    )
     return TrialLog(
         name=name,
         kind=kind,
@@ -281,6 +300,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
         "final_distance_to_goal_m": float(np.linalg.norm(log.position[-1] - np.asarray(goal))),
         **deviation_metrics(log, gmr, time_range),
         "faults": int(log.faults),
+        "fault_events": log.outcome["fault_events"],
     }
 
 
@@ -311,6 +331,7 @@ def run(
     visualizer: TrialVisualizer | None = None,
     progress=None,
     model: GmrModel | None = None,
+    options: RunOptions = RunOptions(),
 ) -> Ch4Result:
     """Run the five phases; ``progress(message)`` is told as each trial starts. With a
     learned ``model`` (a user's), phases (2) and (3) are skipped and the model is used.
@@ -318,6 +339,8 @@ def run(
     Seeds: one child of ``SeedSequence(config.seed)`` per trial, in a fixed order, so each
     trial's randomness depends only on the seed and its place in the experiment.
     """
+    if options.trials is not None:
+        raise ValueError("--trials: this experiment runs its phases whole; give no --trials")
     say = progress or (lambda message: None)
     seeds = iter(
         np.random.SeedSequence(config.seed).spawn(
