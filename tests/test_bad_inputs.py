@@ -118,6 +118,14 @@ EXPERIMENT_VALUES = [
     ("ch4_tnvic_gaps", "patient.max_force", 1e9, "patient.max_force: 1e+09 is outside"),
     ("ch4_tnvic_gaps", "therapist.variability.free", 5.0, "variability.free: 5 is outside"),
     ("ch4_tnvic_gaps", "learning.covariance", "approx", "learning.covariance"),
+    ("ch5_exp1_reaching", "safety", {"force_sensor_range": 1e9}, "force_sensor_range: 1e+09"),
+    ("ch5_exp1_reaching", "safety", {"hold_time": 1e6}, "safety.hold_time: 1e+06 is outside"),
+    (
+        "ch5_exp1_reaching",
+        "faults",
+        [{"signal": "end_effector_velocity", "start": 1.0, "duration": 1e9, "value": 0.0}],
+        "faults[0].duration: 1e+09 is outside",
+    ),
     ("ch3_pick_and_place", "teleoperation.max_force", -1.0, "teleoperation.max_force: -1"),
     ("ch3_pick_and_place", "transparency.duration", 1e9, "transparency.duration: 1e+09"),
     ("ch3_pick_and_place", "child.springs.0.stiffness", -14.0, "child.springs[0].stiffness"),
@@ -497,6 +505,19 @@ def test_a_second_run_into_a_folder_in_use_is_refused(tmp_path, capsys):
             "another run is writing into this folder",
         )
     assert not out.exists()
+
+
+def test_an_injected_fault_may_read_nan_on_purpose(tmp_path):
+    data = yaml.safe_load((DIAGRAMS / "ch5_exp1_reaching.yaml").read_text())
+    data["faults"] = [
+        {"signal": "end_effector_velocity", "start": 1.0, "duration": 0.1, "value": NAN}
+    ]
+    path = tmp_path / "fault.yaml"
+    path.write_text(yaml.safe_dump(data))
+    from lfd_drake.scenarios import load_experiment
+
+    config, _ = load_experiment(path)
+    assert np.isnan(config.faults[0].value)
 
 
 def test_the_corpus_holds_over_a_hundred_bad_inputs():
