@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, write_json
-from lfd_drake.learned_models import GmrModel, learn_gmr_model
+from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
@@ -171,7 +171,8 @@ def deviations_from_target(
 
 
 def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrModel:
-    """GMM (K by BIC) and GMR over the simulated demonstrations (4.1–4.3)."""
+    """GMM (K by BIC) and GMR over the simulated demonstrations (4.1–4.3), over the time
+    every demonstration covers (as in the thesis; stated in the model's ``time_span``)."""
     return learn_gmr_model(
         [(demo.times, demo.position) for demo in demos],
         range(learning.k_min, learning.k_max + 1),
@@ -179,13 +180,17 @@ def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrMode
         learning.covariance,
         seed,
         ["simulated demonstrations"],
+        time_span="shortest",
     )
 
 
 def check_model(model, kind: str, experiment: str, dimension: int = 2) -> None:
     """A user's learned model must be of the kind and dimension the experiment runs on."""
     if model.kind != kind:
-        raise ValueError(f"{experiment} runs on a {kind!r} model, the file holds a {model.kind!r}")
+        raise ValueError(
+            f"{experiment} runs on a {kind_name(kind)!r} model, the file holds a "
+            f"{kind_name(model.kind)!r} model"
+        )
     if model.dimension != dimension:
         raise ValueError(
             f"{experiment} is {dimension}-D, the model was learned from "
