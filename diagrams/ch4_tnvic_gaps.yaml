@@ -5,6 +5,7 @@ experiment: ch4_tnvic_gaps
 seed: 0
 demonstrations: 5        # cooperative therapist + patient trials (thesis: 5)
 assisted_trials: 3       # TNVIC-assisted trials (thesis: 3)
+patient_alone_trials: 3  # the patient alone, no robot force (thesis: 3)
 worst_case_force: 10.0   # N, along the four T-N diagonals (fig. 4.10)
 
 simulation:

@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.patches import Rectangle
 
 from lfd_drake.learning import rotation
+from lfd_drake.scenarios.gmm_figures import write_bic_and_density
 from lfd_drake.scenarios.plotting import covariance_ellipse, figure, save
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 
@@ -26,14 +27,15 @@ def _boxes(ax, config) -> None:
 
 
 def write_figures(result, config, out_dir: Path) -> list[str]:
-    """Write fig3_7 … fig3_11 PNGs into ``out_dir``; return their file names."""
+    """Write fig3_3, fig3_7 … fig3_11 PNGs into ``out_dir``; return their file names."""
     logs, gmr, time_range = result.logs, result.gmr, result.time_range
     offset = np.asarray(config.teleoperation.slave_offset)
     times = np.linspace(*time_range, 600)
     mean = gmr.mean(times) + offset
     covariance = gmr.covariance(times, config.learning.covariance)
     kind = lambda k: [log for log in logs.values() if log.kind == k]  # noqa: E731
-    names = []
+    # Fig. 3.3: BIC against K and the GMR PDF at t = 8 s (3.3b), on the slave's plane.
+    names = [write_bic_and_density(result, out_dir, "fig3_3_bic_gmr.png", (8.0,), offset)]
 
     fig, axes = figure(1, 6.0, 4.5)
     ax = axes[0, 0]

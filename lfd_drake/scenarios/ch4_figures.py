@@ -7,12 +7,13 @@ from pathlib import Path
 import numpy as np
 
 from lfd_drake.learning import rotation, tnvic_schedule
+from lfd_drake.scenarios.gmm_figures import write_bic_and_density
 from lfd_drake.scenarios.plotting import covariance_ellipse, draw_gap_game, figure, save
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 
 
 def write_figures(result, config, out_dir: Path) -> list[str]:
-    """Write fig4_7 … fig4_10 PNGs into ``out_dir``; return their file names."""
+    """Write fig4_5, fig4_7 … fig4_10 PNGs into ``out_dir``; return their file names."""
     game, wrong_goal = config.game.game(), config.patient.wrong_goal
     logs, gmr, time_range = result.logs, result.gmr, result.time_range
     times = np.linspace(*time_range, 700)
@@ -20,7 +21,8 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     covariance = gmr.covariance(times, config.learning.covariance)
     frames = rotation(held_tangent_angles(gmr, time_range, times))
     kind = lambda k: [log for log in logs.values() if log.kind == k]  # noqa: E731
-    names = []
+    # Fig. 4.5: BIC against K and the GMR PDF at t = 4 s and t = 6 s.
+    names = [write_bic_and_density(result, out_dir, "fig4_5_bic_gmr.png", (4.0, 6.0))]
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]

@@ -114,6 +114,7 @@ class Ch4Config:
     seed: int = 0
     demonstrations: int = 5
     assisted_trials: int = 3
+    patient_alone_trials: int = 3  # the thesis runs the patient alone three times (§4.3.2)
     worst_case_force: float = 10.0
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     therapist: TherapistConfig = field(default_factory=TherapistConfig)
@@ -125,6 +126,8 @@ class Ch4Config:
     def __post_init__(self) -> None:
         if self.experiment != "ch4_tnvic_gaps":
             raise ValueError(f"experiment must be 'ch4_tnvic_gaps', got {self.experiment!r}")
+        if self.patient_alone_trials < 1:
+            raise ValueError("patient_alone_trials must be ≥ 1")
         if self.demonstrations < 2:
             raise ValueError("demonstrations must be ≥ 2 (variability needs several trials)")
         if self.learning.covariance not in ("exact", "thesis"):
@@ -319,23 +322,27 @@ def run(
     trial's randomness depends only on the seed and its place in the experiment.
     """
     say = progress or (lambda message: None)
-    seeds = iter(
-        np.random.SeedSequence(config.seed).spawn(
-            1 + 2 * config.demonstrations + config.assisted_trials
-        )
+    children = np.random.SeedSequence(config.seed).spawn(
+        1 + 2 * config.demonstrations + config.assisted_trials + config.patient_alone_trials - 1
     )
+    # The further patient-alone trials take the last seeds, so the others keep theirs.
+    seeds = iter(children[: len(children) - config.patient_alone_trials + 1])
+    alone_seeds = children[len(children) - config.patient_alone_trials + 1 :]
     path = SmoothPath.through(config.game.path_waypoints)
     logs: dict[str, TrialLog] = {}
 
-    def trial(name, kind, **kwargs):
+    def trial(name, kind, seed=None, **kwargs):
         say(name)
-        rng = (
-            np.random.default_rng(next(seeds)) if kind != "worst_case" else np.random.default_rng(0)
-        )
+        if kind == "worst_case":
+            rng = np.random.default_rng(0)
+        else:
+            rng = np.random.default_rng(next(seeds) if seed is None else seed)
         logs[name] = simulate_trial(config, name, kind, rng, visualizer=visualizer, **kwargs)
         return logs[name]
 
     trial("patient_alone", "patient_alone")
+    for j, seed in enumerate(alone_seeds):
+        trial(f"patient_alone_{j + 2}", "patient_alone", seed=seed)
     if model is None:
         demos = []
         for j in range(config.demonstrations):
@@ -377,7 +384,7 @@ def run(
     criteria = config.criteria
     checks = {}
     if criteria.patient_alone_fails:
-        checks["patient_alone_fails"] = not by_kind("patient_alone")[0]["success"]
+        checks["patient_alone_fails"] = not any(t["success"] for t in by_kind("patient_alone"))
     if criteria.assisted_all_succeed:
         checks["assisted_all_succeed"] = all(t["success"] for t in by_kind("assisted"))
     worst_contacts = sum(t["wall_contacts"] for t in by_kind("worst_case"))

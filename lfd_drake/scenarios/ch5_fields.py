@@ -42,6 +42,7 @@ from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.friction import FrictionParameters
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
@@ -125,6 +126,7 @@ class Ch5Config:
     learning: FieldConfig = field(default_factory=FieldConfig)
     tank: TankParameters = field(default_factory=TankParameters)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
+    friction: FrictionParameters | None = None  # the robot's joint friction (assumed values)
 
     def __post_init__(self) -> None:
         if self.experiment not in EXPERIMENTS:
@@ -185,7 +187,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
     times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
     reference = SampledReference(times, path.at(s, np.zeros_like(s)))
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step)
+    rig = QuanserRig.add_to(builder, sim.time_step, config.friction)
     patient_ports = _patient(config, builder, rig, rng)
     therapist = builder.AddNamedSystem(
         "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
@@ -273,7 +275,7 @@ def simulate_assistance(
     if trial.tangential_damping is not None:
         tank = replace(tank, tangential_damping=trial.tangential_damping)
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step)
+    rig = QuanserRig.add_to(builder, sim.time_step, config.friction)
     patient_ports = _patient(config, builder, rig, rng)
     environment = _environment(builder, rig, trial.environment_damping)
     port_force = rig.connect_human_forces(builder, *patient_ports, environment)
@@ -293,6 +295,8 @@ def simulate_assistance(
         "fault_potential": LogVectorOutput(assistance.potential.fault_port, builder, sim.time_step),
         "fault_velocity": LogVectorOutput(assistance.velocity.fault_port, builder, sim.time_step),
     }
+    if rig.friction is not None:
+        loggers["friction_power"] = LogVectorOutput(rig.friction.power_port, builder, sim.time_step)
     wire = None
     if config.wire_loop_radius is not None:
         wire = builder.AddNamedSystem(

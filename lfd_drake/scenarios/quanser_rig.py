@@ -13,6 +13,7 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
@@ -39,10 +40,15 @@ class QuanserRig:
     end_effector: EndEffectorState
     human_torque: CartesianForceToJointTorque
     time_step: float
+    friction: JointFriction | None = None
 
     @classmethod
-    def add_to(cls, builder, time_step: float = 1e-3) -> QuanserRig:
-        """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F."""
+    def add_to(
+        cls, builder, time_step: float = 1e-3, friction: FrictionParameters | None = None
+    ) -> QuanserRig:
+        """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
+        With ``friction``, a JointFriction system's torque is added to theirs (the f(ẋ) of
+        (5.1)); its ``power`` port is the rig's ``friction`` system's."""
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
         robot = QuanserRehabRobot.add_to(plant)
         plant.Finalize()
@@ -58,8 +64,23 @@ class QuanserRig:
             ),
         )
         builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
-        builder.Connect(human_torque.torque_port, plant.get_applied_generalized_force_input_port())
-        return cls(plant, scene_graph, robot, end_effector, human_torque, time_step)
+        joint_friction = None
+        if friction is None:
+            builder.Connect(
+                human_torque.torque_port, plant.get_applied_generalized_force_input_port()
+            )
+        else:
+            joint_friction = builder.AddNamedSystem(
+                "joint_friction", JointFriction.for_plant(plant, friction)
+            )
+            builder.Connect(plant.get_state_output_port(), joint_friction.plant_state_port)
+            torques = builder.AddNamedSystem("applied_torques", Adder(2, plant.num_velocities()))
+            builder.Connect(human_torque.torque_port, torques.get_input_port(0))
+            builder.Connect(joint_friction.torque_port, torques.get_input_port(1))
+            builder.Connect(
+                torques.get_output_port(), plant.get_applied_generalized_force_input_port()
+            )
+        return cls(plant, scene_graph, robot, end_effector, human_torque, time_step, joint_friction)
 
     @property
     def kinematics(self) -> FrameKinematics:

@@ -39,7 +39,8 @@ def trials_of(result, kind):
 def test_run_writes_the_result_file_and_figures(cli_run):
     code, out, result = cli_run
     assert code == 0 and result["passed"] is True
-    assert len(result["trials"]) == 1 + 5 + 3 + 4
+    assert len(result["trials"]) == 3 + 5 + 3 + 4
+    assert {"fig4_5_bic_gmr.png", "fig4_7_demonstrations.png"} <= set(result["figures"])
     for trial in result["trials"]:
         assert TRIAL_KEYS <= set(trial)
     for name in result["figures"]:
@@ -51,15 +52,20 @@ def test_run_writes_the_result_file_and_figures(cli_run):
 def test_bic_chooses_k(cli_run):
     result = cli_run[2]
     bic = {int(k): v for k, v in result["bic"].items()}
-    assert set(bic) == set(range(1, 13))
+    assert set(bic) <= set(range(1, 13)) and min(bic) == 1  # the search stops past the minimum
     assert result["chosen_k"] == min(bic, key=bic.get)
+    # The effective-sample rule finds its minimum inside the range, near the thesis's K = 7.
+    assert 3 <= result["chosen_k"] <= 8
+    assert min(int(k) for k in bic) < result["chosen_k"] < max(int(k) for k in bic)
 
 
 def test_the_patient_alone_fails_and_the_demonstrations_succeed(cli_run):
     result = cli_run[2]
-    (alone,) = trials_of(result, "patient_alone")
-    assert not alone["success"]
-    assert alone["wall_contacts"] > 0 or not alone["reached_goal"]
+    alone = trials_of(result, "patient_alone")
+    assert len(alone) == 3  # as the thesis runs it
+    for trial in alone:
+        assert not trial["success"]
+        assert trial["wall_contacts"] > 0 or not trial["reached_goal"]
     assert all(t["success"] for t in trials_of(result, "demonstration"))
 
 
