@@ -473,10 +473,12 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
         )
     if c.tank_fills_then_drains:
         split = config.patient.tremor.active_below_x1
-        log = logs[config.trials[-1].name]
-        tank = log.series["tank"][:, 0]
-        fills, drains = tank_fills_then_drains(tank, log.position[:, 0] < split)
-        checks["tank_fills_in_section_1"], checks["tank_drains_in_section_2"] = fills, drains
+        both = [
+            tank_fills_then_drains(log.series["tank"][:, 0], log.position[:, 0] < split)
+            for log in (logs[t.name] for t in config.trials)
+        ]  # in every trial, as the thesis shows for both (fig. 5.18)
+        checks["tank_fills_in_section_1"] = all(fills for fills, _ in both)
+        checks["tank_drains_in_section_2"] = all(drains for _, drains in both)
     return checks
 
 
