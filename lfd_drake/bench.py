@@ -269,7 +269,12 @@ def learning(repeats: int) -> list[Figure]:
         repeats,
     )
     return [
-        Figure.at_most("BIC selection, LASA Angle (7 × 1000), K = 1..12", ours, "s", 1.0),
+        Figure.at_most(
+            "BIC selection, LASA Angle (7 × 1000), K = 1..12 (stops past the minimum)",
+            ours,
+            "s",
+            1.0,
+        ),
         Figure.report("plain scikit-learn sweep, same data and K range", plain, "s"),
     ]
 

@@ -111,9 +111,11 @@ def learn_gmr_model(
     seed: int = 0,
     sources: list[str] | None = None,
     progress=None,
+    correlation_time: float | None = None,
 ) -> GmrModel:
     """GMM (K by BIC) and GMR over ``trials``, a sequence of ``(times (N,), positions (N, n))``;
-    ``progress(k)`` is told as each K is fitted."""
+    ``progress(k)`` is told as each K is fitted. ``correlation_time`` (s): the time over which
+    samples count as one in BIC (``lfd_drake.learning.gmm``); ``None`` estimates it."""
     if covariance not in COVARIANCES:
         raise ValueError(f"covariance must be one of {COVARIANCES}, got {covariance!r}")
     if not sample_period > 0.0:
@@ -125,7 +127,10 @@ def learn_gmr_model(
         )
     data = np.vstack([time_samples(t, x, sample_period) for t, x in trials])
     ks = sorted(set(k_range))
-    gmm = fit_gmm(data, k_range=ks, random_state=seed, progress=progress)
+    correlation = None if correlation_time is None else max(1.0, correlation_time / sample_period)
+    gmm = fit_gmm(
+        data, k_range=ks, random_state=seed, progress=progress, correlation_samples=correlation
+    )
     time_range = (0.0, float(min(t[-1] - t[0] for t, _ in trials)))
     parameters = {
         "k_min": ks[0],

@@ -1,9 +1,11 @@
 """``lfd-drake report DIR``: one ``index.html`` per run, viewable offline.
 
-The page holds what the run decided (criteria, per-trial metrics, what it learned from), every
-figure the run wrote (embedded, so the page stands alone) and its Meshcat replays (the
-``StaticHtml()`` pages beside it, linked, the first one shown in place). A folder of runs gets
-an index linking each run's report.
+The page holds what the run decided (the thesis's findings beside the run's and beside what
+they gave over seeds, the criteria in words, per-trial metrics and their definitions, Table
+3.1 and the DFR transparency test for chapter 3, what it learned from), every figure the run
+wrote (embedded, so the page stands alone) and its Meshcat replays (the ``StaticHtml()``
+pages beside it, linked, the first one shown in place). A folder of runs gets an index
+linking each run's report.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import re
 from pathlib import Path
 
 from lfd_drake.files.atomic import write_atomically
+from lfd_drake.findings import METRIC_DEFINITIONS, PATH_METRICS, criterion_words, findings_for
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
@@ -100,10 +103,23 @@ def _run_page(folder: Path) -> str:
         parts.append(f" Learned from: {e(', '.join(map(str, learned_from)))}.")
     parts.append("</p>")
 
+    findings = findings_for(result)
+    if findings:
+        rows = "".join(
+            f"<tr><td>{e(f['finding'])}</td><td>{e(f['thesis'])}</td><td>{e(f['this_run'])}</td>"
+            f"<td>{e(f['over_seeds'])}</td></tr>"
+            for f in findings
+        )
+        parts.append(
+            "<h2>Findings: the thesis beside this project</h2><table><tr><th>finding</th>"
+            "<th>thesis</th><th>this run</th><th>over seeds (lfd-drake sweep)</th></tr>"
+            f"{rows}</table>"
+        )
+
     criteria = result.get("criteria", {})
     if criteria:
         rows = "".join(
-            f"<tr><td>{e(name)}</td><td>{_verdict(value)}</td></tr>"
+            f"<tr><td>{e(criterion_words(name))}</td><td>{_verdict(value)}</td></tr>"
             for name, value in criteria.items()
         )
         parts.append(f"<h2>Criteria</h2><table><tr><th>criterion</th><th></th></tr>{rows}</table>")
@@ -115,14 +131,26 @@ def _run_page(folder: Path) -> str:
         body = []
         for trial in trials:
             cells = []
+            unreached = trial.get("reached_b", trial.get("reached_goal", True)) is False
             for key, _, scale, form in shown:
                 value = trial.get(key)
                 if value is None:
                     cells.append("<td>—</td>")
+                elif key in PATH_METRICS and unreached:
+                    cells.append("<td>undefined (did not reach B)</td>")
                 else:
                     cells.append(f"<td>{e(form.format(value * scale if scale else value))}</td>")
             body.append(f"<tr><td>{e(str(trial.get('name', '')))}</td>{''.join(cells)}</tr>")
         parts.append(f"<h2>Trials</h2><table><tr><th>trial</th>{head}</tr>{''.join(body)}</table>")
+        definitions = "".join(
+            f"<dt>{e(heading)}</dt><dd>{e(METRIC_DEFINITIONS[key])}</dd>"
+            for key, heading, _, _ in shown
+            if key in METRIC_DEFINITIONS
+        )
+        parts.append(
+            f"<details><summary>metric definitions</summary><dl>{definitions}</dl></details>"
+        )
+    parts.extend(_chapter_3_tables(folder, result))
 
     figures = [name for name in result.get("figures", []) if (folder / name).is_file()]
     if figures:
@@ -158,6 +186,62 @@ def _run_page(folder: Path) -> str:
             f"<pre>{e(json.dumps(result['config'], indent=2))}</pre></details>"
         )
     return _page(title, "".join(parts))
+
+
+def _chapter_3_tables(folder: Path, result: dict) -> list[str]:
+    """Table 3.1 (the run's ``table_3_1.md``) and the DFR transparency test, when present."""
+    e = html.escape
+    parts = []
+    table = folder / "table_3_1.md"
+    if table.is_file():
+        lines = [line for line in table.read_text(encoding="utf-8").splitlines() if line.strip()]
+        cells = [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+        if len(cells) >= 2:
+            head = "".join(f"<th>{e(c)}</th>" for c in cells[0])
+            body = "".join(
+                "<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>" for row in cells[2:]
+            )
+            parts.append(
+                "<h2>Table 3.1: assistance for each parameter set</h2>"
+                f"<table><tr>{head}</tr>{body}</table>"
+            )
+    transparency = result.get("transparency")
+    if transparency:
+        words = {
+            "push_force_N": ("the operator's push on the master", "N", 1.0, "{:.2f}"),
+            "steady_position_error_m": ("steady master–slave position error", "mm", 1e3, "{:.4f}"),
+            "peak_position_error_in_contact_m": (
+                "peak position error on contact",
+                "mm",
+                1e3,
+                "{:.2f}",
+            ),
+            "steady_wall_force_N": ("steady wall force on the slave", "N", 1.0, "{:.3f}"),
+            "steady_reflected_force_N": (
+                "steady force reflected to the master",
+                "N",
+                1.0,
+                "{:.3f}",
+            ),
+            "max_reflected_minus_slave_force_N": (
+                "largest |reflected − slave contact force|",
+                "N",
+                1.0,
+                "{:.2e}",
+            ),
+            "steady_force_balance_N": ("steady |push − reflected force|", "N", 1.0, "{:.2e}"),
+        }
+        rows = "".join(
+            f"<tr><td>{e(words[k][0])} ({words[k][1]})</td>"
+            f"<td>{e(words[k][3].format(v * words[k][2]))}</td></tr>"
+            for k, v in transparency.items()
+            if k in words and isinstance(v, int | float)
+        )
+        parts.append(
+            "<h2>DFR transparency test</h2><p>The master is pushed against a stiff wall met by "
+            f"the slave (§3.3).</p><table>{rows}</table>"
+        )
+    return parts
 
 
 def _index_page(folder: Path, runs: list[Path]) -> str:

@@ -11,6 +11,7 @@ samples, ``N_eff = N / τ``, with ``τ`` the correlation length of the demonstra
 ``τ`` (in samples) is the first lag at which the autocorrelation of the velocity (the first
 difference of each position column of each demonstration) falls below 1/e, averaged over
 demonstrations and columns; demonstrations are told apart by the time column starting again.
+A caller that knows the correlation time better (the experiments state theirs) gives τ.
 K runs up the range and stops once ``BIC_eff`` has risen for three K in a row past its lowest
 value (three or four, as K is fitted two at a time), so that the curve has its minimum
 inside what was tried.
@@ -94,6 +95,7 @@ def fit_gmm(
     progress: Callable[[int], None] | None = None,
     init: Initialisation = "time",
     samples: SampleCount = "effective",
+    correlation_samples: float | None = None,
 ) -> Gmm:
     """Fit full-covariance GMMs by EM for K up ``k_range``; keep the lowest BIC.
 
@@ -138,7 +140,14 @@ def fit_gmm(
     standardised = (samples - centre) / scale
     # Log-likelihood in data units = standardised one − N Σ log s_d.
     log_scale = float(np.sum(np.log(scale)))
-    tau = max(1.0, correlation_length(samples)) if counting == "effective" else 1.0
+    if counting == "all":
+        tau = 1.0
+    elif correlation_samples is not None:
+        if not correlation_samples >= 1.0:
+            raise ValueError(f"correlation_samples must be ≥ 1, got {correlation_samples}")
+        tau = float(correlation_samples)
+    else:
+        tau = max(1.0, correlation_length(samples))
     effective = n_samples / tau
     parameters_per_component = 1 + n_dims + n_dims * (n_dims + 1) // 2
 

@@ -60,6 +60,7 @@ class LearningConfig:
     k_min: int = 1
     k_max: int = 12
     covariance: str = "exact"
+    bic_correlation_time: float | None = None  # s; None: estimated from the demonstrations
 
 
 @dataclass
@@ -135,6 +136,7 @@ def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrMode
         learning.covariance,
         seed,
         ["simulated demonstrations"],
+        correlation_time=learning.bic_correlation_time,
     )
 
 

@@ -48,6 +48,15 @@ def test_run_writes_results_table_and_figures(cli_run):
     assert table.count("\n") == 2 + 6 and "T<N S=1 | no" in table
     for name in result["figures"]:
         assert (out / name).read_bytes().startswith(b"\x89PNG")
+    assert "fig3_3_bic_gmr.png" in result["figures"]
+
+
+def test_bic_has_its_minimum_inside_the_range_near_the_thesis_k(cli_run):
+    result = cli_run[2]
+    bic = {int(k): v for k, v in result["bic"].items()}
+    assert result["chosen_k"] == min(bic, key=bic.get)
+    assert 3 <= result["chosen_k"] <= 8  # the thesis: K = 5
+    assert min(bic) < result["chosen_k"] < max(bic) <= 12
 
 
 def test_the_child_alone_never_reaches_b_and_demonstrations_do(cli_run):

@@ -1,0 +1,210 @@
+"""The thesis's findings beside this project's: per experiment, each finding in words, the
+thesis's own value, the criterion of ``result.json`` that checks it, and what the criterion
+gave over seeds (``lfd-drake sweep``); the criteria and the per-trial metrics in words.
+
+``OVER_SEEDS`` holds measured figures (the sweep each came from is named beside it); the
+report shows them next to a run's own value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Finding:
+    """``criterion`` is a key of ``result["criteria"]`` (or a prefix of several keys)."""
+
+    criterion: str
+    words: str
+    thesis: str
+
+
+FINDINGS: dict[str, tuple[Finding, ...]] = {
+    "ch3_pick_and_place": (
+        Finding(
+            "child_alone_fails",
+            "The child (spring array) alone cannot bring the token to box B (fig. 3.7).",
+            "fails (one trial)",
+        ),
+        Finding(
+            "t_lt_n_scale_1_misses_b",
+            "With T<N and S = 1 the assistance is too weak in T: the child does not reach B "
+            "(fig. 3.10).",
+            "does not reach B",
+        ),
+        Finding(
+            "t_lt_n_scale_2_reaches_b",
+            "With T<N and S = 2 (the set the thesis chose) the child reaches B (fig. 3.10).",
+            "reaches B",
+        ),
+        Finding(
+            "T<N: larger S",
+            "A larger S gives less deviation in the stiffer direction (Table 3.1, fig. 3.10).",
+            "deviation falls as S rises",
+        ),
+        Finding(
+            "S=",
+            "N<T, against T<N at the same S: more normal and less tangential deviation.",
+            "more freedom in the softer direction",
+        ),
+        Finding(
+            "transparency_position_error",
+            "Direct force reflection is transparent: the master follows the slave in contact "
+            "and the reflected force equals the wall's (§3.3).",
+            "transparent teleoperation",
+        ),
+        Finding(
+            "gmm_k",
+            "BIC chooses the number of Gaussian components K (fig. 3.3).",
+            "K = 5",
+        ),
+    ),
+    "ch4_tnvic_gaps": (
+        Finding(
+            "patient_alone_fails",
+            "The patient alone (TENS, aiming at B') fails in every trial (fig. 4.7a).",
+            "fails in all 3 trials",
+        ),
+        Finding(
+            "assisted_all_succeed",
+            "With TNVIC the patient passes both gaps without a contact and reaches B in every "
+            "assisted trial (fig. 4.9).",
+            "3 of 3 succeed",
+        ),
+        Finding(
+            "worst_case_total_wall_contacts_within_limit",
+            "Under the patient's maximum force along the four T–N diagonals, at most one trial "
+            "touches a wall (fig. 4.10).",
+            "1 contact in 4 trials, the (+,+) one, at gap D",
+        ),
+        Finding(
+            "gmm_k",
+            "BIC chooses the number of Gaussian components K (fig. 4.5).",
+            "K = 7",
+        ),
+    ),
+    "ch5_exp1_reaching": (
+        Finding(
+            "all_reach_goal",
+            "From each of five release points, with heavy damping absent in the demonstration, "
+            "the robot brings the spring array to B (fig. 5.8).",
+            "5 of 5 reach B",
+        ),
+        Finding(
+            "passive",
+            "The controller with its energy tank stays passive (5.28)–(5.31).",
+            "passive",
+        ),
+    ),
+    "ch5_exp2_wire_loop": (
+        Finding(
+            "no_wire_touch",
+            "The loop goes from A to B without touching the wire in all four trials (fig. 5.11).",
+            "4 of 4 without a touch",
+        ),
+        Finding(
+            "velocity_error_falls_with_tangential_damping",
+            "The higher c_T, the closer the velocity follows the demonstration (figs. 5.12–5.13).",
+            "error falls as c_T rises",
+        ),
+    ),
+    "ch5_exp3_tens": (
+        Finding(
+            "first_touches_last_does_not",
+            "With K_min/K_max = 200/600 the tremor pushes the loop onto the wire; with 3× "
+            "(600/1800) it does not (fig. 5.17).",
+            "200/600 touches, 600/1800 does not",
+        ),
+        Finding(
+            "tank_fills_in_section_1",
+            "The tank stores the tremor's energy in section 1 (fig. 5.18).",
+            "fills in section 1",
+        ),
+        Finding(
+            "tank_drains_in_section_2",
+            "The tank spends energy on velocity tracking in section 2 (fig. 5.18).",
+            "drains in section 2",
+        ),
+    ),
+}
+
+# What the criteria gave over seeds: (finding criterion) -> (words, sweep it came from).
+OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {}
+
+CRITERIA_WORDS: dict[str, str] = {
+    "child_alone_fails": "the child alone does not reach box B",
+    "t_lt_n_scale_1_misses_b": "with T<N, S = 1 the child does not reach box B",
+    "t_lt_n_scale_2_reaches_b": "with T<N, S = 2 the child reaches box B with the token",
+    "transparency_position_error": "DFR in contact: steady master–slave position error small",
+    "transparency_force": "DFR in contact: reflected force equals the slave's contact force",
+    "no_faults": "no sensor fault was flagged in any trial",
+    "patient_alone_fails": "the patient alone fails in every trial",
+    "assisted_all_succeed": "every TNVIC-assisted trial passes both gaps and reaches B",
+    "worst_case_total_wall_contacts_within_limit": (
+        "under the worst-case forces, wall contacts in total within the limit"
+    ),
+    "passive": "passivity margin ≥ −tolerance in every trial",
+    "tank_within_bounds": "the energy tank stays within [0, S̄] in every trial",
+    "all_reach_goal": "every trial ends within the goal radius of B",
+    "no_wire_touch": "the loop never touches the wire",
+    "velocity_error_falls_with_tangential_damping": "velocity error falls as c_T rises",
+    "first_touches_last_does_not": "the first stiffness touches the wire, the last does not",
+    "tank_fills_in_section_1": "in every trial the tank rises in section 1 (tremor on)",
+    "tank_drains_in_section_2": "in every trial the tank falls from its peak in section 2",
+}
+
+METRIC_DEFINITIONS: dict[str, str] = {
+    "success": "the trial's task done: token in B (ch. 3), B reached through both gaps without "
+    "a wall contact (ch. 4), B reached without a wire touch (ch. 5)",
+    "wall_contacts": "number of separate contacts with a gap wall or the wire",
+    "reached_b": "the end-effector reached box B",
+    "max_normal_deviation_m": "largest distance, normal to the learned path, from it: the GMR "
+    "mean μ̂(t) in its T–N frame (ch. 3–4), the demonstrated path (ch. 5)",
+    "max_tangential_deviation_m": "largest lag or lead along the learned path: along T from "
+    "μ̂(t) (ch. 3–4), in arc length from the demonstration at the same time (ch. 5)",
+    "final_distance_to_goal_m": "distance from B at the end of the trial",
+    "peak_patient_force_N": "largest magnitude of the force the patient (and environment) put "
+    "on the robot",
+    "velocity_tracking_error_mps": "RMS of ‖ẋ − ẋ_d(x)‖ where the velocity field is non-zero",
+    "tank_min_J": "lowest energy-tank level S",
+    "tank_max_J": "highest energy-tank level S",
+    "passivity_margin_J": "min over t of ∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0)), V = kinetic "
+    "energy + U + S (5.28)–(5.31)",
+    "faults": "sensor samples the controllers flagged as faulty",
+}
+
+# Metrics measured against the learned path: undefined on a trial that never reached B.
+PATH_METRICS = ("max_normal_deviation_m", "max_tangential_deviation_m")
+
+
+def criterion_words(name: str) -> str:
+    """A criterion of ``result.json`` in words (the ones built from parameter sets, such as
+    ``"S=2: N<T more normal, less tangential deviation than T<N"``, are words already)."""
+    return CRITERIA_WORDS.get(name, name)
+
+
+def findings_for(result: dict) -> list[dict]:
+    """Per finding of the run's experiment: words, thesis value, this run's value (its
+    criteria), and the value over seeds where measured."""
+    experiment = result.get("experiment", "")
+    criteria = result.get("criteria", {})
+    measured = OVER_SEEDS.get(experiment, {})
+    rows = []
+    for finding in FINDINGS.get(experiment, ()):
+        if finding.criterion == "gmm_k":
+            run = f"K = {result['chosen_k']}" if "chosen_k" in result else "—"
+        else:
+            held = [v for k, v in criteria.items() if k.startswith(finding.criterion)]
+            run = ("holds" if all(held) else "does not hold") if held else "not checked"
+        over, sweep = measured.get(finding.criterion, ("not measured", ""))
+        rows.append(
+            {
+                "finding": finding.words,
+                "thesis": finding.thesis,
+                "this_run": run,
+                "over_seeds": over,
+                "sweep": sweep,
+            }
+        )
+    return rows
