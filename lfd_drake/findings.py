@@ -129,8 +129,25 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
     ),
 }
 
-# What the criteria gave over seeds: (finding criterion) -> (words, sweep it came from).
-OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {}
+# What the criteria gave over seeds: experiment -> finding criterion -> (words, the sweep).
+_CH4_SWEEP = "lfd-drake sweep diagrams/ch4_tnvic_gaps.yaml --seeds 20 (43 min on one worker)"
+OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
+    "ch4_tnvic_gaps": {
+        "patient_alone_fails": ("holds in 20 of 20 seeds (100 %)", _CH4_SWEEP),
+        "assisted_all_succeed": (
+            "holds in 15 of 20 seeds (75 %); in the other 5 the assisted trials graze a wall "
+            "(0.2–5.0 mm into it)",
+            _CH4_SWEEP,
+        ),
+        "worst_case_total_wall_contacts_within_limit": (
+            "a rate: 19 of 80 worst-case trials touch a wall (24 %; the thesis: 1 in 4); by "
+            "direction (+,+) 5, (+,−) 2, (−,+) 3, (−,−) 9 of 20; at most one contact in a "
+            "seed in 15 of 20 seeds",
+            _CH4_SWEEP,
+        ),
+        "gmm_k": ("K = 5 in 18 of 20 seeds, K = 4 in 2", _CH4_SWEEP),
+    },
+}
 
 CRITERIA_WORDS: dict[str, str] = {
     "child_alone_fails": "the child alone does not reach box B",
