@@ -61,6 +61,10 @@ learning:
   k_min: 1
   k_max: 12
   covariance: exact      # or "thesis" for (3.16)
+  # BIC counts samples 0.3 s apart as independent (lfd_drake.learning.gmm): K = 7, the
+  # thesis's. Estimated from the demonstrations (0.94 s) it gives K = 4-5, with which the
+  # assisted trials graze a wall in 5 of 20 seeds.
+  bic_correlation_time: 0.3
 
 tnvic:                   # Table 4.1
   time_constant: 0.15    # s (tau)
