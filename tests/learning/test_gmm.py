@@ -103,6 +103,16 @@ def test_effective_sample_bic_has_its_minimum_inside_the_range():
     assert 20 < model.effective_samples < 200
 
 
+def test_a_given_correlation_length_replaces_the_estimate():
+    data, _, _ = lasa_data("Angle")
+    estimated = fit_gmm(data)
+    given = fit_gmm(data, correlation_samples=20.0)  # shorter τ: more samples count
+    assert given.effective_samples == pytest.approx(len(data) / 20.0)
+    assert given.n_components > estimated.n_components
+    with pytest.raises(ValueError, match="correlation_samples must be ≥ 1"):
+        fit_gmm(data, correlation_samples=0.5)
+
+
 def test_correlation_length_splits_demonstrations_where_time_starts_again():
     t = np.arange(0.0, 10.0, 0.01)
     slow = np.column_stack([np.sin(0.3 * t), np.cos(0.3 * t), t])
