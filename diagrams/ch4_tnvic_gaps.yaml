@@ -80,4 +80,6 @@ controller:              # task-space PID that tracks the TNVIC's desired positi
 criteria:                # what "passed" in result.json means
   patient_alone_fails: true
   assisted_all_succeed: true
-  worst_case_max_total_wall_contacts: 1   # the thesis saw one contact in four (fig. 4.10)
+  # The thesis saw one contact in four worst-case trials (fig. 4.10), a rate: at 1 in 4 a
+  # seed has 3 or 4 contacts with probability 5 %, so a seed passes with at most 2.
+  worst_case_max_total_wall_contacts: 2
