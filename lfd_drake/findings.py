@@ -131,20 +131,20 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
 
 # What the criteria gave over seeds: experiment -> finding criterion -> (words, the runs).
 _CH4_RUNS = (
-    "lfd-drake run diagrams/ch4_tnvic_gaps.yaml --seed S for 15 of the 20 task seeds of "
-    "lfd-drake sweep --seeds 20 (about 2.5 min each)"
+    "lfd-drake run diagrams/ch4_tnvic_gaps.yaml --seed S on the 20 task seeds of "
+    "lfd-drake sweep --seeds 20 (1.5–3.5 min each)"
 )
 OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
     "ch4_tnvic_gaps": {
-        "patient_alone_fails": ("holds in 15 of 15 seeds", _CH4_RUNS),
-        "assisted_all_succeed": ("holds in 15 of 15 seeds", _CH4_RUNS),
+        "patient_alone_fails": ("holds in 20 of 20 seeds", _CH4_RUNS),
+        "assisted_all_succeed": ("holds in 20 of 20 seeds", _CH4_RUNS),
         "worst_case_total_wall_contacts_within_limit": (
-            "a rate: 14 of 60 worst-case trials touch a wall "
-            "(23 %; the thesis: 1 in 4); "
-            "(+,+) 8, (+,−) 0, (−,+) 0, (−,−) 6 of 15; at most 2 contacts in a seed in 15 of 15",
+            "a rate: 17 of 80 worst-case trials touch a wall "
+            "(21 %; the thesis: 1 in 4); "
+            "(+,+) 10, (+,−) 0, (−,+) 0, (−,−) 7 of 20; at most 2 contacts in a seed in 20 of 20",
             _CH4_RUNS,
         ),
-        "gmm_k": ("K = 6 in 2, K = 7 in 9, K = 8 in 4", _CH4_RUNS),
+        "gmm_k": ("K = 6 in 2, K = 7 in 14, K = 8 in 4", _CH4_RUNS),
     },
 }
 
