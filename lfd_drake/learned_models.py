@@ -175,11 +175,14 @@ def learn_gmr_model(
     progress=None,
     time_span: str = "all",
     units: dict | None = None,
+    correlation_time: float | None = None,
 ) -> GmrModel:
     """GMM (K by BIC) and GMR over ``trials``, a sequence of ``(times (N,), positions (N, n))``;
     ``progress(k)`` is told as each K is fitted. ``time_span="all"``: the model covers the
     longest trial, the shorter ones held at their last position after they end;
-    ``"shortest"``: only the span every trial covers. ``units``: as the logs gave them."""
+    ``"shortest"``: only the span every trial covers. ``units``: as the logs gave them.
+    ``correlation_time`` (s): the time over which samples count as one in BIC
+    (``lfd_drake.learning.gmm``); ``None`` estimates it."""
     if time_span not in TIME_SPANS:
         raise ValueError(f"time_span must be one of {TIME_SPANS}, got {time_span!r}")
     if covariance not in COVARIANCES:
@@ -204,7 +207,10 @@ def learn_gmr_model(
         )
     data = np.vstack([time_samples(t, x, sample_period) for t, x in trials])
     ks = sorted(set(k_range))
-    gmm = fit_gmm(data, k_range=ks, random_state=seed, progress=progress)
+    correlation = None if correlation_time is None else max(1.0, correlation_time / sample_period)
+    gmm = fit_gmm(
+        data, k_range=ks, random_state=seed, progress=progress, correlation_samples=correlation
+    )
     time_range = (0.0, end)
     parameters = {
         "k_min": ks[0],

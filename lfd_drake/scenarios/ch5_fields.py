@@ -47,6 +47,7 @@ from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
+from lfd_drake.systems.friction import FrictionParameters
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
@@ -133,6 +134,7 @@ class Ch5Config:
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
     safety: SafetyLimits = field(default_factory=SafetyLimits)
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in every assisted trial
+    friction: FrictionParameters | None = None  # the robot's joint friction (assumed values)
 
     def __post_init__(self) -> None:
         if self.experiment not in EXPERIMENTS:
@@ -194,7 +196,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
     times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
     reference = SampledReference(times, path.at(s, np.zeros_like(s)))
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step)
+    rig = QuanserRig.add_to(builder, sim.time_step, friction=config.friction)
     patient_ports = _patient(config, builder, rig, rng)
     therapist = builder.AddNamedSystem(
         "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
@@ -286,7 +288,9 @@ def simulate_assistance(
     if trial.tangential_damping is not None:
         tank = replace(tank, tangential_damping=trial.tangential_damping)
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step, sampled_output_ports=False)
+    rig = QuanserRig.add_to(
+        builder, sim.time_step, sampled_output_ports=False, friction=config.friction
+    )
     if patient_forces is None:
         patient_ports = _patient(config, builder, rig, rng)
     else:
@@ -328,6 +332,8 @@ def simulate_assistance(
         "fault_velocity": assistance.velocity.fault_port,
         "fault_command": assistance.command.fault_port,
     }
+    if rig.friction is not None:
+        logged["friction_power"] = rig.friction.power_port
     loggers = {key: LogVectorOutput(port, builder, sim.time_step) for key, port in logged.items()}
     wire = None
     if config.wire_loop_radius is not None:
@@ -552,10 +558,12 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
         )
     if c.tank_fills_then_drains:
         split = config.patient.tremor.active_below_x1
-        log = logs[config.trials[-1].name]
-        tank = log.series["tank"][:, 0]
-        fills, drains = tank_fills_then_drains(tank, log.position[:, 0] < split)
-        checks["tank_fills_in_section_1"], checks["tank_drains_in_section_2"] = fills, drains
+        both = [
+            tank_fills_then_drains(log.series["tank"][:, 0], log.position[:, 0] < split)
+            for log in (logs[t.name] for t in config.trials)
+        ]  # in every trial, as the thesis shows for both (fig. 5.18)
+        checks["tank_fills_in_section_1"] = all(fills for fills, _ in both)
+        checks["tank_drains_in_section_2"] = all(drains for _, drains in both)
     return checks
 
 

@@ -61,6 +61,7 @@ class LearningConfig:
     k_min: int = 1
     k_max: int = 12
     covariance: str = "exact"
+    bic_correlation_time: float | None = None  # s; None: estimated from the demonstrations
 
 
 @dataclass(frozen=True)
@@ -181,6 +182,7 @@ def learn(demos: list[TrialLog], learning: LearningConfig, seed: int) -> GmrMode
         seed,
         ["simulated demonstrations"],
         time_span="shortest",
+        correlation_time=learning.bic_correlation_time,
     )
 
 
