@@ -37,9 +37,12 @@ teleoperation:
   workspace_lower: [-0.25, -0.15]
   workspace_upper: [0.25, 0.15]
 
-therapist:                 # acts on the slave
-  stiffness: 2500.0
-  damping: 100.0
+therapist:                 # acts on the slave, through a pinch grip on its stylus
+  # A human hand's endpoint stiffness and damping (hundreds of N/m, tens of N s/m at most).
+  # The light Phantom (about 0.1 kg at the stylus) under a stiffer, more viscous grip at
+  # 1 kHz is a discrete-time unstable loop (see `lfd-drake check`).
+  stiffness: 600.0
+  damping: 15.0
   max_force: 40.0
   cruise_speed: 0.03
   gap_speed_ratio: 1.0
@@ -70,3 +73,4 @@ criteria:
   n_lt_t_more_normal_less_tangential_deviation: true
   max_transparency_position_error_m: 0.0001
   max_transparency_force_error_N: 0.05
+  max_force_sign_flip_fraction: 0.05   # increments of commanded and human forces

@@ -76,3 +76,4 @@ criteria:                # what "passed" in result.json means
   patient_alone_fails: true
   assisted_all_succeed: true
   worst_case_max_total_wall_contacts: 1   # the thesis saw one contact in four (fig. 4.10)
+  max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces

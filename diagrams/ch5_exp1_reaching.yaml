@@ -48,4 +48,5 @@ trials:                      # five release points; heavy damping absent in demo
 
 criteria:
   passivity_tolerance_J: 0.001
+  max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
   all_reach_goal: true

@@ -48,6 +48,7 @@ trials:                      # c_T per trial (N s/m); c_N stays 20
 
 criteria:
   passivity_tolerance_J: 0.001
+  max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
   all_reach_goal: true
   no_wire_touch: true
   velocity_error_falls_with_tangential_damping: true

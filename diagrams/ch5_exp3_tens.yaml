@@ -51,5 +51,6 @@ trials:                      # the tired arm of section 2 adds damping (15 N s/m
 
 criteria:
   passivity_tolerance_J: 0.001
+  max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
   first_touches_last_does_not: true
   tank_fills_then_drains: true

@@ -28,10 +28,12 @@ from lfd_drake.scenarios.common import (
     SimulationConfig,
     TherapistConfig,
     TrialLog,
+    chatter_metrics,
     check_model,
     deviation_metrics,
     fault_events,
     learn,
+    no_chatter,
     run_and_write_experiment,
     therapist_reference,
 )
@@ -117,6 +119,7 @@ class CriteriaConfig:
     n_lt_t_more_normal_less_tangential_deviation: bool = True
     max_transparency_position_error_m: float = 1e-4
     max_transparency_force_error_N: float = 0.05
+    max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
 
 
 @dataclass(frozen=True)
@@ -160,9 +163,12 @@ def simulate_trial(
     gmr_source: tuple[Gmr, tuple[float, float]] | None = None,
     impedance: ImpedanceParameters | None = None,
     visualizer: TrialVisualizer | None = None,
+    probe=None,
 ) -> TrialLog:
     """``kind``: "child_alone" (unilateral, passive master), "demonstration" (therapist on the
-    slave, DFR) or "assisted" (T–N impedance on the master, unilateral)."""
+    slave, DFR) or "assisted" (T–N impedance on the master, unilateral). ``probe(diagram,
+    simulator)``, when given, runs before the trial is advanced to its end (``lfd-drake
+    check`` linearises the loop at points along the trial with it)."""
     sim, teleop = config.simulation, config.teleoperation
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
@@ -189,6 +195,9 @@ def simulate_trial(
         rig.acts_on_slave(builder, therapist.force_port)
         reflection = rig.reflect_to_master(builder, therapist.force_port, limit)
         loggers["therapist_force"] = LogVectorOutput(therapist.force_port, builder, sim.time_step)
+        loggers["commanded_force"] = LogVectorOutput(
+            reflection.master_force_port, builder, sim.time_step
+        )
         loggers["fault"] = LogVectorOutput(reflection.fault_port, builder, sim.time_step)
     elif kind == "assisted":
         gmr, time_range = gmr_source
@@ -219,6 +228,9 @@ def simulate_trial(
         loggers["fault"] = LogVectorOutput(impedance_system.fault_port, builder, sim.time_step)
         loggers["controller_fault"] = LogVectorOutput(
             controller.GetOutputPort("fault"), builder, sim.time_step
+        )
+        loggers["commanded_force"] = LogVectorOutput(
+            controller.GetOutputPort("force"), builder, sim.time_step
         )
     else:
         rig.master_passive(builder)
@@ -258,6 +270,8 @@ def simulate_trial(
         if impedance_system is not None:
             visualizer.tune(name, table_3_1_scale_tunable(impedance_system))
         visualizer.start()
+    if probe is not None:
+        probe(diagram, simulator)
     advance(simulator, sim.trial_duration, visualizer)
 
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
@@ -287,7 +301,11 @@ def simulate_trial(
         faults=faults,
         series={
             "slave": logs["slave"].data().T[:, :2],  # slave position in its play plane
-            **{key: logs[key].data().T for key in ("deviation", "therapist_force") if key in logs},
+            **{
+                key: logs[key].data().T
+                for key in ("deviation", "therapist_force", "commanded_force")
+                if key in logs
+            },
         },
         replay_html=visualizer.finish(name) if visualizer is not None else None,
         tuning=visualizer.tuning_changes if visualizer is not None else [],
@@ -438,6 +456,7 @@ def run(
             "time_to_b_s": log.outcome["time_to_b_s"],
             "wall_contacts": 0,  # the pick-and-place board has no walls
             **deviation_metrics(log, gmr, time_range),
+            **chatter_metrics(log, ("therapist_force",)),
             "faults": int(log.faults),
             "fault_events": log.outcome["fault_events"],
         }
@@ -496,6 +515,7 @@ def _criteria(criteria: CriteriaConfig, trials: list[dict], transparency_result:
         and transparency_result["steady_force_balance_N"] <= criteria.max_transparency_force_error_N
     )
     checks["no_faults"] = all(t["faults"] == 0 for t in trials)
+    checks["no_chatter"] = no_chatter(trials, criteria.max_force_sign_flip_fraction)
     return checks
 
 

@@ -24,10 +24,12 @@ from lfd_drake.scenarios.common import (
     SimulationConfig,
     TherapistConfig,
     TrialLog,
+    chatter_metrics,
     check_model,
     deviation_metrics,
     fault_events,
     learn,
+    no_chatter,
     run_and_write_experiment,
     therapist_reference,
 )
@@ -107,6 +109,7 @@ class CriteriaConfig:
     patient_alone_fails: bool = True
     assisted_all_succeed: bool = True
     worst_case_max_total_wall_contacts: int = 1
+    max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
 
 
 @dataclass(frozen=True)
@@ -168,8 +171,10 @@ def simulate_trial(
     gmr_source: tuple[Gmr, tuple[float, float]] | None = None,
     worst_case_force_tn: NDArray[np.float64] | None = None,
     visualizer: TrialVisualizer | None = None,
+    probe=None,
 ) -> TrialLog:
-    """Build the trial's Diagram, simulate it for ``simulation.trial_duration`` and log it.
+    """Build the trial's Diagram, simulate it for ``simulation.trial_duration`` and log it
+    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.check``).
 
     ``kind``: "patient_alone" (passive robot), "demonstration" (patient and therapist on a
     passive robot), "assisted" (TENS patient, TNVIC) or "worst_case" (constant T–N force, TNVIC).
@@ -202,6 +207,7 @@ def simulate_trial(
         )
         builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
         rig.connect_human_forces(builder, patient.force_port, therapist.force_port)
+        loggers["therapist_force"] = LogVectorOutput(therapist.force_port, builder, sim.time_step)
     else:
         rig.connect_human_forces(builder, patient.force_port)
 
@@ -231,6 +237,9 @@ def simulate_trial(
         loggers["controller_fault"] = LogVectorOutput(
             assistance.controller.GetOutputPort("fault"), builder, sim.time_step
         )
+        loggers["commanded_force"] = LogVectorOutput(
+            assistance.controller.GetOutputPort("force"), builder, sim.time_step
+        )
     else:
         rig.make_passive(builder)
 
@@ -249,6 +258,8 @@ def simulate_trial(
             visualizer.tune(name, tnvic_tunables(assistance.tnvic))
         visualizer.start()
     simulator.Initialize()
+    if probe is not None:
+        probe(diagram, simulator)
     advance(simulator, sim.trial_duration, visualizer)
 
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
@@ -279,7 +290,11 @@ def simulate_trial(
         patient_force=logs["patient_force"].data().T,
         outcome=outcome,
         faults=faults,
-        series={key: logs[key].data().T for key in ("desired", "stiffness") if key in logs},
+        series={
+            key: logs[key].data().T
+            for key in ("desired", "stiffness", "therapist_force", "commanded_force")
+            if key in logs
+        },
         replay_html=visualizer.finish(name) if visualizer is not None else None,
         tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
@@ -299,6 +314,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
         "min_wall_clearance_m": float(log.outcome["min_clearance_m"]),
         "final_distance_to_goal_m": float(np.linalg.norm(log.position[-1] - np.asarray(goal))),
         **deviation_metrics(log, gmr, time_range),
+        **chatter_metrics(log, ("therapist_force",)),
         "faults": int(log.faults),
         "fault_events": log.outcome["fault_events"],
     }
@@ -408,6 +424,7 @@ def run(
         worst_contacts <= criteria.worst_case_max_total_wall_contacts
     )
     checks["no_faults"] = all(t["faults"] == 0 for t in trials)
+    checks["no_chatter"] = no_chatter(trials, criteria.max_force_sign_flip_fraction)
     summary = {
         "experiment": config.experiment,
         "seed": config.seed,

@@ -35,9 +35,11 @@ from lfd_drake.scenarios.common import (
     RunOptions,
     SimulationConfig,
     TrialLog,
+    chatter_metrics,
     check_model,
     fault_events,
     finite_or_null,
+    no_chatter,
     run_and_write_experiment,
 )
 from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_field
@@ -114,6 +116,7 @@ class CriteriaConfig:
     velocity_error_falls_with_tangential_damping: bool = False
     first_touches_last_does_not: bool = False
     tank_fills_then_drains: bool = False
+    max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
 
 
 @dataclass(frozen=True)
@@ -187,8 +190,9 @@ def _environment(builder, rig, damping: float):
     return environment.force_port
 
 
-def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
-    """The therapist drags the passive robot, with the patient on it, from A to B once."""
+def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> TrialLog:
+    """The therapist drags the passive robot, with the patient on it, from A to B once
+    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.check``)."""
     sim, t = config.simulation, config.therapist
     path = SmoothPath.through(config.path_waypoints)
     times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
@@ -205,7 +209,10 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator) -> TrialLog:
     rig.make_passive(builder)
     state = LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step)
     force = LogVectorOutput(therapist.force_port, builder, sim.time_step)
-    simulator = rig.simulator(builder.Build(), config.start, sim.integrator)
+    diagram = builder.Build()
+    simulator = rig.simulator(diagram, config.start, sim.integrator)
+    if probe is not None:
+        probe(diagram, simulator)
     simulator.AdvanceTo(times[-1] + 1.0)
     context = simulator.get_context()
     data = state.FindLog(context).data().T
@@ -277,10 +284,12 @@ def simulate_assistance(
     duration: float | None = None,
     patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     potential=None,
+    probe=None,
 ) -> TrialLog:
     """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it
     (the patient's force replaced by a recorded profile when ``patient_forces`` is given);
-    ``potential`` is the field's bounded form when already computed."""
+    ``potential`` is the field's bounded form when already computed; ``probe(diagram,
+    simulator)`` runs first when given (see ``lfd_drake.check``)."""
     sim = config.simulation
     tank = tank or config.tank
     if trial.tangential_damping is not None:
@@ -336,13 +345,16 @@ def simulate_assistance(
         builder.Connect(rig.end_effector.state_port, wire.end_effector_state_port)
     if visualizer is not None:
         visualizer.add_to(builder, rig.scene_graph)
-    simulator = rig.simulator(builder.Build(), trial.start, sim.integrator)
+    diagram = builder.Build()
+    simulator = rig.simulator(diagram, trial.start, sim.integrator)
     context = simulator.get_mutable_context()
     if visualizer is not None:
         visualizer.tune(
             trial.name, field_tunables(assistance.potential, assistance.velocity, fields)
         )
         visualizer.start()
+    if probe is not None:
+        probe(diagram, simulator)
     advance(simulator, duration or sim.trial_duration, visualizer)
     logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
     times = logs["state"].sample_times()
@@ -366,6 +378,7 @@ def simulate_assistance(
     terms = series.pop("storage_terms")
     series["kinetic_energy"], series["potential"] = terms[:, 0], terms[:, 1]
     series["assistance_force"] = series["potential_force"] + series["velocity_force"]
+    series["commanded_force"] = series["assistance_force"]
     return TrialLog(
         name=trial.name,
         kind="assisted",
@@ -427,6 +440,7 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "velocity_tracking_error_mps": float(np.sqrt(np.mean(velocity_error[moving] ** 2)))
         if moving.any()
         else 0.0,
+        **chatter_metrics(log),
         "faults": log.faults,
         "fault_events": log.outcome["fault_events"],
     }
@@ -531,6 +545,7 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
             for t in trials
         ),
         "no_faults": all(t["faults"] == 0 for t in trials),
+        "no_chatter": no_chatter(trials, c.max_force_sign_flip_fraction),
     }
     if c.all_reach_goal:
         checks["all_reach_goal"] = all(t["reached_goal"] for t in trials)

@@ -123,6 +123,46 @@ class TrialLog:
     tuning: list[dict] = field(default_factory=list)  # live slider changes: time, parameter, value
 
 
+FORCE_RESOLUTION_N = 1e-4  # an increment below 0.1 mN (no force sensor resolves it) is no change
+
+
+def sign_flip_fraction(force, resolution: float = FORCE_RESOLUTION_N) -> float:
+    """Chatter of a sampled force ``(N, n)``: the fraction of steps on which its increment
+    ΔF_k = F_{k+1} − F_k changes sign (ΔF_k ΔF_{k−1} < 0, both larger than ``resolution``),
+    the largest over the components. A limit cycle at the sampling rate gives ≈ 1; a smooth
+    force a few flips per second of motion (≈ 0 at 1 kHz)."""
+    force = np.asarray(force, dtype=float).reshape(len(force), -1)
+    if len(force) < 3:
+        return 0.0
+    increment = np.diff(force, axis=0)
+    increment[np.abs(increment) <= resolution] = 0.0
+    flips = increment[1:] * increment[:-1] < 0.0
+    return float(flips.mean(axis=0).max())
+
+
+def chatter_metrics(log: TrialLog, human: tuple[str, ...] = ()) -> dict:
+    """Per trial: the sign-flip fraction of the commanded force's increments (the series
+    ``commanded_force``, zero when the trial commands none) and the largest of the human
+    forces' (the patient's and the named ``human`` series)."""
+    humans = [log.patient_force] + [log.series[key] for key in human if key in log.series]
+    commanded = log.series.get("commanded_force")
+    return {
+        "commanded_force_sign_flip_fraction": 0.0
+        if commanded is None
+        else sign_flip_fraction(commanded),
+        "human_force_sign_flip_fraction": max(sign_flip_fraction(f) for f in humans),
+    }
+
+
+def no_chatter(trials: list[dict], max_fraction: float) -> bool:
+    """The pass criterion: no trial's commanded or human force chatters."""
+    return all(
+        t["commanded_force_sign_flip_fraction"] < max_fraction
+        and t["human_force_sign_flip_fraction"] < max_fraction
+        for t in trials
+    )
+
+
 def therapist_reference(
     therapist: TherapistConfig,
     path: SmoothPath,
