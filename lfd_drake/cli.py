@@ -143,6 +143,40 @@ def _campaign(args) -> int:
     return 0 if good else 1
 
 
+CHECK_HELP = """\
+Linearise every closed loop of an experiment and say whether each is stable, before anyone
+runs it on a robot. Each phase (chapter 3: teleoperation with the child alone, the
+therapist's demonstration, every Table 3.1 assisted set; chapter 4: demonstration, TNVIC
+assisted and worst case; chapter 5: demonstration and every assisted trial) is simulated as
+the experiment runs it, and at operating points along the trial (its start, 10, 50, 90 %) the
+Jacobian of one discrete step of the whole Diagram (plant, controllers, humans, and the
+continuous PID integrals and tank under the experiment's integrator) is taken by finite
+differences. Printed per loop: the largest spectral radius ρ over the points, its margin
+1 − ρ, and the slowest and fastest modes (Hz, damping ratio). Without --model, the assisted
+loops use a model learned from the experiment's simulated demonstrations, as `run` does.
+
+Exit code: 0 when every loop is stable with the margin (ρ ≤ 1 − margin, neutral storage
+modes such as the energy tank set aside), 1 when any is not (the loop, the operating point
+and its parameters are named), 2 on a usage or input error.
+"""
+
+
+def _check(args) -> int:
+    import json
+
+    from lfd_drake import check
+
+    config, model = check.load(args.config, args.model)
+    verdicts = [check.verdict(m, args.margin) for m in check.check_experiment(config, model)]
+    text, ok = check.report(verdicts, args.margin)
+    print(
+        json.dumps({"stable": ok, "margin": args.margin, "points": verdicts}, indent=2)
+        if args.json
+        else text
+    )
+    return 0 if ok else 1
+
+
 LEARN_HELP = """\
 Learn a model from demonstration logs and save it as one .npz file.
 
@@ -356,6 +390,16 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write each trial's time series to OUT/logs/<trial>.npz",
     )
+    check = commands.add_parser(
+        "check",
+        help="linearise every closed loop of an experiment: spectral radii and modes",
+        description=CHECK_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    check.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    check.add_argument("--model", type=Path, default=None, metavar="FILE.npz")
+    check.add_argument("--json", action="store_true", help="print every point as JSON")
+    check.add_argument("--margin", type=float, default=1e-4, help="required 1 − ρ (default 1e-4)")
     campaign = commands.add_parser(
         "campaign",
         help="adversarial patients on the chapter 5 loop, energy booked independently",
@@ -487,6 +531,7 @@ def _run(args) -> int:
 COMMANDS = {
     "bench": _bench,
     "campaign": _campaign,
+    "check": _check,
     "inspect": _inspect,
     "learn": _learn,
     "report": _report,

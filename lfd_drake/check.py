@@ -1,0 +1,330 @@
+"""``lfd-drake check``: every closed loop of an experiment linearised along its trials.
+
+Each phase of an experiment is a different closed loop: the teleoperation alone (chapter 3's
+child on the master, the slave following), the demonstration (a therapist on the robot), the
+assisted trials (T–N impedance or TNVIC and the position controller, the chapter 5 fields and
+tank). For each, the trial is simulated as the experiment runs it and, at operating points
+along it, the Jacobian of one discrete step of the whole Diagram is taken
+(:mod:`lfd_drake.stability`). A loop passes when, at every point, its spectral radius is at
+most 1 − ``margin`` after setting aside neutral modes (|λ − 1| < ``NEUTRAL``: an integrator
+such as the energy tank S, whose level the loop stores rather than returns); a mode with
+|λ| > 1 fails whatever the margin.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, replace
+
+import numpy as np
+
+from lfd_drake.stability import LoopModes, StepMap, modes_of
+
+POINTS = (0.0, 0.1, 0.5, 0.9)  # operating points, as fractions of each trial (0: the start)
+MARGIN = 1e-4  # 1 − ρ: a mode decaying slower than ~10 s at 1 kHz is not counted as stable
+NEUTRAL = 1e-6  # |λ − 1| below this: a neutral (storage) mode, reported apart
+# Chapter 5's fields are autonomous: a point on a moving trajectory is no equilibrium (nearby
+# trajectories along the flow part or meet at the field's own rate) and the tank's switching
+# bands make the step map non-smooth there; those points are reported, and the loop is judged
+# where it comes to rest at the goal (passivity is what holds along the way: PassivityMonitor).
+REST = 0.995
+
+
+class _Enough(Exception):
+    """Raised by the probe once the last operating point is linearised: the rest of the
+    trial is not needed."""
+
+
+def _probe(loop, duration, h, integrator, parameters, found, points, judged):
+    def probe(diagram, simulator):
+        step = StepMap(diagram, h, integrator)
+        for f in points:
+            t = round(f * duration / h) * h
+            simulator.AdvanceTo(t)
+            a = step.jacobian(simulator.get_context())
+            modes = modes_of(loop, a, step.names, t, h, parameters)
+            modes.parameters["judged"] = f in judged
+            found.append(modes)
+        raise _Enough
+
+    return probe
+
+
+def linearise_trial(found, loop, duration, sim, parameters, simulate, points=POINTS, judged=POINTS):
+    """Simulate one trial with ``simulate(probe)`` and linearise it at ``points`` (fractions
+    of ``duration``); only the ``judged`` ones decide the verdict."""
+    try:
+        simulate(
+            _probe(loop, duration, sim.time_step, sim.integrator, parameters, found, points, judged)
+        )
+    except _Enough:
+        pass
+
+
+def _ch3(config, model) -> list[LoopModes]:
+    from lfd_drake.scenarios import ch3_pick_and_place as ch3
+    from lfd_drake.scenarios.common import learn, therapist_reference
+    from lfd_drake.scenarios.reference_path import SmoothPath
+    from lfd_drake.systems.tangential_normal_impedance import ImpedanceParameters
+
+    sim, teleop, found = config.simulation, config.teleoperation, []
+    slave = {"slave_pid": asdict(teleop.slave_pid), "time_step_s": sim.time_step}
+    linearise_trial(
+        found,
+        "teleoperation (child alone)",
+        sim.trial_duration,
+        sim,
+        {**slave, "child_arm_damping": config.child.arm_damping},
+        lambda probe: ch3.simulate_trial(config, "check", "child_alone", probe=probe),
+    )
+    path = SmoothPath.through(config.game.path_waypoints)
+    seeds = np.random.SeedSequence(config.seed).spawn(config.demonstrations)
+
+    def reference(j):
+        return therapist_reference(
+            config.therapist, path, [], sim.time_step, np.random.default_rng(seeds[j])
+        )
+
+    linearise_trial(
+        found,
+        "demonstration (therapist on the slave, DFR)",
+        sim.trial_duration,
+        sim,
+        {**slave, "therapist": _therapist(config.therapist)},
+        lambda probe: ch3.simulate_trial(
+            config, "check", "demonstration", reference=reference(0), probe=probe
+        ),
+    )
+    if model is None:
+        demos = [
+            ch3.simulate_trial(config, f"d{j}", "demonstration", reference=reference(j))
+            for j in range(config.demonstrations)
+        ]
+        model = learn(demos, config.learning, config.seed)
+    for ordering in config.table_3_1.orderings:
+        for scale in config.table_3_1.scales:
+            impedance = ImpedanceParameters.table_3_1(ordering, scale)
+            linearise_trial(
+                found,
+                f"assisted {ordering} S={scale:g} (T–N impedance, master PID)",
+                sim.trial_duration,
+                sim,
+                {**slave, "impedance": asdict(impedance), "master_pid": asdict(teleop.master_pid)},
+                lambda probe, impedance=impedance: ch3.simulate_trial(
+                    config,
+                    "check",
+                    "assisted",
+                    gmr_source=(model.gmr, model.time_range),
+                    impedance=impedance,
+                    probe=probe,
+                ),
+            )
+    return found
+
+
+def _therapist(therapist) -> dict:
+    return {"stiffness": therapist.stiffness, "damping": therapist.damping}
+
+
+def _ch4(config, model) -> list[LoopModes]:
+    from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+    from lfd_drake.scenarios.common import learn, therapist_reference
+    from lfd_drake.scenarios.reference_path import SmoothPath
+
+    sim, found = config.simulation, []
+    rng = lambda: np.random.default_rng(config.seed)  # noqa: E731
+    path = SmoothPath.through(config.game.path_waypoints)
+    gaps = [g.centre for g in config.game.gaps.values()]
+
+    def reference(j):
+        seed = np.random.SeedSequence([config.seed, j])
+        return therapist_reference(
+            config.therapist, path, gaps, sim.time_step, np.random.default_rng(seed)
+        )
+
+    linearise_trial(
+        found,
+        "demonstration (therapist on the robot)",
+        sim.trial_duration,
+        sim,
+        {"therapist": _therapist(config.therapist), "time_step_s": sim.time_step},
+        lambda probe: ch4.simulate_trial(
+            config, "check", "demonstration", rng(), reference=reference(0), probe=probe
+        ),
+    )
+    if model is None:
+        demos = [
+            ch4.simulate_trial(config, f"d{j}", "demonstration", rng(), reference=reference(j))
+            for j in range(config.demonstrations)
+        ]
+        model = learn(demos, config.learning, config.seed)
+    controller = {
+        "tnvic": asdict(config.tnvic),
+        "pid": asdict(config.controller.pid),
+        "time_step_s": sim.time_step,
+    }
+    for kind, extra in (
+        ("assisted", {}),
+        (
+            "worst_case",
+            {"worst_case_force_tn": ch4.worst_case_directions(config.worst_case_force)[0]},
+        ),
+    ):
+        linearise_trial(
+            found,
+            f"{kind} (TNVIC, position PID)",
+            sim.trial_duration,
+            sim,
+            controller,
+            lambda probe, kind=kind, extra=extra: ch4.simulate_trial(
+                config,
+                "check",
+                kind,
+                rng(),
+                gmr_source=(model.gmr, model.time_range),
+                probe=probe,
+                **extra,
+            ),
+        )
+    return found
+
+
+def _ch5(config, model) -> list[LoopModes]:
+    from lfd_drake.scenarios import ch5_fields as ch5
+    from lfd_drake.scenarios.field_assistance import bounded_field
+    from lfd_drake.scenarios.reference_path import SmoothPath
+
+    sim, found = config.simulation, []
+    path = SmoothPath.through(config.path_waypoints)
+    demo_duration = path.length / config.therapist.cruise_speed + 1.0
+    linearise_trial(
+        found,
+        "demonstration (therapist on the robot)",
+        demo_duration,
+        sim,
+        {"therapist": _therapist(config.therapist), "time_step_s": sim.time_step},
+        lambda probe: ch5.demonstrate(config, np.random.default_rng(config.seed), probe=probe),
+    )
+    demo = None if model is not None else ch5.demonstrate(config, np.random.default_rng(0))
+    for trial in config.trials:
+        fields = (
+            ch5.learn_fields(demo, config, trial.stiffness_scale)
+            if model is None
+            else ch5.relearn_with_scale(model, trial.stiffness_scale)
+        )
+        linearise_trial(
+            found,
+            f"assisted {trial.name} (potential and velocity fields, tank)",
+            sim.trial_duration,
+            sim,
+            {
+                "tank": asdict(config.tank),
+                "field": asdict(config.learning),
+                "trial": asdict(trial),
+                "time_step_s": sim.time_step,
+            },
+            lambda probe, trial=trial, fields=fields: ch5.simulate_assistance(
+                config,
+                trial,
+                fields,
+                np.random.default_rng(config.seed),
+                potential=bounded_field(fields.potential, config.safety),
+                probe=probe,
+            ),
+            points=(*POINTS, REST),
+            judged=(REST,),
+        )
+    return found
+
+
+LOOPS = {"ch3": _ch3, "ch4": _ch4, "ch5": _ch5}
+
+
+def check_experiment(config, model=None) -> list[LoopModes]:
+    """Every closed loop of the experiment ``config`` at operating points along its trials."""
+    return LOOPS[config.experiment[:3]](config, model)
+
+
+def verdict(modes: LoopModes, margin: float = MARGIN) -> dict:
+    """Stability of one loop at one point: ``stable`` when ρ (neutral modes aside) ≤ 1 −
+    ``margin`` and no |λ| > 1."""
+    judged = modes.parameters.get("judged", True)
+    magnitudes = np.abs(modes.eigenvalues)
+    neutral = np.abs(modes.eigenvalues - 1.0) < NEUTRAL
+    rho = float(magnitudes[~neutral].max()) if (~neutral).any() else 0.0
+    return {
+        **modes.summary(),
+        "spectral_radius_without_neutral": rho,
+        "neutral_modes": int(neutral.sum()),
+        "judged": judged,
+        "stable": bool(
+            not judged or (rho <= 1.0 - margin and magnitudes.max(initial=0.0) <= 1.0 + NEUTRAL)
+        ),
+    }
+
+
+def shortened(config, duration: float):
+    """``config`` with every trial ``duration`` long (for quick checks)."""
+    return replace(config, simulation=replace(config.simulation, trial_duration=duration))
+
+
+def load(config_path, model_path=None):
+    """The experiment's configuration and, when given, its learned model (checked)."""
+    from lfd_drake.scenarios import experiment_module, load_experiment
+
+    config, _ = load_experiment(config_path)
+    if model_path is None:
+        return config, None
+    from lfd_drake.files.model_file import load_model
+    from lfd_drake.scenarios.common import check_model
+
+    kind = experiment_module(config.experiment, config_path).MODEL_KIND
+    model = load_model(model_path, kind=kind)
+    check_model(model, kind, config.experiment)
+    return config, model
+
+
+def _mode(mode: dict | None) -> str:
+    if mode is None:
+        return "—"
+    return f"{mode['frequency_Hz']:.3g} Hz ζ={mode['damping']:.2f}"
+
+
+def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
+    """A table, one row per loop (its worst operating point), and whether all are stable;
+    every unstable loop and point is then named with the parameters involved."""
+    loops: dict[str, list[dict]] = {}
+    for v in verdicts:
+        loops.setdefault(v["loop"], []).append(v)
+    lines = [
+        f"{'loop':<58} {'points':>6} {'max ρ':>9} {'margin':>9} {'slowest mode':>22} "
+        f"{'fastest mode':>22}  stable"
+    ]
+    failures = []
+    for loop, points in loops.items():
+        judged = [v for v in points if v["judged"]] or points
+        worst = max(judged, key=lambda v: v["spectral_radius_without_neutral"])
+        rho = worst["spectral_radius_without_neutral"]
+        stable = all(v["stable"] for v in points)
+        if len(judged) < len(points):
+            along = max(v["spectral_radius_without_neutral"] for v in points)
+            loop = f"{loop} [at rest; along the way ρ ≤ {along:.4f}]"
+        lines.append(
+            f"{loop:<58} {len(judged):>6} {rho:>9.6f} {1.0 - rho:>9.2e} "
+            f"{_mode(worst['slowest_mode']):>22} {_mode(worst['fastest_mode']):>22}  "
+            f"{'yes' if stable else 'NO'}"
+        )
+        for v in points:
+            if not v["stable"]:
+                failures.append(
+                    f"UNSTABLE: {loop} at t = {v['time_s']:.3f} s: ρ = "
+                    f"{v['spectral_radius_without_neutral']:.6f} (dominant mode "
+                    f"{_mode(v['dominant_mode'])}, |λ| = {v['dominant_mode']['abs']:.4f}); "
+                    f"parameters: {v['parameters']}"
+                )
+    ok = not failures
+    lines += failures
+    lines.append(
+        f"all loops stable with margin {margin:g}: {'yes' if ok else 'NO'} "
+        f"(neutral modes |λ − 1| < {NEUTRAL:g} set aside)"
+    )
+    return "\n".join(lines), ok
