@@ -1,5 +1,6 @@
-"""The discrete step map's Jacobian (finite differences of one simulator step) against Drake's
-``Linearize`` (its ``FirstOrderTaylorApproximation``, away from equilibria) where both apply, and ``lfd-drake check`` on shipped and unstable loops."""
+"""The discrete step map's Jacobian (finite differences of one simulator step) against
+Drake's ``FirstOrderTaylorApproximation`` (AutoDiffXd) where both apply, and ``lfd-drake
+check`` on shipped and unstable loops."""
 
 import json
 from dataclasses import replace
@@ -166,7 +167,7 @@ def test_check_passes_the_shipped_therapist_and_flags_tenfold_damping():
 @pytest.fixture(scope="module")
 def short_ch4(tmp_path_factory):
     data = yaml.safe_load((DIAGRAMS / "ch4_tnvic_gaps.yaml").read_text())
-    data["simulation"]["trial_duration"] = 1.5
+    data["simulation"]["trial_duration"] = 3.0
     data["demonstrations"] = 2
     path = tmp_path_factory.mktemp("check") / "ch4_short.yaml"
     path.write_text(yaml.safe_dump(data))
