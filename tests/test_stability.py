@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
@@ -25,6 +26,7 @@ from lfd_drake.scenarios import ch3_pick_and_place as ch3
 from lfd_drake.scenarios.common import therapist_reference
 from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.stability import StepMap, get_state, loop_states, modes_of, set_state
+from lfd_drake.systems.humans import Spring, SpringArrayPatient
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
     TangentialNormalImpedance,
@@ -78,8 +80,37 @@ def impedance_on_a_spring(spring: float):
     return diagram, context
 
 
+def impedance_with_the_child():
+    """The T–N impedance with the chapter 3 child (a spring array, scalar-convertible) acting
+    on its desired state, as if the master followed it exactly."""
+    builder = DiagramBuilder()
+    impedance = builder.AddSystem(
+        TangentialNormalImpedance(ImpedanceParameters.table_3_1("N<T", 2.0), H)
+    )
+    child = builder.AddSystem(
+        SpringArrayPatient((Spring((0.098, -0.0244), 14.0), Spring((-0.102, -0.1244), 14.0)), 5.0)
+    )
+    builder.Connect(impedance.desired_state_port, child.end_effector_state_port)
+    builder.Connect(child.force_port, impedance.patient_force_port)
+    for port, value in ((impedance.target_port, [0.02, 0.01]), (impedance.frame_port, [0.6, 0.8])):
+        builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    state = np.zeros(11)
+    state[:4] = [0.01, -0.02, 0.005, 0.03]
+    state[4:8] = [0.03, 0.02, 0.1, -0.05]
+    state[9] = -1e9
+    impedance.GetMyMutableContextFromRoot(context).SetDiscreteState(state)
+    return diagram, context
+
+
 @pytest.mark.parametrize(
-    "loop", [lambda: pd_on_the_quanser(40.0, 2.0), lambda: impedance_on_a_spring(300.0)]
+    "loop",
+    [
+        lambda: pd_on_the_quanser(40.0, 2.0),
+        lambda: impedance_on_a_spring(300.0),
+        impedance_with_the_child,
+    ],
 )
 def test_finite_difference_step_map_matches_drake_linearize(loop):
     diagram, context = loop()
@@ -194,3 +225,23 @@ def test_cli_check_flags_a_pid_too_stiff_for_the_rate(short_ch4, tmp_path, capsy
     out = capsys.readouterr().out
     assert code == 1
     assert "UNSTABLE: assisted (TNVIC, position PID)" in out and "3000.0" in out
+
+
+def test_spring_array_child_is_scalar_convertible():
+    child = SpringArrayPatient((Spring((0.1, 0.0), 10.0), Spring((-0.1, 0.2), 30.0, 0.05)), 2.0)
+    converted = child.ToAutoDiffXd()
+    state = np.array([0.02, -0.03, 0.1, 0.2])
+    floats = child.force(0.0, state[:2], state[2:])
+    context = converted.CreateDefaultContext()
+    converted.get_input_port().FixValue(context, InitializeAutoDiff(state))
+    force = converted.force_port.Eval(context)
+    np.testing.assert_allclose(ExtractValue(force).ravel(), floats, rtol=1e-14)
+    jacobian = ExtractGradient(force)
+    step = 1e-7
+    for j in range(4):
+        e = np.zeros(4)
+        e[j] = step
+        column = (
+            child.force(0.0, *np.split(state + e, 2)) - child.force(0.0, *np.split(state - e, 2))
+        ) / (2 * step)
+        np.testing.assert_allclose(jacobian[:, j], column, atol=1e-6)

@@ -12,7 +12,9 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.autodiffutils import AutoDiffXd
+from pydrake.systems.framework import BasicVector, LeafSystem, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.optimize import fsolve
 
 from lfd_drake.systems.tangential_normal import to_world
@@ -186,38 +188,80 @@ class Spring:
     rest_length: float = 0.0
 
 
-class SpringArrayPatient(_Human):
-    """A child with muscle stiffness and poor coordination as a passive spring array
-    (thesis §3.4, fig. 3.6(c); SPEC §7), plus viscous arm damping ``−b ẋ``."""
+@TemplateSystem.define("SpringArrayPatient_", T_list=[float, AutoDiffXd])
+def SpringArrayPatient_(T):
+    class Impl(LeafSystem_[T]):
+        """A child with muscle stiffness and poor coordination as a passive spring array
+        (thesis §3.4, fig. 3.6(c); SPEC §7), plus viscous arm damping ``−b ẋ``.
 
-    uses_time = False
+        Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2). Scalar-convertible
+        (float, AutoDiffXd): a closed loop through it can be linearised by Drake."""
 
-    def __init__(self, springs: tuple[Spring, ...], arm_damping: float = 5.0) -> None:
-        super().__init__()
-        if not springs:
-            raise ValueError("a spring array needs at least one spring")
-        self.anchors = np.array([s.anchor for s in springs], dtype=float)
-        self.stiffness = np.array([s.stiffness for s in springs], dtype=float)
-        self.rest_length = np.array([s.rest_length for s in springs], dtype=float)
-        self.arm_damping = arm_damping
-        self._springs = [
-            (tuple(a), float(k), float(r))
-            for a, k, r in zip(self.anchors.tolist(), self.stiffness, self.rest_length, strict=True)
-        ]
+        def _construct(self, springs: tuple[Spring, ...], arm_damping: float = 5.0, converter=None):
+            LeafSystem_[T].__init__(self, converter)
+            if not springs:
+                raise ValueError("a spring array needs at least one spring")
+            self.springs = tuple(springs)
+            self.anchors = np.array([s.anchor for s in springs], dtype=float)
+            self.stiffness = np.array([s.stiffness for s in springs], dtype=float)
+            self.rest_length = np.array([s.rest_length for s in springs], dtype=float)
+            self.arm_damping = arm_damping
+            self._springs = [
+                (tuple(a), float(k), float(r))
+                for a, k, r in zip(
+                    self.anchors.tolist(), self.stiffness, self.rest_length, strict=True
+                )
+            ]
+            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+            self.force_port = self.DeclareVectorOutputPort(
+                "force",
+                2,
+                self._calc_force,
+                prerequisites_of_calc={self.end_effector_state_port.ticket()},
+            )
 
-    def force(self, t, position, velocity):
-        # Σ k_i (‖a_i − x‖ − l_i) (a_i − x)/‖a_i − x‖ − b ẋ, in scalar arithmetic (few springs).
-        x, y = float(position[0]), float(position[1])
-        fx, fy = -self.arm_damping * float(velocity[0]), -self.arm_damping * float(velocity[1])
-        for (ax, ay), k, rest in self._springs:
-            dx, dy = ax - x, ay - y
-            length = math.hypot(dx, dy)
-            if length > 0.0:
-                pull = k * (length - rest) / length
-                fx, fy = fx + pull * dx, fy + pull * dy
-        return np.array([fx, fy])
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.springs, other.arm_damping, converter)
 
-    def equilibrium(self) -> NDArray[np.float64]:
-        """Where the springs balance (solved from the weighted mean of the anchors)."""
-        guess = self.stiffness @ self.anchors / self.stiffness.sum()
-        return fsolve(lambda x: self.force(0.0, x, np.zeros(2)), guess, xtol=1e-12)
+        def _calc_force(self, context, output) -> None:
+            state = self.end_effector_state_port.Eval(context)
+            output.SetFromVector(self.force(None, state[:2], state[2:]))
+
+        def force(self, t, position, velocity):
+            if T is not float:
+                return self._force_any_scalar(position, velocity)
+            # Σ k_i (‖a_i − x‖ − l_i) (a_i − x)/‖a_i − x‖ − b ẋ, in scalar arithmetic.
+            x, y = float(position[0]), float(position[1])
+            fx = -self.arm_damping * float(velocity[0])
+            fy = -self.arm_damping * float(velocity[1])
+            for (ax, ay), k, rest in self._springs:
+                dx, dy = ax - x, ay - y
+                length = math.hypot(dx, dy)
+                if length > 0.0:
+                    pull = k * (length - rest) / length
+                    fx, fy = fx + pull * dx, fy + pull * dy
+            return np.array([fx, fy])
+
+        def _force_any_scalar(self, position, velocity):
+            """The same law in T (AutoDiffXd)."""
+            total = -self.arm_damping * np.asarray(velocity)
+            for (ax, ay), k, rest in self._springs:
+                d = np.array([ax, ay]) - np.asarray(position)
+                length = np.sqrt(d[0] * d[0] + d[1] * d[1])
+                if _value(length) > 0.0:
+                    total = total + (k * (length - rest) / length) * d
+            return total
+
+        def equilibrium(self) -> NDArray[np.float64]:
+            """Where the springs balance (solved from the weighted mean of the anchors)."""
+            guess = self.stiffness @ self.anchors / self.stiffness.sum()
+            return fsolve(lambda x: self.force(0.0, x, np.zeros(2)), guess, xtol=1e-12)
+
+    return Impl
+
+
+SpringArrayPatient = SpringArrayPatient_[None]
+
+
+def _value(x) -> float:
+    return x.value() if hasattr(x, "value") else float(x)
