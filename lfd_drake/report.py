@@ -40,6 +40,8 @@ _METRICS = [
     ("tank_max_J", "tank max (J)", 1.0, "{:.2f}"),
     ("passivity_margin_J", "passivity margin (J)", 1.0, "{:.1e}"),
     ("faults", "faults", None, "{}"),
+    ("commanded_force_sign_flip_fraction", "command chatter (%)", 100.0, "{:.2f}"),
+    ("human_force_sign_flip_fraction", "human force chatter (%)", 100.0, "{:.2f}"),
 ]
 
 

@@ -182,6 +182,7 @@ def _demonstration_modes(stiffness, damping, duration=1.0):
     return [check.verdict(m) for m in found]
 
 
+@pytest.mark.slow
 def test_check_passes_the_shipped_therapist_and_flags_tenfold_damping():
     shipped = _demonstration_modes(600.0, 15.0)
     assert all(v["stable"] for v in shipped)
@@ -205,6 +206,7 @@ def short_ch4(tmp_path_factory):
     return path, data
 
 
+@pytest.mark.slow
 def test_cli_check_passes_the_chapter_4_loops(short_ch4, capsys):
     code = main(["check", str(short_ch4[0]), "--json"])
     report = json.loads(capsys.readouterr().out)
@@ -215,6 +217,7 @@ def test_cli_check_passes_the_chapter_4_loops(short_ch4, capsys):
     assert all(p["spectral_radius"] < 1.0 for p in report["points"])
 
 
+@pytest.mark.slow
 def test_cli_check_flags_a_pid_too_stiff_for_the_rate(short_ch4, tmp_path, capsys):
     data = dict(short_ch4[1])
     data["controller"] = {**data["controller"]}

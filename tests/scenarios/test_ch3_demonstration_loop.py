@@ -14,6 +14,8 @@ from lfd_drake.scenarios import load_experiment
 from lfd_drake.scenarios.common import sign_flip_fraction, therapist_reference
 from lfd_drake.scenarios.reference_path import SmoothPath
 
+pytestmark = pytest.mark.slow
+
 CH3 = Path(__file__).resolve().parents[2] / "diagrams" / "ch3_pick_and_place.yaml"
 
 

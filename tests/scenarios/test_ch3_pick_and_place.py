@@ -76,6 +76,16 @@ def test_table_3_1_findings(cli_run):
         )
 
 
+def test_no_trial_chatters(cli_run):
+    result = cli_run[2]
+    assert result["criteria"]["no_chatter"] is True
+    for trial in result["trials"]:
+        assert trial["commanded_force_sign_flip_fraction"] < 0.05
+        assert trial["human_force_sign_flip_fraction"] < 0.05
+    demos = [t for t in result["trials"] if t["kind"] == "demonstration"]
+    assert max(t["human_force_sign_flip_fraction"] for t in demos) < 0.01  # it was ≈ 1
+
+
 def test_dfr_transparency_numbers(cli_run):
     transparency = cli_run[2]["transparency"]
     assert transparency["steady_position_error_m"] < 1e-6

@@ -42,6 +42,9 @@ def test_run_writes_the_result_file_and_figures(cli_run):
     assert len(result["trials"]) == 1 + 5 + 3 + 4
     for trial in result["trials"]:
         assert TRIAL_KEYS <= set(trial)
+        assert trial["commanded_force_sign_flip_fraction"] < 0.05  # no chatter
+        assert trial["human_force_sign_flip_fraction"] < 0.05
+    assert result["criteria"]["no_chatter"] is True
     for name in result["figures"]:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG") and len(data) > 20_000

@@ -33,6 +33,8 @@ def run(name, tmp_path_factory):
         assert KEYS <= set(trial)
         assert trial["passivity_margin_J"] >= -TOL
         assert -1e-9 <= trial["tank_min_J"] <= trial["tank_max_J"] <= 20.0 + 1e-9
+        assert trial["commanded_force_sign_flip_fraction"] < 0.05  # no chatter
+        assert trial["human_force_sign_flip_fraction"] < 0.05
     for figure in result["figures"]:
         assert (out / figure).read_bytes().startswith(b"\x89PNG")
     return code, result
