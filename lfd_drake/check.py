@@ -23,9 +23,9 @@ POINTS = (0.0, 0.1, 0.5, 0.9)  # operating points, as fractions of each trial (0
 MARGIN = 1e-4  # 1 − ρ: a mode decaying slower than ~10 s at 1 kHz is not counted as stable
 NEUTRAL = 1e-6  # |λ − 1| below this: a neutral (storage) mode, reported apart
 # Chapter 5's fields are autonomous: a point on a moving trajectory is no equilibrium (nearby
-# trajectories along the flow part or meet at the field's own rate) and the tank's switching
-# bands make the step map non-smooth there; those points are reported, and the loop is judged
-# where it comes to rest at the goal (passivity is what holds along the way: PassivityMonitor).
+# trajectories along the flow part or meet at the field's own rate); those points are
+# reported, and the loop is judged where it comes to rest at the goal (passivity is what
+# holds along the way: PassivityMonitor).
 REST = 0.995
 
 
