@@ -166,7 +166,7 @@ def TangentialNormalImpedance_(T):
                 return
             if _value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
                 state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
-                new[10] = 0.0
+            new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)
             for i, (a, b) in enumerate(self._axes):
                 new[2 * i : 2 * i + 2] = a @ state[2 * i : 2 * i + 2] + b * force_tn[i]
