@@ -83,3 +83,4 @@ criteria:                # what "passed" in result.json means
   # The thesis saw one contact in four worst-case trials (fig. 4.10), a rate: at 1 in 4 a
   # seed has 3 or 4 contacts with probability 5 %, so a seed passes with at most 2.
   worst_case_max_total_wall_contacts: 2
+  max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
