@@ -440,7 +440,7 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         metavar="FILE.csv",
         help="in the assisted trials, replace the simulated patient's force by this recorded "
-        "profile (columns t, f1 … fn in s and N, held between samples; chapter 5)",
+        "profile (columns t, f1 … fn in s and N, held between samples; chapters 4 and 5)",
     )
     run.add_argument(
         "--logs",
@@ -551,9 +551,10 @@ def _run(args) -> int:
 
     patient_forces = None
     if args.patient_forces is not None:
-        if not config.experiment.startswith("ch5"):
+        if config.experiment.startswith("ch3"):
             raise ValueError(
-                "--patient-forces: only the chapter 5 experiments take a recorded profile"
+                "--patient-forces: chapter 3's child is a spring array on the master; the "
+                "chapter 4 and 5 experiments take a recorded profile"
             )
         from lfd_drake.files.force_profile import load_force_profile
 

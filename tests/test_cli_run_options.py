@@ -104,7 +104,7 @@ def test_patient_forces_only_where_a_patient_force_can_be_replaced(tmp_path, cap
     code = main(
         [
             "run",
-            str(DIAGRAMS / "ch4_tnvic_gaps.yaml"),
+            str(DIAGRAMS / "ch3_pick_and_place.yaml"),
             "--out",
             str(tmp_path / "o"),
             "--patient-forces",
@@ -112,4 +112,34 @@ def test_patient_forces_only_where_a_patient_force_can_be_replaced(tmp_path, cap
         ]
     )
     assert code == 2
-    assert "chapter 5" in capsys.readouterr().err
+    assert "chapter 4 and 5" in capsys.readouterr().err
+
+
+def test_a_recorded_profile_replaces_the_tnvic_patient():
+    from dataclasses import replace
+
+    from lfd_drake.learned_models import learn_gmr_model
+    from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+    from lfd_drake.scenarios import load_experiment
+    from lfd_drake.scenarios.reference_path import SmoothPath, walk
+
+    config, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
+    config = replace(config, simulation=replace(config.simulation, trial_duration=0.5))
+    path = SmoothPath.through(config.game.path_waypoints)
+    times, s = walk(path.length, lambda _: 0.06, 0.01)
+    zero = np.zeros_like(s)
+    model = learn_gmr_model(
+        [(times, path.at(s, zero)), (times, path.at(s, zero + 0.002))], range(1, 3)
+    )
+    profile = (np.array([0.0, 0.2]), np.array([[3.0, -1.0], [0.0, 2.0]]))
+    log = ch4.simulate_trial(
+        config,
+        "assisted_1",
+        "assisted",
+        np.random.default_rng(0),
+        gmr_source=(model.gmr, model.time_range),
+        patient_forces=profile,
+    )
+    early, late = log.times < 0.2 - 1e-9, log.times > 0.2 + 1e-9
+    np.testing.assert_allclose(log.patient_force[early], [[3.0, -1.0]] * int(early.sum()))
+    np.testing.assert_allclose(log.patient_force[late], [[0.0, 2.0]] * int(late.sum()))

@@ -45,6 +45,7 @@ from lfd_drake.systems.humans import (
     Therapist,
     Tremor,
     WorstCasePatient,
+    recorded_patient,
 )
 from lfd_drake.systems.position_controller import PidGains
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
@@ -175,9 +176,12 @@ def simulate_trial(
     worst_case_force_tn: NDArray[np.float64] | None = None,
     visualizer: TrialVisualizer | None = None,
     probe=None,
+    patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> TrialLog:
     """Build the trial's Diagram, simulate it for ``simulation.trial_duration`` and log it
-    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.check``).
+    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.check``). In an
+    assisted trial, ``patient_forces`` (times (N,), forces (N, 2)) replaces the TENS patient
+    by that recorded profile.
 
     ``kind``: "patient_alone" (passive robot), "demonstration" (patient and therapist on a
     passive robot), "assisted" (TENS patient, TNVIC) or "worst_case" (constant T–N force, TNVIC).
@@ -190,12 +194,17 @@ def simulate_trial(
     assistance = None
     if kind == "worst_case":
         patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
+        patient_force = patient.force_port
+    elif kind == "assisted" and patient_forces is not None:
+        patient = builder.AddNamedSystem("patient", recorded_patient(*patient_forces))
+        patient_force = patient.get_output_port()
     else:
         patient = builder.AddNamedSystem("patient", _tens_patient(config, rng))
         builder.Connect(rig.end_effector.state_port, patient.end_effector_state_port)
+        patient_force = patient.force_port
     loggers = {
         "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
-        "patient_force": LogVectorOutput(patient.force_port, builder, sim.time_step),
+        "patient_force": LogVectorOutput(patient_force, builder, sim.time_step),
     }
 
     if kind == "demonstration":
@@ -209,16 +218,16 @@ def simulate_trial(
             ),
         )
         builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
-        rig.connect_human_forces(builder, patient.force_port, therapist.force_port)
+        rig.connect_human_forces(builder, patient_force, therapist.force_port)
         loggers["therapist_force"] = LogVectorOutput(therapist.force_port, builder, sim.time_step)
     else:
-        rig.connect_human_forces(builder, patient.force_port)
+        rig.connect_human_forces(builder, patient_force)
 
     if kind in ("assisted", "worst_case"):
         gmr, time_range = gmr_source
         c = config.controller
         measured_force = faulted_reading(
-            builder, patient.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
+            builder, patient_force, config.faults, {"patient_force": slice(0, 2)}, "faults"
         )
         assistance = rig.add_tnvic_assistance(
             builder,
@@ -409,7 +418,12 @@ def run(
     gmm, gmr, time_range, data = model.gmm, model.gmr, model.time_range, model.data
 
     for j in range(config.assisted_trials):
-        trial(f"assisted_{j + 1}", "assisted", gmr_source=(gmr, time_range))
+        trial(
+            f"assisted_{j + 1}",
+            "assisted",
+            gmr_source=(gmr, time_range),
+            patient_forces=options.patient_forces,
+        )
     for force in worst_case_directions(config.worst_case_force):
         trial(
             f"worst_case_T{force[0]:+.2f}_N{force[1]:+.2f}",

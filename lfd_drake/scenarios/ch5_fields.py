@@ -24,8 +24,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput, TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
+from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field_model
 from lfd_drake.learning.arc_length import Demonstration
@@ -57,6 +56,7 @@ from lfd_drake.systems.humans import (
     TensPatient,
     Therapist,
     Tremor,
+    recorded_patient,
 )
 from lfd_drake.systems.safety import ForceLimit, SafetyLimits
 from lfd_drake.systems.velocity_field_controller import TankParameters
@@ -303,12 +303,7 @@ def simulate_assistance(
     if patient_forces is None:
         patient_ports = _patient(config, builder, rig, rng)
     else:
-        times, forces = patient_forces
-        # Each sample held until the next; the last held for good (one more break after it).
-        held = PiecewisePolynomial.ZeroOrderHold(
-            np.append(times, times[-1] + 1.0), np.vstack([forces, forces[-1:]]).T
-        )
-        recorded = builder.AddNamedSystem("recorded_patient", TrajectorySource(held))
+        recorded = builder.AddNamedSystem("recorded_patient", recorded_patient(*patient_forces))
         patient_ports = [recorded.get_output_port()]
     patient_total = _sum(builder, "patient_forces", patient_ports)
     environment = _environment(builder, rig, trial.environment_damping)

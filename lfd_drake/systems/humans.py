@@ -14,7 +14,9 @@ import numpy as np
 from numpy.typing import NDArray
 from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import BasicVector, LeafSystem, LeafSystem_
+from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import fsolve
 
 from lfd_drake.systems.tangential_normal import to_world
@@ -265,3 +267,13 @@ SpringArrayPatient = SpringArrayPatient_[None]
 
 def _value(x) -> float:
     return x.value() if hasattr(x, "value") else float(x)
+
+
+def recorded_patient(times, forces) -> TrajectorySource:
+    """A recorded patient's force (N, world) as a Drake ``TrajectorySource``: sample ``forces
+    (N, n)`` at ``times (N,)`` held until the next sample, the last one for good."""
+    times, forces = np.asarray(times, dtype=float), np.asarray(forces, dtype=float)
+    held = PiecewisePolynomial.ZeroOrderHold(
+        np.append(times, times[-1] + 1.0), np.vstack([forces, forces[-1:]]).T
+    )
+    return TrajectorySource(held)
