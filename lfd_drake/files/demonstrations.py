@@ -216,7 +216,7 @@ def _read_csv(path: Path) -> tuple[dict[str, NDArray], dict[str, str]]:
         try:
             columns[name] = np.asarray([float(v) for v in values], dtype=float)
         except ValueError:
-            row = next(i for i, v in enumerate(values) if not _is_number(v))
+            row = next(i for i, v in enumerate(values) if not is_number(v))
             hint = (
                 "; with decimal commas, separate the columns with ';'"
                 if _DECIMAL_COMMA.match(values[row]) or "," in values[row]
@@ -255,10 +255,11 @@ def _without_trailing_empty(row: list[str], width: int) -> list[str]:
 def _is_units_row(header: list[str], row: list[str]) -> bool:
     """A row under the header with no number in it but a unit: ``s, mm, mm, N, N``."""
     cells = [c.strip() for name, c in zip(header, row, strict=False) if name != "trial"]
-    return any(cells) and not any(_is_number(c.replace(",", ".")) for c in cells if c)
+    return any(cells) and not any(is_number(c.replace(",", ".")) for c in cells if c)
 
 
-def _is_number(text: str) -> bool:
+def is_number(text: str) -> bool:
+    """Whether ``text`` reads as a float."""
     try:
         float(text)
     except ValueError:
@@ -298,7 +299,7 @@ def _read_npz(path: Path) -> dict[str, NDArray]:
 
 
 def _check_header(path: Path, header: list[str]) -> None:
-    if _is_number(header[0]):
+    if is_number(header[0]):
         raise DemonstrationFileError(
             f"{path}: the first line must name the columns (t, x1, x2, …), got {header[0]!r}; "
             "add a header line"

@@ -17,6 +17,8 @@ from typing import Any, TypeVar
 
 import yaml
 
+from lfd_drake.files.demonstrations import is_number
+
 T = TypeVar("T")
 MAX_FILE_BYTES = 1_000_000  # an experiment file is a few kB
 MAX_NODES = 100_000  # values after alias expansion
@@ -145,14 +147,6 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
     return built
 
 
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
 def _join(where: str, name: str) -> str:
     return f"{where}.{name}" if where else name
 
@@ -182,7 +176,7 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
             raise ConfigError(f"{where}: expected a mapping, got {short(value)}")
         return {str(k): _convert(args[1], v, _join(where, str(k))) for k, v in value.items()}
     if hint is float:
-        if isinstance(value, str) and _is_number(value):
+        if isinstance(value, str) and is_number(value):
             raise ConfigError(
                 f"{where}: expected a number, got the text {short(value)} (YAML reads a number "
                 "in exponent notation without a decimal point as text: write it like 1.0e-3)"
