@@ -5,8 +5,8 @@ Chapter 5 loop (the Quanser robot, the bounded potential, the velocity field and
 each case is booked independently of the passivity monitor, from the logged plant state and
 the logged force of the humans and the environment: W_k = (J(q_k)ᵀ F_k)ᵀ (q_k+1 − q_k) and
 V_k = kinetic energy (the plant's) + U_b(x_k) + S_k, up to the first step at which a reading
-left its bounds. TNVIC loop: the same patients on the chapter 4 assistance, for bounded
-speed and finite states.
+left its bounds. Time-indexed loops (the TNVIC of chapter 4, the T–N impedance of chapter 3,
+on the Quanser robot): the same patients, for bounded speed and finite states.
 """
 
 from __future__ import annotations
