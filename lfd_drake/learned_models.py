@@ -90,9 +90,17 @@ class GmrModel:
 
     @cached_property
     def task(self) -> Task:
-        """The GMR mean over the time range: its ends are the start and goal."""
+        """Start and goal: the mean demonstrated position at the two ends of the time range
+        (where the GMR mean, the path, may fall a few mm short with few components)."""
         path = self.gmr.mean(np.linspace(*self.time_range, 400))
-        return Task(path[0], path[-1], path, self.time_range, _stated_units(self.parameters))
+        times, half = self.data[:, -1], 0.5 * float(self.parameters.get("sample_period", 0.01))
+
+        def mean_at(t: float, fallback):
+            rows = np.abs(times - t) <= half
+            return self.data[rows, :-1].mean(axis=0) if rows.any() else fallback
+
+        start, goal = mean_at(self.time_range[0], path[0]), mean_at(self.time_range[1], path[-1])
+        return Task(start, goal, path, self.time_range, _stated_units(self.parameters))
 
 
 @dataclass(frozen=True)
