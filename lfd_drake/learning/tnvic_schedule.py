@@ -8,6 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from lfd_drake.scalar import sqrt
+
 
 @dataclass(frozen=True)
 class TnvicParameters:
@@ -86,7 +88,7 @@ def _one_schedule(covariance, rotation, parameters: TnvicParameters) -> TnvicSch
 def one_schedule_values(covariance, rotation, parameters: TnvicParameters):
     """:func:`tnvic_schedule` at one time in scalar arithmetic: ``covariance`` and
     ``rotation`` as row-major lists of 4 floats; returns ([σ_T, σ_N], [k_T, k_N],
-    [capped_T, capped_N]) (damping is τ k)."""
+    [capped_T, capped_N]) (damping is τ k). The entries may be AutoDiffXd."""
     a, b, c, d = covariance
     r00, r01, r10, r11 = rotation
     symmetric = 0.5 * (b + c)
@@ -95,7 +97,7 @@ def one_schedule_values(covariance, rotation, parameters: TnvicParameters):
     covariance_tn = r00 * r10 * a + (r00 * r11 + r01 * r10) * symmetric + r01 * r11 * d
     product = variance_t * variance_n
     rho_squared = min(covariance_tn * covariance_tn / product, 1.0) if product > 0.0 else 1.0
-    sigma = [math.sqrt((1.0 - rho_squared) * v) for v in (variance_t, variance_n)]
+    sigma = [sqrt((1.0 - rho_squared) * v) for v in (variance_t, variance_n)]
     uncapped = [parameters.max_patient_force / (3.0 * s) if s > 0.0 else math.inf for s in sigma]
     stiffness = [min(k, parameters.max_stiffness) for k in uncapped]
     return sigma, stiffness, [k > parameters.max_stiffness for k in uncapped]

@@ -12,43 +12,60 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.autodiffutils import AutoDiffXd
-from pydrake.systems.framework import BasicVector, LeafSystem, LeafSystem_
+from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import fsolve
 
+from lfd_drake import scalar
 from lfd_drake.systems.tangential_normal import to_world
 
 
-def _saturate(force: NDArray[np.float64], max_norm: float) -> NDArray[np.float64]:
+def _saturate(force, max_norm: float):
+    if force.dtype == object:
+        norm = scalar.sqrt(force[0] * force[0] + force[1] * force[1])
+        return force * (max_norm / norm) if norm.value() > max_norm else force
     norm = float(np.hypot(force[0], force[1]))
     return force * (max_norm / norm) if norm > max_norm else force
 
 
-class _Human(LeafSystem):
-    """Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2), a function of that
-    state and, when ``uses_time``, of time (so the integrator's stages reuse it)."""
+def _human(law: type):
+    """A scalar-convertible human (float, AutoDiffXd) from ``law``: a class whose
+    ``__init__`` takes the human's parameters and whose ``force(t, position, velocity)``
+    gives the force it applies. Input ``end_effector_state`` [x; ẋ] (4); output ``force``
+    (2), a function of that state and of time (so the integrator's stages reuse it)."""
 
-    uses_time = True
+    @TemplateSystem.define(law.__name__ + "_", T_list=scalar.SCALARS)
+    def template(T):
+        class Impl(law, LeafSystem_[T]):
+            def _construct(self, *args, converter=None, **kwargs):
+                LeafSystem_[T].__init__(self, converter)
+                law.__init__(self, *args, **kwargs)
+                self._arguments = (args, kwargs)
+                self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+                self.force_port = self.DeclareVectorOutputPort(
+                    "force",
+                    2,
+                    self._calc_force,
+                    prerequisites_of_calc={
+                        self.end_effector_state_port.ticket(),
+                        self.time_ticket(),
+                    },
+                )
 
-    def __init__(self) -> None:
-        super().__init__()
-        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-        prerequisites = {self.end_effector_state_port.ticket()}
-        if self.uses_time:
-            prerequisites.add(self.time_ticket())
-        self.force_port = self.DeclareVectorOutputPort(
-            "force", 2, self._calc_force, prerequisites_of_calc=prerequisites
-        )
+            def _construct_copy(self, other, converter=None):
+                args, kwargs = other._arguments
+                Impl._construct(self, *args, converter=converter, **kwargs)
 
-    def _calc_force(self, context, output: BasicVector) -> None:
-        state = self.end_effector_state_port.Eval(context)
-        output.SetFromVector(self.force(context.get_time(), state[:2], state[2:]))
+            def _calc_force(self, context, output) -> None:
+                state = self.end_effector_state_port.Eval(context)
+                output.SetFromVector(self.force(context.get_time(), state[:2], state[2:]))
 
-    def force(self, t: float, position, velocity) -> NDArray[np.float64]:
-        raise NotImplementedError
+        Impl.__doc__ = law.__doc__
+        return Impl
+
+    return template
 
 
 @dataclass(frozen=True)
@@ -67,20 +84,23 @@ class Tremor:
         direction = np.asarray(self.direction, dtype=float)
         return direction / np.linalg.norm(direction)
 
-    def force(self, t: float, position=None) -> NDArray[np.float64]:
+    def force(self, t, position=None) -> NDArray[np.float64]:
+        """At time ``t`` (a function of time alone: constant to a state derivative)."""
         direction = self._unit_direction
         if self.active_below_x1 is not None and position is not None:
             if position[0] >= self.active_below_x1:
                 return np.zeros_like(direction)
-        return self.amplitude * np.sin(2.0 * np.pi * self.frequency * t + self.phase) * direction
+        phase = 2.0 * np.pi * self.frequency * scalar.value(t) + self.phase
+        return self.amplitude * np.sin(phase) * direction
 
 
-class TensPatient(_Human):
+class _TensPatientLaw:
     """A patient with poor coordination and tremor (thesis §4.3.1, TENS-induced symptoms).
 
     Intent force towards ``goal`` (a wrong goal B' models poor coordination), saturated at
     ``max_intent_force``, plus the arm's viscosity ``−b ẋ``, muscle stiffness towards
     ``rest_position`` and a tremor; the total is limited to ``max_force`` (F_P,max).
+    Scalar-convertible (float, AutoDiffXd).
     """
 
     def __init__(
@@ -94,7 +114,6 @@ class TensPatient(_Human):
         tremor: Tremor = Tremor(),
         max_force: float = 10.0,
     ) -> None:
-        super().__init__()
         self.goal = np.asarray(goal, dtype=float)
         self.rest_position = np.asarray(rest_position, dtype=float)
         self.intent_gain = intent_gain
@@ -115,11 +134,17 @@ class TensPatient(_Human):
         return _saturate(total, self.max_force)
 
 
-class Therapist(_Human):
+_TensPatientLaw.__name__ = "TensPatient"
+TensPatient_ = _human(_TensPatientLaw)
+TensPatient = TensPatient_[None]
+
+
+class _TherapistLaw:
     """A therapist guiding the robot along a corrective reference ``p_ref(t)``, ``ṗ_ref(t)``.
 
     Force = K (p_ref − x) + D (ṗ_ref − ẋ), saturated at ``max_force``; the trial-to-trial
     variability lives in the reference the therapist is given (see the scenario).
+    Scalar-convertible (float, AutoDiffXd); the reference is a function of time alone.
     """
 
     def __init__(
@@ -129,35 +154,49 @@ class Therapist(_Human):
         damping: float = 80.0,
         max_force: float = 40.0,
     ) -> None:
-        super().__init__()
         self.reference = reference
         self.stiffness = stiffness
         self.damping = damping
         self.max_force = max_force
 
     def force(self, t, position, velocity):
-        reference_position, reference_velocity = self.reference(t)
+        reference_position, reference_velocity = self.reference(scalar.value(t))
         correction = self.stiffness * (reference_position - position) + self.damping * (
             reference_velocity - velocity
         )
         return _saturate(correction, self.max_force)
 
 
-class WorstCasePatient(LeafSystem):
-    """A constant force fixed in the moving T–N frame (thesis fig. 4.10).
+_TherapistLaw.__name__ = "Therapist"
+Therapist_ = _human(_TherapistLaw)
+Therapist = Therapist_[None]
 
-    Input ``frame`` [cos θ, sin θ]; output ``force`` = Rᵀ F_TN.
-    """
 
-    def __init__(self, force_tangential_normal) -> None:
-        super().__init__()
-        self.force_tangential_normal = np.asarray(force_tangential_normal, dtype=float)
-        self.frame_port = self.DeclareVectorInputPort("frame", 2)
-        self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+@TemplateSystem.define("WorstCasePatient_", T_list=scalar.SCALARS)
+def WorstCasePatient_(T):
+    class Impl(LeafSystem_[T]):
+        """A constant force fixed in the moving T–N frame (thesis fig. 4.10).
 
-    def _calc_force(self, context, output: BasicVector) -> None:
-        cos, sin = self.frame_port.Eval(context)
-        output.SetFromVector(to_world(self.force_tangential_normal, cos, sin))
+        Input ``frame`` [cos θ, sin θ]; output ``force`` = Rᵀ F_TN. Scalar-convertible.
+        """
+
+        def _construct(self, force_tangential_normal, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self.force_tangential_normal = np.asarray(force_tangential_normal, dtype=float)
+            self.frame_port = self.DeclareVectorInputPort("frame", 2)
+            self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.force_tangential_normal, converter)
+
+        def _calc_force(self, context, output) -> None:
+            cos, sin = self.frame_port.Eval(context)
+            output.SetFromVector(to_world(self.force_tangential_normal, cos, sin))
+
+    return Impl
+
+
+WorstCasePatient = WorstCasePatient_[None]
 
 
 class SampledReference:
@@ -190,7 +229,7 @@ class Spring:
     rest_length: float = 0.0
 
 
-@TemplateSystem.define("SpringArrayPatient_", T_list=[float, AutoDiffXd])
+@TemplateSystem.define("SpringArrayPatient_", T_list=scalar.SCALARS)
 def SpringArrayPatient_(T):
     class Impl(LeafSystem_[T]):
         """A child with muscle stiffness and poor coordination as a passive spring array
@@ -250,7 +289,7 @@ def SpringArrayPatient_(T):
             for (ax, ay), k, rest in self._springs:
                 d = np.array([ax, ay]) - np.asarray(position)
                 length = np.sqrt(d[0] * d[0] + d[1] * d[1])
-                if _value(length) > 0.0:
+                if scalar.value(length) > 0.0:
                     total = total + (k * (length - rest) / length) * d
             return total
 
@@ -263,10 +302,6 @@ def SpringArrayPatient_(T):
 
 
 SpringArrayPatient = SpringArrayPatient_[None]
-
-
-def _value(x) -> float:
-    return x.value() if hasattr(x, "value") else float(x)
 
 
 def recorded_patient(times, forces) -> TrajectorySource:

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake.scalar import sqrt
+
 
 @dataclass(frozen=True)
 class ForceLimit:
@@ -24,7 +26,13 @@ class ForceLimit:
             raise ValueError(f"ForceLimit.max_norm must be > 0, got {self.max_norm}")
 
     def clamp(self, force: NDArray[np.float64]) -> NDArray[np.float64]:
-        """``force`` scaled onto the limit when longer; a non-finite force gives zero."""
+        """``force`` scaled onto the limit when longer; a non-finite force gives zero. Works
+        for float and AutoDiffXd arrays."""
+        if force.dtype == object:
+            norm = sqrt(sum(f * f for f in force))
+            if not np.isfinite(norm.value()):
+                return np.zeros_like(force)
+            return force * (self.max_norm / norm) if norm.value() > self.max_norm else force
         norm = float(np.sqrt(force @ force))
         if not np.isfinite(norm):
             return np.zeros_like(force)

@@ -10,11 +10,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.autodiffutils import AutoDiffXd
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
+from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
@@ -57,11 +57,6 @@ class ImpedanceParameters:
         return np.sqrt(np.divide(self.stiffness, self.mass))
 
 
-def _value(x) -> float:
-    """The value of a float or an AutoDiffXd."""
-    return x.value() if hasattr(x, "value") else float(x)
-
-
 def _zero_order_hold(mass: float, damping: float, stiffness: float, period: float):
     """Exact discretisation of one axis: [x̃, ẋ̃]⁺ = A [x̃, ẋ̃] + B F."""
     continuous = np.array([[0.0, 1.0], [-stiffness / mass, -damping / mass]])
@@ -70,7 +65,7 @@ def _zero_order_hold(mass: float, damping: float, stiffness: float, period: floa
     return discrete, input_gain
 
 
-@TemplateSystem.define("TangentialNormalImpedance_", T_list=[float, AutoDiffXd])
+@TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS)
 def TangentialNormalImpedance_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ];
@@ -152,19 +147,17 @@ def TangentialNormalImpedance_(T):
             new = state.copy()
             bad = not (
                 is_finite(force)
-                and all(abs(_value(f)) <= self.force_range for f in force)
+                and all(abs(value(f)) <= self.force_range for f in force)
                 and is_finite(target)
                 and is_finite([cos, sin])
             )
-            faulted, new[9] = held_fault(
-                bad, _value(context.get_time()), _value(state[9]), self.hold_time
-            )
+            faulted, new[9] = held_fault(bad, context.get_time(), state[9], self.hold_time)
             if faulted:
                 new[6:8] = 0.0
                 new[8] = 1.0
                 discrete_state.set_value(self._state, new)
                 return
-            if _value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
+            if value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
                 state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
             new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)

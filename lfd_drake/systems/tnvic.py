@@ -11,118 +11,142 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
+from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.ports import declare_state_slice_output
-from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault
+from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 
 
-class Tnvic(LeafSystem):
-    """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
-    ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
-    [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
-    ``stiffness`` k_TN (2) and ``fault`` (1).
+@TemplateSystem.define("Tnvic_", T_list=SCALARS)
+def Tnvic_(T):
+    class Impl(LeafSystem_[T]):
+        """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
+        ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
+        [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
+        ``stiffness`` k_TN (2) and ``fault`` (1). Scalar-convertible (float, AutoDiffXd).
 
-    A patient-force reading outside ±``force_range`` (N per axis, the sensor's range) or any
-    non-finite input holds the last good desired position (zero desired velocity, the
-    deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad reading; the
-    desired position is clamped to ``workspace``.
-    """
+        A patient-force reading outside ±``force_range`` (N per axis, the sensor's range) or
+        any non-finite input holds the last good desired position (zero desired velocity,
+        the deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad
+        reading; the desired position is clamped to ``workspace``.
+        """
 
-    def __init__(
-        self,
-        parameters: TnvicParameters = TnvicParameters(),
-        period: float = 1e-3,
-        workspace: WorkspaceBox = WorkspaceBox(),
-        force_range: float = 200.0,
-        hold_time: float = 0.05,
-    ) -> None:
-        super().__init__()
-        if not period > 0.0:
-            raise ValueError(f"period must be > 0, got {period}")
-        self.period, self.force_range, self.hold_time = period, force_range, hold_time
-        self.set_parameters(parameters)
-        self.workspace = workspace
-        self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
-        self.target_port = self.DeclareVectorInputPort("target", 2)
-        self.frame_port = self.DeclareVectorInputPort("frame", 2)
-        self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
-        # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad time,
-        # and whether the deviation is still to be set from a start position.
-        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER, 0.0]]))
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        for name, indices in (
-            ("deviation", slice(0, 2)),
-            ("desired_position", slice(2, 4)),
-            ("desired_state", slice(2, 6)),
-            ("standard_deviation", slice(6, 8)),
-            ("stiffness", slice(8, 10)),
-            ("fault", slice(10, 11)),
-        ):
-            setattr(
-                self, f"{name}_port", declare_state_slice_output(self, name, self._state, indices)
+        def _construct(
+            self,
+            parameters: TnvicParameters = TnvicParameters(),
+            period: float = 1e-3,
+            workspace: WorkspaceBox = WorkspaceBox(),
+            force_range: float = 200.0,
+            hold_time: float = 0.05,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            if not period > 0.0:
+                raise ValueError(f"period must be > 0, got {period}")
+            self.period, self.force_range, self.hold_time = period, force_range, hold_time
+            self.set_parameters(parameters)
+            self.workspace = workspace
+            self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
+            self.target_port = self.DeclareVectorInputPort("target", 2)
+            self.frame_port = self.DeclareVectorInputPort("frame", 2)
+            self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
+            # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
+            # time, and whether the deviation is still to be set from a start position.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER, 0.0]]))
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            for name, indices in (
+                ("deviation", slice(0, 2)),
+                ("desired_position", slice(2, 4)),
+                ("desired_state", slice(2, 6)),
+                ("standard_deviation", slice(6, 8)),
+                ("stiffness", slice(8, 10)),
+                ("fault", slice(10, 11)),
+            ):
+                port = declare_state_slice_output(self, name, self._state, indices)
+                setattr(self, f"{name}_port", port)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self,
+                other.parameters,
+                other.period,
+                other.workspace,
+                other.force_range,
+                other.hold_time,
+                converter,
             )
 
-    def set_parameters(self, parameters: TnvicParameters) -> None:
-        """Use ``parameters`` (k_max, F_P,max, τ) from the next step on (live tuning)."""
-        self.parameters = parameters
-        # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
-        self._decay = math.exp(-self.period / parameters.time_constant)
+        def set_parameters(self, parameters: TnvicParameters) -> None:
+            """Use ``parameters`` (k_max, F_P,max, τ) from the next step on (live tuning)."""
+            self.parameters = parameters
+            # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
+            self._decay = math.exp(-self.period / parameters.time_constant)
 
-    def set_initial_position(self, context, position) -> None:
-        """Start with the desired position at ``position``: the first step sets the deviation
-        x̃ = R (position − μ̂), which then decays with τ, so a start away from the target is
-        approached gently instead of snapped to."""
-        state = np.zeros(13)
-        state[2:4] = position
-        state[11], state[12] = NEVER, 1.0
-        context.SetDiscreteState(self._state, state)
+        def set_initial_position(self, context, position) -> None:
+            """Start with the desired position at ``position``: the first step sets the
+            deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
+            the target is approached gently instead of snapped to."""
+            state = np.zeros(13)
+            state[2:4] = position
+            state[11], state[12] = NEVER, 1.0
+            context.SetDiscreteState(self._state, state)
 
-    def _update(self, context, discrete_state) -> None:
-        # Scalar arithmetic throughout: at 1 kHz, numpy's per-call cost on 2-vectors dominates.
-        f0, f1 = self.patient_force_port.Eval(context).tolist()
-        target = self.target_port.Eval(context).tolist()
-        cos, sin = self.frame_port.Eval(context).tolist()
-        covariance = self.covariance_port.Eval(context).tolist()
-        state = context.get_discrete_state(self._state).value().tolist()
-        # NaN fails the comparison: implausible as well.
-        bad = not (
-            abs(f0) <= self.force_range
-            and abs(f1) <= self.force_range
-            and all(map(math.isfinite, [cos, sin, *target, *covariance]))
-        )
-        faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
-        if faulted:
-            state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
-            state[10] = 1.0
-            discrete_state.set_value(self._state, state)
-            return
-        sigma, stiffness, _ = one_schedule_values(
-            covariance, [cos, sin, -sin, cos], self.parameters
-        )
-        force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
-        if state[12] != 0.0:
-            d0, d1 = state[2] - target[0], state[3] - target[1]
-            state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
-        decay = self._decay  # a (set with the parameters)
-        deviation = [
-            decay * previous + (1.0 - decay) * force / k
-            for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
-        ]
-        d0, d1 = deviation
-        desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
-            min(max(value, low), high)
-            for value, low, high in zip(
-                (target[0] + cos * d0 - sin * d1, target[1] + sin * d0 + cos * d1),
-                self.workspace.lower,
-                self.workspace.upper,
-                strict=True,
+        def _update(self, context, discrete_state) -> None:
+            # Scalar arithmetic throughout: at 1 kHz, numpy's per-call cost on 2-vectors
+            # dominates.
+            f0, f1 = self.patient_force_port.Eval(context).tolist()
+            target = self.target_port.Eval(context).tolist()
+            cos, sin = self.frame_port.Eval(context).tolist()
+            covariance = self.covariance_port.Eval(context).tolist()
+            state = context.get_discrete_state(self._state).CopyToVector().tolist()
+            finite = (
+                all(map(math.isfinite, [cos, sin, *target, *covariance]))
+                if T is float
+                else is_finite([cos, sin, *target, *covariance])
             )
-        ]
-        velocity = [(new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)]
-        discrete_state.set_value(
-            self._state,
-            [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
-        )
+            # NaN fails the comparison: implausible as well.
+            bad = not (abs(f0) <= self.force_range and abs(f1) <= self.force_range and finite)
+            faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
+            if faulted:
+                state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
+                state[10] = 1.0
+                discrete_state.set_value(self._state, state)
+                return
+            sigma, stiffness, _ = one_schedule_values(
+                covariance, [cos, sin, -sin, cos], self.parameters
+            )
+            force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
+            if state[12] != 0.0:
+                d0, d1 = state[2] - target[0], state[3] - target[1]
+                state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
+            decay = self._decay  # a (set with the parameters)
+            deviation = [
+                decay * previous + (1.0 - decay) * force / k
+                for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
+            ]
+            d0, d1 = deviation
+            desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
+                min(max(value, low), high)
+                for value, low, high in zip(
+                    (target[0] + cos * d0 - sin * d1, target[1] + sin * d0 + cos * d1),
+                    self.workspace.lower,
+                    self.workspace.upper,
+                    strict=True,
+                )
+            ]
+            velocity = [
+                (new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)
+            ]
+            discrete_state.set_value(
+                self._state,
+                [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
+            )
+
+    return Impl
+
+
+Tnvic = Tnvic_[None]

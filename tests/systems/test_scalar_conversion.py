@@ -1,0 +1,182 @@
+"""Every smooth LeafSystem converts to AutoDiffXd, and its AutoDiffXd derivatives (of the
+discrete update and of every output, with respect to every input and state) match central
+finite differences of the float system; the float copy gives the same values."""
+
+import numpy as np
+import pytest
+from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.multibody.plant import MultibodyPlant
+from synthetic import straight_reach_gmr
+
+from lfd_drake.learning import TnvicParameters
+from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
+from lfd_drake.systems.humans import (
+    SampledReference,
+    Spring,
+    SpringArrayPatient,
+    TensPatient,
+    Therapist,
+    Tremor,
+    WorstCasePatient,
+)
+from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+)
+from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
+from lfd_drake.systems.teleoperation import DirectForceReflection, MasterToSlave
+from lfd_drake.systems.tnvic import Tnvic
+
+NEVER = -1e9
+
+
+def _evaluate(system, inputs: dict, state, t, scalar=float):
+    """[the discrete update of state group 0 (when there is one); every output]."""
+    context = system.CreateDefaultContext()
+    context.SetTime(t if scalar is float else AutoDiffXd(t))
+    for name, value in inputs.items():
+        system.GetInputPort(name).FixValue(context, value)
+    parts = []
+    if state is not None:
+        context.SetDiscreteState(0, state)
+        parts.append(system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector())
+    parts += [system.get_output_port(i).Eval(context) for i in range(system.num_output_ports())]
+    return np.concatenate(parts)
+
+
+def _split(z, inputs: dict, state):
+    out, offset = {}, 0
+    for name, value in inputs.items():
+        out[name] = z[offset : offset + len(value)]
+        offset += len(value)
+    return out, (None if state is None else z[offset:])
+
+
+def check_derivatives(system, inputs: dict, state=None, t=0.0, active=None):
+    """AutoDiffXd derivatives of ``system`` against central differences of the float one."""
+    inputs = {k: np.asarray(v, float) for k, v in inputs.items()}
+    z = np.concatenate([*inputs.values(), *([] if state is None else [np.asarray(state, float)])])
+    converted = system.ToAutoDiffXd()
+    result = _evaluate(converted, *_split(InitializeAutoDiff(z), inputs, state), t, AutoDiffXd)
+    values, drake = ExtractValue(result).ravel(), ExtractGradient(result)
+    np.testing.assert_allclose(values, _evaluate(system, *_split(z, inputs, state), t), atol=0)
+    ours = np.zeros_like(drake)
+    for j in range(z.size):
+        step = 1e-6 * max(1e-3, abs(z[j]))
+        plus, minus = z.copy(), z.copy()
+        plus[j] += step
+        minus[j] -= step
+        ours[:, j] = (
+            _evaluate(system, *_split(plus, inputs, state), t)
+            - _evaluate(system, *_split(minus, inputs, state), t)
+        ) / (2.0 * step)
+    np.testing.assert_allclose(drake, ours, atol=1e-6 * max(1.0, np.abs(drake).max()), rtol=1e-5)
+    assert np.abs(drake).max() > 1e-3  # derivatives that carry something
+    return drake
+
+
+@pytest.fixture(scope="module")
+def quanser():
+    plant = MultibodyPlant(time_step=1e-3)
+    robot = QuanserRehabRobot.add_to(plant)
+    plant.Finalize()
+    return plant, robot
+
+
+TNVIC_INPUTS = {
+    "patient_force": [3.0, -2.0],
+    "target": [0.02, 0.01],
+    "frame": [0.6, 0.8],
+    "covariance": [2e-5, 3e-6, 3e-6, 1e-5],
+}
+
+
+def tnvic_state(start: bool = False):
+    state = np.zeros(13)
+    state[:6] = [0.004, -0.002, 0.025, 0.012, 0.1, -0.05]
+    state[11], state[12] = NEVER, float(start)
+    return state
+
+
+@pytest.mark.parametrize("start", [False, True])
+def test_tnvic(start):
+    drake = check_derivatives(Tnvic(TnvicParameters(), 1e-3), TNVIC_INPUTS, tnvic_state(start))
+    # The patient force moves the deviation (row 0, column 0): (1 − a)/k, a = exp(−h/τ).
+    assert abs(drake[0, 0]) > 1e-7
+
+
+def test_tangential_normal_impedance():
+    state = np.zeros(11)
+    state[:8] = [0.01, -0.02, 0.005, 0.03, 0.03, 0.02, 0.1, -0.05]
+    state[9] = NEVER
+    inputs = {k: TNVIC_INPUTS[k] for k in ("patient_force", "target", "frame")}
+    check_derivatives(
+        TangentialNormalImpedance(ImpedanceParameters.table_3_1("N<T", 2.0)), inputs, state
+    )
+
+
+@pytest.mark.parametrize("t", [3.0, 3.0004, 20.0])
+def test_gmr_source(t):
+    """Inside the time range (at an update time and between), and past it where the frame
+    is held: then the held angle's derivative carries on."""
+    source = GmrTrajectorySource(straight_reach_gmr(), (0.0, 11.0))
+    state = source.CreateDefaultContext().get_discrete_state(0).CopyToVector()
+    state[8:11] = [0.3, np.cos(0.3), np.sin(0.3)]
+    drake = check_derivatives(source, {}, state, t)
+    moving = t < 11.0
+    assert drake[8, 8] == (0.0 if moving else 1.0)
+
+
+def test_end_effector_state(quanser):
+    plant, robot = quanser
+    check_derivatives(
+        EndEffectorState(plant, robot.end_effector), {"plant_state": [0.3, 1.2, 0.1, -0.2]}
+    )
+
+
+@pytest.mark.parametrize("force", [[3.0, -5.0], [60.0, 20.0]])  # below and over the limit
+def test_force_to_joint_torque(quanser, force):
+    plant, robot = quanser
+    check_derivatives(
+        CartesianForceToJointTorque(plant, robot.end_effector, ForceLimit(40.0)),
+        {"plant_state": [0.3, 1.2, 0.1, -0.2], "force": force},
+    )
+
+
+STATE = [0.02, -0.01, 0.05, 0.03]
+
+
+def test_tens_patient():
+    patient = TensPatient(goal=(0.1, 0.02), arm_damping=8.0, muscle_stiffness=30.0)
+    check_derivatives(patient, {"end_effector_state": STATE}, t=0.4)
+
+
+def test_tens_patient_at_its_force_limit():
+    patient = TensPatient(goal=(1.0, 0.0), max_intent_force=9.0, max_force=5.0, tremor=Tremor())
+    check_derivatives(patient, {"end_effector_state": STATE}, t=0.3)
+
+
+def test_therapist():
+    times = np.linspace(0.0, 2.0, 201)
+    reference = SampledReference(times, np.column_stack([0.1 * times, 0.02 * times**2]))
+    therapist = Therapist(reference, stiffness=600.0, damping=15.0, max_force=40.0)
+    check_derivatives(therapist, {"end_effector_state": STATE}, t=0.7)
+
+
+def test_spring_array_patient():
+    child = SpringArrayPatient((Spring((0.098, -0.0244), 14.0), Spring((-0.1, -0.12), 9.0, 0.01)))
+    check_derivatives(child, {"end_effector_state": STATE})
+
+
+def test_worst_case_patient():
+    check_derivatives(WorstCasePatient([7.07, -7.07]), {"frame": [0.6, 0.8]})
+
+
+def test_master_to_slave():
+    check_derivatives(MasterToSlave([0.1, -0.2], 0.05), {"master_state": STATE})
+
+
+def test_direct_force_reflection():
+    check_derivatives(DirectForceReflection(ForceLimit(40.0), 1.5), {"slave_force": [30.0, 20.0]})
