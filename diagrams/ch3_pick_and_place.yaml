@@ -63,6 +63,11 @@ learning:
 table_3_1:
   orderings: ["T<N", "N<T"]
   scales: [1.0, 2.0, 4.0]
+  # The T-N frame is held where the GMR mean moves slower than this fraction of its peak
+  # speed (not given by the thesis). At the end the mean can back up by ~1 mm, at up to
+  # 12.5 % of its peak speed over the seeds measured; a frame that follows it turns by 180°
+  # and the child's lag becomes a lead past B. Mid-path the mean never slows below 73 %.
+  frame_rest_fraction: 0.3
 
 transparency:              # DFR contact test against a stiff wall on the slave side
   push_force: 5.0

@@ -176,6 +176,8 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "a wall contact (ch. 4), B reached without a wire touch (ch. 5)",
     "wall_contacts": "number of separate contacts with a gap wall or the wire",
     "reached_b": "the end-effector reached box B",
+    "b_clearance_m": "how far the slave stayed outside box B at its closest (L∞, the box's "
+    "own measure: min over t of ‖x − c_B‖∞ − half side); negative, how deep it entered B",
     "max_normal_deviation_m": "largest distance, normal to the learned path, from it: the GMR "
     "mean μ̂(t) in its T–N frame (ch. 3–4), the demonstrated path (ch. 5)",
     "max_tangential_deviation_m": "largest lag or lead along the learned path: along T from "
@@ -186,6 +188,9 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "velocity_tracking_error_mps": "RMS of ‖ẋ − ẋ_d(x)‖ where the velocity field is non-zero",
     "tank_min_J": "lowest energy-tank level S",
     "tank_max_J": "highest energy-tank level S",
+    "tank_rise_section_1_J": "the tank's rise in section 1 (tremor on): its peak there − S(0)",
+    "tank_drop_section_2_J": "the tank's drop in section 2 (tremor off): its section-1 peak "
+    "− its lowest level in section 2",
     "passivity_margin_J": "min over t of ∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0)), V = kinetic "
     "energy + U + S (5.28)–(5.31)",
     "faults": "sensor samples the controllers flagged as faulty",

@@ -29,6 +29,7 @@ def _boxes(ax, config) -> None:
 def write_figures(result, config, out_dir: Path) -> list[str]:
     """Write fig3_3, fig3_7 … fig3_11 PNGs into ``out_dir``; return their file names."""
     logs, gmr, time_range = result.logs, result.gmr, result.time_range
+    rest_fraction = config.table_3_1.frame_rest_fraction
     offset = np.asarray(config.teleoperation.slave_offset)
     times = np.linspace(*time_range, 600)
     mean = gmr.mean(times) + offset
@@ -74,7 +75,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     demos = kind("demonstration")  # none when the run used a given model
     if demos:
         demo = demos[min(3, len(demos) - 1)]
-        theta = held_tangent_angles(gmr, time_range, demo.times)
+        theta = held_tangent_angles(gmr, time_range, demo.times, rest_fraction)
         force_tn = np.einsum("nij,nj->ni", rotation(theta), demo.series["therapist_force"])
         fig, axes = figure(2)
         for ax, axis, label in zip(axes[0], (0, 1), ("tangential", "normal"), strict=True):
@@ -99,7 +100,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
 
     chosen = next((log for log in kind("assisted") if log.name == "assisted T<N S=2"), None)
     if chosen is not None:
-        theta = held_tangent_angles(gmr, time_range, chosen.times)
+        theta = held_tangent_angles(gmr, time_range, chosen.times, rest_fraction)
         force_tn = np.einsum("nij,nj->ni", rotation(theta), chosen.patient_force)
         fig, axes = figure(3)
         (a, b, c) = axes[0]

@@ -87,16 +87,20 @@ class TeleoperationConfig:
 
 @dataclass(frozen=True)
 class SweepConfig:
-    """Table 3.1: orderings and scales S."""
+    """Table 3.1: orderings and scales S; the T–N frame is held where μ̂ moves slower than
+    ``frame_rest_fraction`` × its peak speed (docs §3)."""
 
     orderings: tuple[str, ...] = ("T<N", "N<T")
     scales: tuple[float, ...] = (1.0, 2.0, 4.0)
+    frame_rest_fraction: float = 0.3
 
     def __post_init__(self) -> None:
         for ordering in self.orderings:
             ImpedanceParameters.table_3_1(ordering, 1.0)
         if not all(s > 0 for s in self.scales):
             raise ValueError("table_3_1.scales must be > 0")
+        if not 0.0 <= self.frame_rest_fraction < 1.0:
+            raise ValueError("table_3_1.frame_rest_fraction must be in [0, 1)")
 
 
 @dataclass(frozen=True)
@@ -203,7 +207,13 @@ def simulate_trial(
         gmr, time_range = gmr_source
         source = builder.AddNamedSystem(
             "gmr_source",
-            GmrTrajectorySource(gmr, time_range, sim.time_step, config.learning.covariance),
+            GmrTrajectorySource(
+                gmr,
+                time_range,
+                sim.time_step,
+                config.learning.covariance,
+                rest_fraction=config.table_3_1.frame_rest_fraction,
+            ),
         )
         impedance_system = builder.AddNamedSystem(
             "tangential_normal_impedance",
@@ -445,6 +455,7 @@ def run(
     say("transparency")
     transparency_result = transparency(config)
 
+    box_b = Box(config.game.box_b, config.game.box_half_size)
     trials = []
     for log in logs.values():
         summary = {
@@ -454,8 +465,9 @@ def run(
             "success": bool(log.outcome["success"]),
             "reached_b": bool(log.outcome["reached_b"]),
             "time_to_b_s": log.outcome["time_to_b_s"],
+            "b_clearance_m": box_b.clearance(log.series["slave"]),
             "wall_contacts": 0,  # the pick-and-place board has no walls
-            **deviation_metrics(log, gmr, time_range),
+            **deviation_metrics(log, gmr, time_range, config.table_3_1.frame_rest_fraction),
             **chatter_metrics(log, ("therapist_force",)),
             "faults": int(log.faults),
             "fault_events": log.outcome["fault_events"],

@@ -105,6 +105,7 @@ class TrialConfig:
     name: str
     start: tuple[float, float]
     environment_damping: float = 0.0
+    section_2_environment_damping: float | None = None  # instead, where x₁ ≥ the tremor's split
     tangential_damping: float | None = None  # c_T override (experiment 2)
     stiffness_scale: float = 1.0  # K_min, K_max × scale (experiment 3)
 
@@ -117,6 +118,8 @@ class CriteriaConfig:
     velocity_error_falls_with_tangential_damping: bool = False
     first_touches_last_does_not: bool = False
     tank_fills_then_drains: bool = False
+    min_tank_rise_J: float = 1e-3  # by more than these, in section 1 and in section 2
+    min_tank_drop_J: float = 1e-3
     max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
 
 
@@ -186,8 +189,8 @@ def _patient(config: Ch5Config, builder, rig, rng):
     return ports
 
 
-def _environment(builder, rig, damping: float):
-    environment = builder.AddNamedSystem("environment", ViscousEnvironment(damping))
+def _environment(builder, rig, damping: float, section_2: tuple[float, float] | None = None):
+    environment = builder.AddNamedSystem("environment", ViscousEnvironment(damping, 2, section_2))
     builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
     return environment.force_port
 
@@ -306,7 +309,16 @@ def simulate_assistance(
         recorded = builder.AddNamedSystem("recorded_patient", recorded_patient(*patient_forces))
         patient_ports = [recorded.get_output_port()]
     patient_total = _sum(builder, "patient_forces", patient_ports)
-    environment = _environment(builder, rig, trial.environment_damping)
+    section_2 = None
+    if trial.section_2_environment_damping is not None:
+        split = config.patient.tremor.active_below_x1
+        if split is None:
+            raise ValueError(
+                f"trial {trial.name}: section_2_environment_damping needs "
+                "patient.tremor.active_below_x1 (where section 2 begins)"
+            )
+        section_2 = (split, trial.section_2_environment_damping)
+    environment = _environment(builder, rig, trial.environment_damping, section_2)
     port_force = rig.connect_human_forces(builder, patient_total, environment)
     assistance = add_field_assistance(
         builder,
@@ -439,6 +451,7 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "peak_speed_mps": float(np.max(np.linalg.norm(log.velocity, axis=1))),
         "tank_min_J": float(tank.min()),
         "tank_max_J": float(tank.max()),
+        **_tank_sections(tank, log.position, config.patient.tremor.active_below_x1),
         "passivity_margin_J": finite_or_null(margin, "the energy bookkeeping is not finite"),
         "velocity_tracking_error_mps": float(np.sqrt(np.mean(velocity_error[moving] ** 2)))
         if moving.any()
@@ -447,6 +460,15 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "faults": log.faults,
         "fault_events": log.outcome["fault_events"],
     }
+
+
+def _tank_sections(tank, position, split: float | None) -> dict:
+    """With two sections (tremor in section 1, x₁ < ``split``): the tank's rise in section 1
+    and its drop in section 2 (:func:`tank_rise_and_drop`)."""
+    if split is None:
+        return {}
+    rise, drop = tank_rise_and_drop(tank, position[:, 0] < split)
+    return {"tank_rise_section_1_J": rise, "tank_drop_section_2_J": drop}
 
 
 @dataclass
@@ -528,14 +550,14 @@ def run(
         "trials": trials,
         "faults": sum(t["faults"] for t in trials),
     }
-    summary["criteria"] = _criteria(config, trials, logs)
+    summary["criteria"] = _criteria(config, trials)
     # The reshaped field never needs the force limit inside the checked workspace.
     summary["criteria"]["field_force_within_limit"] = max(largest.values()) <= ForceLimit().max_norm
     summary["passed"] = all(summary["criteria"].values())
     return Ch5Result(summary, demo, fields, logs, config)
 
 
-def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) -> dict:
+def _criteria(config: Ch5Config, trials: list[dict]) -> dict:
     c = config.criteria
     checks = {
         "passive": all(
@@ -566,29 +588,27 @@ def _criteria(config: Ch5Config, trials: list[dict], logs: dict[str, TrialLog]) 
         checks["first_touches_last_does_not"] = (
             trials[0]["wall_contacts"] > 0 and trials[-1]["wall_contacts"] == 0
         )
-    if c.tank_fills_then_drains:
-        split = config.patient.tremor.active_below_x1
-        both = [
-            tank_fills_then_drains(log.series["tank"][:, 0], log.position[:, 0] < split)
-            for log in (logs[t.name] for t in config.trials)
-        ]  # in every trial, as the thesis shows for both (fig. 5.18)
-        checks["tank_fills_in_section_1"] = all(fills for fills, _ in both)
-        checks["tank_drains_in_section_2"] = all(drains for _, drains in both)
+    if c.tank_fills_then_drains:  # in every trial, as the thesis shows for both (fig. 5.18)
+        checks["tank_fills_in_section_1"] = all(
+            t["tank_rise_section_1_J"] > c.min_tank_rise_J for t in trials
+        )
+        checks["tank_drains_in_section_2"] = all(
+            t["tank_drop_section_2_J"] > c.min_tank_drop_J for t in trials
+        )
     return checks
 
 
-def tank_fills_then_drains(tank, in_section_1) -> tuple[bool, bool]:
-    """Whether the tank level ``tank (N,)`` rose by > 1 mJ in section 1 (the tremor) and fell
-    by > 1 mJ from its section-1 peak in section 2; a trial that never reaches a section
-    (a stiff field and a strong tremor can hold the patient in section 1) does neither."""
+def tank_rise_and_drop(tank, in_section_1) -> tuple[float, float]:
+    """How far the tank level ``tank (N,)`` rose in section 1 above its start (the tremor's
+    energy, damped) and how far it fell in section 2 below its section-1 peak (spent on
+    velocity tracking), in J; 0 for a section the trial never reaches (a stiff field and a
+    strong tremor can hold the patient in section 1)."""
     tank, in_section_1 = np.asarray(tank, dtype=float), np.asarray(in_section_1, dtype=bool)
     if not in_section_1.any():
-        return False, False
-    fills = bool(tank[in_section_1].max() > tank[0] + 1e-3)
-    if in_section_1.all():
-        return fills, False
+        return 0.0, 0.0
     peak = float(tank[in_section_1].max())
-    return fills, bool(tank[~in_section_1].min() < peak - 1e-3)
+    drop = peak - float(tank[~in_section_1].min()) if not in_section_1.all() else 0.0
+    return peak - float(tank[0]), max(drop, 0.0)
 
 
 def run_and_write(config: Ch5Config, out_dir: Path, **options) -> dict:

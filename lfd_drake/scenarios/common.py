@@ -203,9 +203,10 @@ def deviations_from_target(
     time_range: tuple[float, float],
     times: NDArray[np.float64],
     positions: NDArray[np.float64],
+    rest_fraction: float = 0.05,
 ) -> NDArray[np.float64]:
     """R(t) (x − μ̂(t)) in the trajectory source's held frame, ``(N, 2)`` columns [T, N]."""
-    theta = held_tangent_angles(gmr, time_range, times)
+    theta = held_tangent_angles(gmr, time_range, times, rest_fraction)
     return np.einsum(
         "nij,nj->ni", rotation(theta), positions - gmr.mean(np.clip(times, *time_range))
     )
@@ -240,9 +241,12 @@ def check_model(model, kind: str, experiment: str, dimension: int = 2) -> None:
         )
 
 
-def deviation_metrics(log: TrialLog, gmr: Gmr, time_range: tuple[float, float]) -> dict:
-    """Largest |tangential| and |normal| deviation from the learned target, and peak force."""
-    deviation = deviations_from_target(gmr, time_range, log.times, log.position)
+def deviation_metrics(
+    log: TrialLog, gmr: Gmr, time_range: tuple[float, float], rest_fraction: float = 0.05
+) -> dict:
+    """Largest |tangential| and |normal| deviation from the learned target (its frame held
+    below ``rest_fraction`` × the peak speed, as the trajectory source's), and peak force."""
+    deviation = deviations_from_target(gmr, time_range, log.times, log.position, rest_fraction)
     return {
         "max_tangential_deviation_m": float(np.max(np.abs(deviation[:, 0]))),
         "max_normal_deviation_m": float(np.max(np.abs(deviation[:, 1]))),

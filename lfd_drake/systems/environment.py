@@ -39,16 +39,22 @@ class StiffWall(LeafSystem):
 
 
 class ViscousEnvironment(LeafSystem):
-    """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1).
+    """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1);
+    with ``section_2 = (split, b₂)``, b = b₂ where x₁ ≥ split (experiment 3's section 2).
 
     Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
     """
 
-    def __init__(self, damping: float, dimension: int = 2) -> None:
+    def __init__(
+        self,
+        damping: float,
+        dimension: int = 2,
+        section_2: tuple[float, float] | None = None,
+    ) -> None:
         super().__init__()
-        if damping < 0.0:
-            raise ValueError(f"damping must be ≥ 0, got {damping}")
-        self.damping, self._n = damping, dimension
+        if damping < 0.0 or (section_2 is not None and section_2[1] < 0.0):
+            raise ValueError(f"damping must be ≥ 0, got {damping}, section 2: {section_2}")
+        self.damping, self._n, self.section_2 = damping, dimension, section_2
         self.end_effector_state_port = self.DeclareVectorInputPort(
             "end_effector_state", 2 * dimension
         )
@@ -56,7 +62,13 @@ class ViscousEnvironment(LeafSystem):
             "force",
             dimension,
             lambda context, output: output.SetFromVector(
-                -self.damping * self.end_effector_state_port.Eval(context)[self._n :]
+                self._force(self.end_effector_state_port.Eval(context))
             ),
             prerequisites_of_calc={self.end_effector_state_port.ticket()},
         )
+
+    def _force(self, state):
+        damping = self.damping
+        if self.section_2 is not None and state[0] >= self.section_2[0]:
+            damping = self.section_2[1]
+        return -damping * state[self._n :]

@@ -25,6 +25,12 @@ class Box:
     def contains(self, point) -> bool:
         return bool(np.all(np.abs(np.asarray(point) - self.centre) <= self.half_size))
 
+    def clearance(self, points) -> float:
+        """min over ``points (N, 2)`` of ‖p − centre‖∞ − half side: > 0, how far the points
+        stayed outside the box; ≤ 0, how deep they entered it."""
+        offsets = np.abs(np.asarray(points, dtype=float) - self.centre)
+        return float(np.min(np.max(offsets, axis=1)) - self.half_size)
+
 
 class PickAndPlaceMonitor(LeafSystem):
     """The coil's logic at every update, from ``slave_state`` [x; ẋ] (4, play plane).

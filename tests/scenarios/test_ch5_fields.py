@@ -68,13 +68,13 @@ def test_experiment_3_stiffer_field_keeps_the_tremor_off_the_wire(tmp_path_facto
     assert result["criteria"]["tank_drains_in_section_2"]
 
 
-def test_tank_criterion_when_a_trial_never_leaves_or_never_enters_section_1():
+def test_tank_rise_and_drop_when_a_trial_never_leaves_or_never_enters_section_1():
     import numpy as np
 
-    from lfd_drake.scenarios.ch5_fields import tank_fills_then_drains
+    from lfd_drake.scenarios.ch5_fields import tank_rise_and_drop
 
     rising = np.array([20.0, 20.5, 21.0, 20.0])
-    assert tank_fills_then_drains(rising, [True, True, False, False]) == (True, True)
-    assert tank_fills_then_drains(rising, [True, True, True, True]) == (True, False)
-    assert tank_fills_then_drains(rising, [False] * 4) == (False, False)
-    assert tank_fills_then_drains([20.0, 20.0, 19.0], [True, False, False]) == (False, True)
+    assert tank_rise_and_drop(rising, [True, True, False, False]) == (0.5, 0.5)
+    assert tank_rise_and_drop(rising, [True, True, True, True]) == (1.0, 0.0)
+    assert tank_rise_and_drop(rising, [False] * 4) == (0.0, 0.0)
+    assert tank_rise_and_drop([20.0, 20.0, 19.0], [True, False, False]) == (0.0, 1.0)
