@@ -42,3 +42,9 @@ def test_box_contains_and_rejects_bad_size():
     with pytest.raises(ValueError, match="half_size"):
         Box((0.0, 0.0), 0.0)
     assert np.isfinite(Box((0.0, 0.0)).half_size)
+
+
+def test_clearance_is_how_far_outside_or_how_deep_inside_the_box():
+    box = Box((1.0, 0.0), 0.015)
+    assert box.clearance([[1.05, 0.0], [1.0, 0.02]]) == pytest.approx(0.005)  # 5 mm outside
+    assert box.clearance([[1.05, 0.0], [1.005, -0.002]]) == pytest.approx(-0.010)  # 10 mm in
