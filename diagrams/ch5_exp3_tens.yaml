@@ -45,12 +45,20 @@ tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; st
   speed_band: 0.001
   gamma_law: corrected
 
-trials:                      # the tired arm of section 2 adds damping (15 N s/m) the field must overcome
-  - {name: K_200_600, start: [-0.12, -0.04], environment_damping: 15.0, stiffness_scale: 1.0}
-  - {name: K_600_1800, start: [-0.12, -0.04], environment_damping: 15.0, stiffness_scale: 3.0}
+# The patient's arm adds 15 N s/m of damping in section 1 and, tired, 40 N s/m in section 2
+# (x1 >= -0.01; not given by the thesis): slower there than demonstrated, the velocity field
+# assists and spends the tank. With 15 N s/m in section 2 too, the tank falls there by only
+# 6-13 mJ: it can fall by at most c_T x demonstrated speed x section-2 length (~0.11 J).
+trials:
+  - {name: K_200_600, start: [-0.12, -0.04], environment_damping: 15.0,
+     section_2_environment_damping: 40.0, stiffness_scale: 1.0}
+  - {name: K_600_1800, start: [-0.12, -0.04], environment_damping: 15.0,
+     section_2_environment_damping: 40.0, stiffness_scale: 3.0}
 
 criteria:
   passivity_tolerance_J: 0.001
   max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
   first_touches_last_does_not: true
   tank_fills_then_drains: true
+  min_tank_rise_J: 0.1       # in section 1, by more than this in both trials
+  min_tank_drop_J: 0.01      # in section 2, by more than this in both trials

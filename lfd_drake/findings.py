@@ -134,7 +134,32 @@ _CH4_RUNS = (
     "lfd-drake run diagrams/ch4_tnvic_gaps.yaml --seed S on the 20 task seeds of "
     "lfd-drake sweep --seeds 20 (1.5–3.5 min each)"
 )
+_CH3_RUNS = "lfd-drake sweep diagrams/ch3_pick_and_place.yaml --seeds 20 --workers 1 (27 min)"
+_CH5_RUNS = "lfd-drake sweep diagrams/ch5_exp3_tens.yaml --seeds 20 --workers 1 (8.5 min)"
+_NO_SEED = (
+    "the same in every seed: without a tremor nothing in the experiment is random "
+    "(tests/scenarios/test_ch5_seeds.py), so every seed runs seed 0's trials",
+    "",
+)
 OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
+    "ch3_pick_and_place": {
+        "child_alone_fails": ("holds in 20 of 20 seeds (ends 98 mm outside B)", _CH3_RUNS),
+        "t_lt_n_scale_1_misses_b": (
+            "holds in 20 of 20 seeds (stays 3.0–5.3 mm outside B)",
+            _CH3_RUNS,
+        ),
+        "t_lt_n_scale_2_reaches_b": (
+            "holds in 20 of 20 seeds (enters B by 1.7–3.7 mm)",
+            _CH3_RUNS,
+        ),
+        "T<N: larger S": (
+            "holds in 20 of 20 seeds (each doubling of S at least halves it: ×1.93 or more)",
+            _CH3_RUNS,
+        ),
+        "S=": ("holds in 20 of 20 seeds at S = 1, 2 and 4 (by ×1.88 or more)", _CH3_RUNS),
+        "transparency_position_error": ("holds in 20 of 20 seeds", _CH3_RUNS),
+        "gmm_k": ("K = 5 in 17, K = 8 in 2, K = 10 in 1", _CH3_RUNS),
+    },
     "ch4_tnvic_gaps": {
         "patient_alone_fails": ("holds in 20 of 20 seeds", _CH4_RUNS),
         "assisted_all_succeed": ("holds in 20 of 20 seeds", _CH4_RUNS),
@@ -145,6 +170,27 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
             _CH4_RUNS,
         ),
         "gmm_k": ("K = 6 in 2, K = 7 in 14, K = 8 in 4", _CH4_RUNS),
+    },
+    "ch5_exp1_reaching": {"all_reach_goal": _NO_SEED, "passive": _NO_SEED},
+    "ch5_exp2_wire_loop": {
+        "no_wire_touch": _NO_SEED,
+        "velocity_error_falls_with_tangential_damping": _NO_SEED,
+    },
+    "ch5_exp3_tens": {
+        "first_touches_last_does_not": (
+            "holds in 20 of 20 seeds (200/600: 4–8 touches, 16.8–19.1 mm from the wire; "
+            "600/1800: none, 8.9–10.3 mm; the loop's radius is 15 mm)",
+            _CH5_RUNS,
+        ),
+        "tank_fills_in_section_1": (
+            "holds in 20 of 20 seeds (rises by 1.47–1.79 J and 0.43–0.58 J)",
+            _CH5_RUNS,
+        ),
+        "tank_drains_in_section_2": (
+            "holds in 20 of 20 seeds in both trials (falls by 38–50 mJ and 31–41 mJ; "
+            "the criterion: > 10 mJ)",
+            _CH5_RUNS,
+        ),
     },
 }
 
@@ -167,8 +213,10 @@ CRITERIA_WORDS: dict[str, str] = {
     "no_wire_touch": "the loop never touches the wire",
     "velocity_error_falls_with_tangential_damping": "velocity error falls as c_T rises",
     "first_touches_last_does_not": "the first stiffness touches the wire, the last does not",
-    "tank_fills_in_section_1": "in every trial the tank rises in section 1 (tremor on)",
-    "tank_drains_in_section_2": "in every trial the tank falls from its peak in section 2",
+    "tank_fills_in_section_1": "in every trial the tank rises in section 1 (tremor on) by more "
+    "than criteria.min_tank_rise_J",
+    "tank_drains_in_section_2": "in every trial the tank falls from its section-1 peak in "
+    "section 2 by more than criteria.min_tank_drop_J",
 }
 
 METRIC_DEFINITIONS: dict[str, str] = {

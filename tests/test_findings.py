@@ -67,3 +67,12 @@ def test_report_shows_findings_words_table_3_1_and_transparency(tmp_path):
     assert "Table 3.1" in page and "<td>T&lt;N S=2</td>" in page
     assert "DFR transparency test" in page and "0.0000" in page
     assert "metric definitions" in page
+
+
+def test_every_finding_has_its_value_over_seeds():
+    from lfd_drake.findings import OVER_SEEDS
+
+    for experiment, findings in FINDINGS.items():
+        for finding in findings:
+            over, _ = OVER_SEEDS[experiment][finding.criterion]
+            assert over and "not measured" not in over
