@@ -1,6 +1,7 @@
 """``lfd-drake check``: every closed loop of an experiment linearised along its trials.
 
-Each phase of an experiment is a different closed loop: the teleoperation alone (chapter 3's
+Two views of stability, as Drake and the thesis give them. **Linearisation:** each phase of
+an experiment is a different closed loop: the teleoperation alone (chapter 3's
 child on the master, the slave following), the demonstration (a therapist on the robot), the
 assisted trials (T–N impedance or TNVIC and the position controller, the chapter 5 fields and
 tank). For each, the trial is simulated as the experiment runs it and, at operating points
@@ -8,7 +9,9 @@ along it, the Jacobian of one discrete step of the whole Diagram is taken
 (:mod:`lfd_drake.stability`). A loop passes when, at every point, its spectral radius is at
 most 1 − ``margin`` after setting aside neutral modes (|λ − 1| < ``NEUTRAL``: an integrator
 such as the energy tank S, whose level the loop stores rather than returns); a mode with
-|λ| > 1 fails whatever the margin.
+|λ| > 1 fails whatever the margin. **Lyapunov:** each controller of the experiment is
+simulated unforced from seeded starts and its storage must never rise
+(:mod:`lfd_drake.lyapunov`).
 """
 
 from __future__ import annotations
@@ -17,7 +20,8 @@ from dataclasses import asdict, replace
 
 import numpy as np
 
-from lfd_drake.stability import LoopModes, StepMap, modes_of
+from lfd_drake import lyapunov
+from lfd_drake.stability import LoopModes, modes_of, step_map
 
 POINTS = (0.0, 0.1, 0.5, 0.9)  # operating points, as fractions of each trial (0: the start)
 MARGIN = 1e-4  # 1 − ρ: a mode decaying slower than ~10 s at 1 kHz is not counted as stable
@@ -27,6 +31,11 @@ NEUTRAL = 1e-6  # |λ − 1| below this: a neutral (storage) mode, reported apar
 # reported, and the loop is judged where it comes to rest at the goal (passivity is what
 # holds along the way: PassivityMonitor).
 REST = 0.995
+# Along the way they must show no fast growth: |λ| ≤ exp(h · FLOW_GROWTH). Nearby trajectories
+# of a learned field may part at the field's own rate (measured ≤ 0.2 /s on the shipped
+# fields); a loop instability grows at the step rate (the smoothed tank switch once gave
+# |λ| = 1.107 per 1 ms step, 100 /s: tests/test_stability.py).
+FLOW_GROWTH = 1.0  # 1/s
 
 
 class _Enough(Exception):
@@ -36,13 +45,14 @@ class _Enough(Exception):
 
 def _probe(loop, duration, h, integrator, parameters, found, points, judged):
     def probe(diagram, simulator):
-        step = StepMap(diagram, h, integrator)
+        step = step_map(diagram, h, integrator)
         for f in points:
             t = round(f * duration / h) * h
             simulator.AdvanceTo(t)
             a = step.jacobian(simulator.get_context())
             modes = modes_of(loop, a, step.names, t, h, parameters)
             modes.parameters["judged"] = f in judged
+            modes.parameters["jacobian"] = step.method
             found.append(modes)
         raise _Enough
 
@@ -60,7 +70,7 @@ def linearise_trial(found, loop, duration, sim, parameters, simulate, points=POI
         pass
 
 
-def _ch3(config, model) -> list[LoopModes]:
+def _ch3(config, model, storages) -> list[LoopModes]:
     from lfd_drake.scenarios import ch3_pick_and_place as ch3
     from lfd_drake.scenarios.common import learn, therapist_reference
     from lfd_drake.scenarios.reference_path import SmoothPath
@@ -103,6 +113,9 @@ def _ch3(config, model) -> list[LoopModes]:
     for ordering in config.table_3_1.orderings:
         for scale in config.table_3_1.scales:
             impedance = ImpedanceParameters.table_3_1(ordering, scale)
+            storages += lyapunov.impedance_runs(
+                impedance, _rng(config), f"T–N impedance {ordering} S={scale:g}"
+            )
             linearise_trial(
                 found,
                 f"assisted {ordering} S={scale:g} (T–N impedance, master PID)",
@@ -125,7 +138,7 @@ def _therapist(therapist) -> dict:
     return {"stiffness": therapist.stiffness, "damping": therapist.damping}
 
 
-def _ch4(config, model) -> list[LoopModes]:
+def _ch4(config, model, storages) -> list[LoopModes]:
     from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
     from lfd_drake.scenarios.common import learn, therapist_reference
     from lfd_drake.scenarios.reference_path import SmoothPath
@@ -157,6 +170,7 @@ def _ch4(config, model) -> list[LoopModes]:
             for j in range(config.demonstrations)
         ]
         model = learn(demos, config.learning, config.seed)
+    storages += lyapunov.tnvic_runs(model.gmr, model.time_range, config.tnvic, _rng(config))
     controller = {
         "tnvic": asdict(config.tnvic),
         "pid": asdict(config.controller.pid),
@@ -188,7 +202,7 @@ def _ch4(config, model) -> list[LoopModes]:
     return found
 
 
-def _ch5(config, model) -> list[LoopModes]:
+def _ch5(config, model, storages) -> list[LoopModes]:
     from lfd_drake.scenarios import ch5_fields as ch5
     from lfd_drake.scenarios.field_assistance import bounded_field
     from lfd_drake.scenarios.reference_path import SmoothPath
@@ -211,6 +225,13 @@ def _ch5(config, model) -> list[LoopModes]:
             if model is None
             else ch5.relearn_with_scale(model, trial.stiffness_scale)
         )
+        potential = bounded_field(fields.potential, config.safety)
+        tank = config.tank
+        if trial.tangential_damping is not None:
+            tank = replace(tank, tangential_damping=trial.tangential_damping)
+        storages += lyapunov.field_runs(
+            potential, fields.velocity, tank, _rng(config), f"fields and tank, {trial.name}"
+        )
         linearise_trial(
             found,
             f"assisted {trial.name} (potential and velocity fields, tank)",
@@ -222,12 +243,12 @@ def _ch5(config, model) -> list[LoopModes]:
                 "trial": asdict(trial),
                 "time_step_s": sim.time_step,
             },
-            lambda probe, trial=trial, fields=fields: ch5.simulate_assistance(
+            lambda probe, trial=trial, fields=fields, potential=potential: ch5.simulate_assistance(
                 config,
                 trial,
                 fields,
                 np.random.default_rng(config.seed),
-                potential=bounded_field(fields.potential, config.safety),
+                potential=potential,
                 probe=probe,
             ),
             points=(*POINTS, REST),
@@ -239,25 +260,36 @@ def _ch5(config, model) -> list[LoopModes]:
 LOOPS = {"ch3": _ch3, "ch4": _ch4, "ch5": _ch5}
 
 
-def check_experiment(config, model=None) -> list[LoopModes]:
-    """Every closed loop of the experiment ``config`` at operating points along its trials."""
-    return LOOPS[config.experiment[:3]](config, model)
+def _rng(config) -> np.random.Generator:
+    """The seeded starts of the Lyapunov runs (a stream of their own)."""
+    return np.random.default_rng([config.seed, 9])
+
+
+def check_experiment(config, model=None) -> tuple[list[LoopModes], list[lyapunov.StorageRun]]:
+    """Every closed loop of the experiment ``config`` at operating points along its trials,
+    and every controller's storage along unforced runs from seeded starts."""
+    storages: list[lyapunov.StorageRun] = []
+    return LOOPS[config.experiment[:3]](config, model, storages), storages
 
 
 def verdict(modes: LoopModes, margin: float = MARGIN) -> dict:
     """Stability of one loop at one point: ``stable`` when ρ (neutral modes aside) ≤ 1 −
-    ``margin`` and no |λ| > 1."""
+    ``margin`` and no |λ| > 1; at a point along a chapter 5 trial (not judged as an
+    equilibrium), when no mode grows faster than ``FLOW_GROWTH``."""
     judged = modes.parameters.get("judged", True)
     magnitudes = np.abs(modes.eigenvalues)
     neutral = np.abs(modes.eigenvalues - 1.0) < NEUTRAL
     rho = float(magnitudes[~neutral].max()) if (~neutral).any() else 0.0
+    largest = magnitudes.max(initial=0.0)
     return {
         **modes.summary(),
         "spectral_radius_without_neutral": rho,
         "neutral_modes": int(neutral.sum()),
         "judged": judged,
         "stable": bool(
-            not judged or (rho <= 1.0 - margin and magnitudes.max(initial=0.0) <= 1.0 + NEUTRAL)
+            (rho <= 1.0 - margin and largest <= 1.0 + NEUTRAL)
+            if judged
+            else largest <= np.exp(modes.time_step * FLOW_GROWTH)
         ),
     }
 
@@ -306,8 +338,8 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
         rho = worst["spectral_radius_without_neutral"]
         stable = all(v["stable"] for v in points)
         if len(judged) < len(points):
-            along = max(v["spectral_radius_without_neutral"] for v in points)
-            loop = f"{loop} [at rest; along the way ρ ≤ {along:.4f}]"
+            along = max(v["spectral_radius"] for v in points)
+            loop = f"{loop} [at rest; along the way max |λ| = {along:.4f}]"
         lines.append(
             f"{loop:<58} {len(judged):>6} {rho:>9.6f} {1.0 - rho:>9.2e} "
             f"{_mode(worst['slowest_mode']):>22} {_mode(worst['fastest_mode']):>22}  "
@@ -325,6 +357,48 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
     lines += failures
     lines.append(
         f"all loops stable with margin {margin:g}: {'yes' if ok else 'NO'} "
-        f"(neutral modes |λ − 1| < {NEUTRAL:g} set aside)"
+        f"(neutral modes |λ − 1| < {NEUTRAL:g} set aside; along a chapter 5 trial, no mode "
+        f"growing faster than {FLOW_GROWTH:g} /s)"
     )
     return "\n".join(lines), ok
+
+
+def lyapunov_report(storages: list[lyapunov.StorageRun]) -> tuple[str, bool]:
+    """One line per controller setting (its seeded starts together), and whether every
+    storage was non-increasing."""
+    settings: dict[str, list[lyapunov.StorageRun]] = {}
+    for run in storages:
+        settings.setdefault(run.label.rsplit(" start ", 1)[0], []).append(run)
+    lines = [f"{'Lyapunov storage, unforced':<58} {'starts':>6} {'largest rise (J)':>17}  holds"]
+    for setting, runs in settings.items():
+        rise = max(r.largest_rise for r in runs)
+        holds = all(r.non_increasing for r in runs)
+        lines.append(f"{setting:<58} {len(runs):>6} {rise:>17.3e}  {'yes' if holds else 'NO'}")
+    ok = all(r.non_increasing for r in storages)
+    lines.append(
+        f"every storage non-increasing (a rise above {lyapunov.ROUNDING:g} × V(0) fails): "
+        f"{'yes' if ok else 'NO'}"
+    )
+    return "\n".join(lines), ok
+
+
+def write_results(out, verdicts, storages, margin: float, ok: bool) -> list[str]:
+    """``stability.json`` (every point and storage run) and the Lyapunov figure in ``out``,
+    beside a run's ``result.json`` (the report shows them); returns the files written."""
+    import json
+    from pathlib import Path
+
+    from lfd_drake.files.atomic import write_atomically
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    figure = lyapunov.write_figure(storages, out / "lyapunov_storage.png") if storages else None
+    document = {
+        "stable": ok,
+        "margin": margin,
+        "points": verdicts,
+        "lyapunov": lyapunov.summary(storages),
+        "figure": figure,
+    }
+    write_atomically(out / "stability.json", json.dumps(document, indent=2, default=float))
+    return ["stability.json", *([figure] if figure else [])]

@@ -150,14 +150,22 @@ therapist's demonstration, every Table 3.1 assisted set; chapter 4: demonstratio
 assisted and worst case; chapter 5: demonstration and every assisted trial) is simulated as
 the experiment runs it, and at operating points along the trial (its start, 10, 50, 90 %) the
 Jacobian of one discrete step of the whole Diagram (plant, controllers, humans, and the
-continuous PID integrals and tank under the experiment's integrator) is taken by finite
-differences. Printed per loop: the largest spectral radius ρ over the points, its margin
-1 − ρ, and the slowest and fastest modes (Hz, damping ratio). Without --model, the assisted
-loops use a model learned from the experiment's simulated demonstrations, as `run` does.
+continuous PID integrals and tank under the experiment's integrator) is taken by Drake's
+AutoDiffXd where every system converts (chapters 3 and 4) and by central finite differences
+otherwise (chapter 5, whose learned fields and monitors are float-only). Printed per loop:
+the largest spectral radius ρ over the points, its margin 1 − ρ, and the slowest and
+fastest modes (Hz, damping ratio). Without --model, the assisted loops use a model learned
+from the experiment's simulated demonstrations, as `run` does.
+
+Then the Lyapunov check by simulation: every controller of the experiment (each Table 3.1
+T–N impedance, the TNVIC on the learned schedule, the chapter 5 fields and tank of each
+trial) is simulated with no patient from 3 seeded starts, and its storage V must never rise.
 
 Exit code: 0 when every loop is stable with the margin (ρ ≤ 1 − margin, neutral storage
-modes such as the energy tank set aside), 1 when any is not (the loop, the operating point
-and its parameters are named), 2 on a usage or input error.
+modes such as the energy tank set aside) and every storage is non-increasing, 1 when any is
+not (the loop, the operating point and its parameters are named), 2 on a usage or input
+error. With --out DIR, DIR/stability.json and DIR/lyapunov_storage.png are written too: give
+a run's results folder and `lfd-drake report` shows them beside the run.
 """
 
 
@@ -167,13 +175,20 @@ def _check(args) -> int:
     from lfd_drake import check
 
     config, model = check.load(args.config, args.model)
-    verdicts = [check.verdict(m, args.margin) for m in check.check_experiment(config, model)]
-    text, ok = check.report(verdicts, args.margin)
-    print(
-        json.dumps({"stable": ok, "margin": args.margin, "points": verdicts}, indent=2)
-        if args.json
-        else text
-    )
+    modes, storages = check.check_experiment(config, model)
+    verdicts = [check.verdict(m, args.margin) for m in modes]
+    text, linear_ok = check.report(verdicts, args.margin)
+    lyapunov_text, lyapunov_ok = check.lyapunov_report(storages)
+    ok = linear_ok and lyapunov_ok
+    if args.out is not None:
+        check.write_results(args.out, verdicts, storages, args.margin, ok)
+    if args.json:
+        from lfd_drake.lyapunov import summary
+
+        document = {"stable": ok, "margin": args.margin, "points": verdicts}
+        print(json.dumps({**document, "lyapunov": summary(storages)}, indent=2))
+    else:
+        print(f"{text}\n\n{lyapunov_text}")
     return 0 if ok else 1
 
 
@@ -457,6 +472,14 @@ def _parser() -> argparse.ArgumentParser:
     check.add_argument("--model", type=Path, default=None, metavar="FILE.npz")
     check.add_argument("--json", action="store_true", help="print every point as JSON")
     check.add_argument("--margin", type=float, default=1e-4, help="required 1 − ρ (default 1e-4)")
+    check.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also write DIR/stability.json and DIR/lyapunov_storage.png (a run's results "
+        "folder: the report shows them)",
+    )
     campaign = commands.add_parser(
         "campaign",
         help="adversarial patients on the chapter 5 loop, energy booked independently",

@@ -10,9 +10,12 @@ local modes: eigenvalues λ of A, spectral radius ρ(A) = max |λ|; the loop is 
 (asymptotically) stable when ρ < 1, with margin 1 − ρ. A mode's continuous equivalent is
 s = ln(λ)/h: frequency |s|/2π (Hz) and damping ratio −Re(s)/|s|.
 
-A is taken by central finite differences of one simulator step (the learned models' math and
-the force limits are float-only); where a Diagram is scalar-convertible and purely discrete,
-Drake's ``Linearize`` gives the same A (``tests/test_stability.py``). States that feed no
+A is taken by Drake's AutoDiffXd where every system of the Diagram is scalar-convertible
+(:class:`AutoDiffStepMap`: one step of the converted Diagram, integrators included), and by
+central finite differences of one float simulator step otherwise (:class:`StepMap`: the
+experiments' monitors, game logic and the learned fields of chapter 5 are float-only). The
+two agree on the closed loops of chapters 3 and 4 (``tests/test_stability.py``), and where a
+Diagram is also purely discrete Drake's ``Linearize`` gives the same A. States that feed no
 other state (monitors, fault timers) do not take part in the loop and are left out: their
 rows are decoupled and their eigenvalues (1 for a counter) say nothing about the loop.
 """
@@ -123,7 +126,10 @@ def set_state(context, z: NDArray[np.float64]) -> None:
 
 class StepMap:
     """``Φ(t, z)``: one simulator step of ``diagram`` from state z at time t (a multiple of h),
-    with the experiment's ``integrator`` for the continuous states."""
+    with the experiment's ``integrator`` for the continuous states; its Jacobian by central
+    differences."""
+
+    method = "finite differences"
 
     def __init__(self, diagram, time_step: float, integrator: str = "explicit_euler") -> None:
         from lfd_drake.scenarios.quanser_rig import configured_simulator
@@ -154,6 +160,50 @@ class StepMap:
             minus[j] -= step
             a[:, j] = (self(t, plus, context) - self(t, minus, context)) / (2.0 * step)
         return np.where(np.isfinite(a), a, 0.0)
+
+
+class AutoDiffStepMap:
+    """``∂Φ/∂z`` by Drake's AutoDiffXd: ``diagram`` converted once; each Jacobian is one step
+    of a ``Simulator_[AutoDiffXd]`` with the experiment's ``integrator`` from the state z
+    seeded with unit derivatives. Raises when a system of the Diagram does not convert."""
+
+    method = "AutoDiffXd"
+
+    def __init__(self, diagram, time_step: float, integrator: str = "explicit_euler") -> None:
+        from pydrake.autodiffutils import AutoDiffXd
+        from pydrake.systems.analysis import ApplySimulatorConfig, Simulator_, SimulatorConfig
+
+        self.time_step = time_step
+        self.names = _state_names(diagram)
+        self.simulator = Simulator_[AutoDiffXd](diagram.ToAutoDiffXd())
+        ApplySimulatorConfig(
+            SimulatorConfig(
+                integration_scheme=integrator,
+                max_step_size=time_step,
+                publish_every_time_step=False,
+            ),
+            self.simulator,
+        )
+
+    def jacobian(self, context) -> NDArray[np.float64]:
+        from pydrake.autodiffutils import ExtractGradient, InitializeAutoDiff
+
+        start = self.simulator.get_mutable_context()
+        start.SetTimeStateAndParametersFrom(context)
+        set_state(start, InitializeAutoDiff(get_state(context)).ravel())
+        self.simulator.Initialize()
+        self.simulator.AdvanceTo(context.get_time() + self.time_step)
+        a = ExtractGradient(get_state(self.simulator.get_context()))
+        return np.where(np.isfinite(a), a, 0.0)
+
+
+def step_map(diagram, time_step: float, integrator: str = "explicit_euler"):
+    """Drake's AutoDiffXd step map where every system of ``diagram`` converts, else the
+    finite-difference one."""
+    try:
+        return AutoDiffStepMap(diagram, time_step, integrator)
+    except RuntimeError:
+        return StepMap(diagram, time_step, integrator)
 
 
 def loop_states(a: NDArray[np.float64], tolerance: float = 1e-9) -> NDArray[np.int64]:

@@ -9,7 +9,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from pydrake.autodiffutils import ExtractGradient, ExtractValue, InitializeAutoDiff
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
@@ -18,14 +17,24 @@ from pydrake.systems.primitives import (
     FirstOrderTaylorApproximation,
     MatrixGain,
 )
+from systems.synthetic import straight_reach_gmr
 
 from lfd_drake import check
 from lfd_drake.cli import main
 from lfd_drake.robots import MODELS
 from lfd_drake.scenarios import ch3_pick_and_place as ch3
+from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios.common import therapist_reference
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.stability import StepMap, get_state, loop_states, modes_of, set_state
+from lfd_drake.stability import (
+    AutoDiffStepMap,
+    StepMap,
+    get_state,
+    loop_states,
+    modes_of,
+    set_state,
+    step_map,
+)
 from lfd_drake.systems.humans import Spring, SpringArrayPatient
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
@@ -230,21 +239,125 @@ def test_cli_check_flags_a_pid_too_stiff_for_the_rate(short_ch4, tmp_path, capsy
     assert "UNSTABLE: assisted (TNVIC, position PID)" in out and "3000.0" in out
 
 
-def test_spring_array_child_is_scalar_convertible():
-    child = SpringArrayPatient((Spring((0.1, 0.0), 10.0), Spring((-0.1, 0.2), 30.0, 0.05)), 2.0)
-    converted = child.ToAutoDiffXd()
-    state = np.array([0.02, -0.03, 0.1, 0.2])
-    floats = child.force(0.0, state[:2], state[2:])
-    context = converted.CreateDefaultContext()
-    converted.get_input_port().FixValue(context, InitializeAutoDiff(state))
-    force = converted.force_port.Eval(context)
-    np.testing.assert_allclose(ExtractValue(force).ravel(), floats, rtol=1e-14)
-    jacobian = ExtractGradient(force)
-    step = 1e-7
-    for j in range(4):
-        e = np.zeros(4)
-        e[j] = step
-        column = (
-            child.force(0.0, *np.split(state + e, 2)) - child.force(0.0, *np.split(state - e, 2))
-        ) / (2 * step)
-        np.testing.assert_allclose(jacobian[:, j], column, atol=1e-6)
+class _Probed(Exception):
+    pass
+
+
+def _jacobians_along(simulate, at: float = 0.3):
+    """Both Jacobians of one step of an experiment's own Diagram at ``at`` s into a trial."""
+    found = {}
+
+    def probe(diagram, simulator):
+        simulator.AdvanceTo(at)
+        context = simulator.get_context()
+        drake = step_map(diagram, H)
+        assert isinstance(drake, AutoDiffStepMap)  # every system of the loop converts
+        found["drake"] = drake.jacobian(context)
+        found["ours"] = StepMap(diagram, H).jacobian(context)
+        found["names"] = drake.names
+        raise _Probed
+
+    with pytest.raises(_Probed):
+        simulate(probe)
+    return found["drake"], found["ours"], found["names"]
+
+
+def _ch3_config():
+    return check.shortened(check.load(DIAGRAMS / "ch3_pick_and_place.yaml")[0], 1.0)
+
+
+def _ch4_config():
+    return check.shortened(check.load(DIAGRAMS / "ch4_tnvic_gaps.yaml")[0], 1.0)
+
+
+def _reference(config, waypoints):
+    return therapist_reference(
+        config.therapist, SmoothPath.through(waypoints), [], H, np.random.default_rng(0)
+    )
+
+
+EXPERIMENT_LOOPS = {
+    "ch3 child alone": lambda probe: ch3.simulate_trial(
+        _ch3_config(), "x", "child_alone", probe=probe
+    ),
+    "ch3 demonstration (therapist, DFR)": lambda probe: ch3.simulate_trial(
+        _ch3_config(),
+        "x",
+        "demonstration",
+        reference=_reference(_ch3_config(), _ch3_config().game.path_waypoints),
+        probe=probe,
+    ),
+    "ch3 assisted (T–N impedance)": lambda probe: ch3.simulate_trial(
+        _ch3_config(),
+        "x",
+        "assisted",
+        gmr_source=(straight_reach_gmr(), (0.0, 11.0)),
+        impedance=ImpedanceParameters.table_3_1("N<T", 2.0),
+        probe=probe,
+    ),
+    "ch4 demonstration": lambda probe: ch4.simulate_trial(
+        _ch4_config(),
+        "x",
+        "demonstration",
+        np.random.default_rng(0),
+        reference=_reference(_ch4_config(), _ch4_config().game.path_waypoints),
+        probe=probe,
+    ),
+    "ch4 assisted (TNVIC, PID)": lambda probe: ch4.simulate_trial(
+        _ch4_config(),
+        "x",
+        "assisted",
+        np.random.default_rng(0),
+        gmr_source=(straight_reach_gmr(), (0.0, 11.0)),
+        probe=probe,
+    ),
+}
+
+
+@pytest.mark.parametrize("loop", EXPERIMENT_LOOPS)
+def test_drake_autodiff_step_map_matches_finite_differences_on_the_experiments(loop):
+    """The shipped chapter 3 and 4 Diagrams convert to AutoDiffXd whole (plant, humans,
+    adapters, GMR source, T–N impedance or TNVIC, PIDs with their continuous integrals,
+    loggers), and Drake's derivative of one step equals the finite-difference one."""
+    drake, ours, names = _jacobians_along(EXPERIMENT_LOOPS[loop])
+    keep = loop_states(drake)
+    np.testing.assert_array_equal(loop_states(ours), keep)
+    drake, ours = drake[np.ix_(keep, keep)], ours[np.ix_(keep, keep)]
+    np.testing.assert_allclose(ours, drake, atol=1e-5 * max(1.0, np.abs(drake).max()))
+    assert np.abs(drake - np.eye(len(keep))).max() > 1e-3  # a real coupling
+    # The controllers' own states are in the loop, not only the plant's.
+    if "assisted" in loop:
+        controller = "tnvic" if "TNVIC" in loop else "tangential_normal_impedance"
+        assert any(names[i].startswith(controller) for i in keep)
+
+
+@pytest.mark.slow
+def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
+    """Along a chapter 5 trial no mode grows faster than the field's own flow (|λ| ≤
+    exp(h · 1 /s)); at rest ρ < 1. Before the tank's smoothed switches were made monotone, the
+    start of release_right had |λ| = 1.107 (a negative damping inside the power band). The
+    Lyapunov runs of the trial's fields are written beside the verdicts."""
+    config, _ = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")
+    config = replace(config, trials=tuple(t for t in config.trials if t.name == "release_right"))
+    modes, storages = check.check_experiment(config)
+    verdicts = [check.verdict(m) for m in modes]
+    assisted = [v for v in verdicts if v["loop"].startswith("assisted release_right")]
+    assert [v["judged"] for v in assisted] == [False, False, False, False, True]
+    assert all(v["stable"] for v in verdicts)
+    assert assisted[0]["time_s"] == 0.0 and assisted[0]["spectral_radius"] < 1.0
+    assert max(v["spectral_radius"] for v in assisted) <= np.exp(H * check.FLOW_GROWTH)
+    methods = {m.loop.split(" (")[0]: m.parameters["jacobian"] for m in modes}
+    assert methods == {
+        "demonstration": "AutoDiffXd",
+        "assisted release_right": "finite differences",
+    }
+    text, ok = check.lyapunov_report(storages)
+    assert ok and "fields and tank, release_right" in text
+    written = check.write_results(tmp_path, verdicts, storages, check.MARGIN, True)
+    document = json.loads((tmp_path / "stability.json").read_text())
+    assert written == ["stability.json", "lyapunov_storage.png"]
+    assert document["stable"] and document["lyapunov"]["non_increasing"]
+    assert (
+        len(document["lyapunov"]["runs"]) == 3
+        and (tmp_path / "lyapunov_storage.png").stat().st_size > 1000
+    )

@@ -1,62 +1,96 @@
-"""The play environment's physical contacts, as forces on an end-effector."""
+"""The play environment's physical contacts, as forces on an end-effector (scalar-convertible:
+float and AutoDiffXd)."""
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from lfd_drake.scalar import SCALARS, value
 
 
-class StiffWall(LeafSystem):
-    """A wall in the play plane, ``n · x ≤ offset`` free: past it a spring–damper pushes back.
+@TemplateSystem.define("StiffWall_", T_list=SCALARS)
+def StiffWall_(T):
+    class Impl(LeafSystem_[T]):
+        """A wall in the play plane, ``n · x ≤ offset`` free: past it a spring–damper pushes
+        back.
 
-    Input ``end_effector_state`` [x; ẋ] (4, play plane); output ``force`` (2) on the
-    end-effector: ``−(k d + b ḋ) n`` while the penetration ``d = n · x − offset > 0`` (and
-    never pulling).
-    """
+        Input ``end_effector_state`` [x; ẋ] (4, play plane); output ``force`` (2) on the
+        end-effector: ``−(k d + b ḋ) n`` while the penetration ``d = n · x − offset > 0``
+        (and never pulling).
+        """
 
-    def __init__(self, normal, offset: float, stiffness: float = 5000.0, damping: float = 20.0):
-        super().__init__()
-        normal = np.asarray(normal, dtype=float)
-        self.normal = normal / np.linalg.norm(normal)
-        self.offset = float(offset)
-        self.stiffness = stiffness
-        self.damping = damping
-        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-        self.force_port = self.DeclareVectorOutputPort(
-            "force",
-            2,
-            self._calc_force,
-            prerequisites_of_calc={self.end_effector_state_port.ticket()},
-        )
+        def _construct(
+            self,
+            normal,
+            offset: float,
+            stiffness: float = 5000.0,
+            damping: float = 20.0,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            normal = np.asarray(normal, dtype=float)
+            self.normal = normal / np.linalg.norm(normal)
+            self.offset = float(offset)
+            self.stiffness = stiffness
+            self.damping = damping
+            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
+            self.force_port = self.DeclareVectorOutputPort(
+                "force",
+                2,
+                self._calc_force,
+                prerequisites_of_calc={self.end_effector_state_port.ticket()},
+            )
 
-    def _calc_force(self, context, output: BasicVector) -> None:
-        state = self.end_effector_state_port.Eval(context)
-        depth = self.normal @ state[:2] - self.offset
-        push = (
-            self.stiffness * depth + self.damping * (self.normal @ state[2:]) if depth > 0 else 0.0
-        )
-        output.SetFromVector(-max(push, 0.0) * self.normal)
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self, other.normal, other.offset, other.stiffness, other.damping, converter
+            )
+
+        def _calc_force(self, context, output) -> None:
+            state = self.end_effector_state_port.Eval(context)
+            depth = self.normal @ state[:2] - self.offset
+            push = self.stiffness * depth + self.damping * (self.normal @ state[2:])
+            if not (value(depth) > 0.0 and value(push) > 0.0):
+                push = 0.0 * depth
+            output.SetFromVector(-push * self.normal)
+
+    return Impl
 
 
-class ViscousEnvironment(LeafSystem):
-    """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1).
+StiffWall = StiffWall_[None]
 
-    Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
-    """
 
-    def __init__(self, damping: float, dimension: int = 2) -> None:
-        super().__init__()
-        if damping < 0.0:
-            raise ValueError(f"damping must be ≥ 0, got {damping}")
-        self.damping, self._n = damping, dimension
-        self.end_effector_state_port = self.DeclareVectorInputPort(
-            "end_effector_state", 2 * dimension
-        )
-        self.force_port = self.DeclareVectorOutputPort(
-            "force",
-            dimension,
-            lambda context, output: output.SetFromVector(
-                -self.damping * self.end_effector_state_port.Eval(context)[self._n :]
-            ),
-            prerequisites_of_calc={self.end_effector_state_port.ticket()},
-        )
+@TemplateSystem.define("ViscousEnvironment_", T_list=SCALARS)
+def ViscousEnvironment_(T):
+    class Impl(LeafSystem_[T]):
+        """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1).
+
+        Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
+        """
+
+        def _construct(self, damping: float, dimension: int = 2, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            if damping < 0.0:
+                raise ValueError(f"damping must be ≥ 0, got {damping}")
+            self.damping, self._n = damping, dimension
+            self.end_effector_state_port = self.DeclareVectorInputPort(
+                "end_effector_state", 2 * dimension
+            )
+            self.force_port = self.DeclareVectorOutputPort(
+                "force",
+                dimension,
+                lambda context, output: output.SetFromVector(
+                    -self.damping * self.end_effector_state_port.Eval(context)[self._n :]
+                ),
+                prerequisites_of_calc={self.end_effector_state_port.ticket()},
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.damping, other._n, converter)
+
+    return Impl
+
+
+ViscousEnvironment = ViscousEnvironment_[None]

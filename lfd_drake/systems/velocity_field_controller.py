@@ -9,7 +9,7 @@ Z ≤ 0, γ = 1 for Z > 0), which is not passive; it exists to show that.
 
 The switches are smooth over small stated bands (``tank_band`` in J, ``power_band`` in m²/s²)
 as in the reference implementation, keeping α, β, γ in [0, 1] and (γ − β) Z ≤ 0, and β = 0
-exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ 0).
+exactly when the tank is empty and Z ≥ 0 (or full and Z ≤ −power_band).
 
 The tank's flows are the energy the controller actually delivered over each plant step
 (docs/passivity_and_safety.md, "Passivity of the discrete loop"): with x_k and the delivered
@@ -70,14 +70,21 @@ def _step(x: float, low: float, high: float) -> float:
 
 
 def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float, float]:
-    """α(S) (5.25), β(Z, S) (5.26) and γ(Z, S) (5.27, corrected or as printed)."""
+    """α(S) (5.25), β(Z, S) (5.26) and γ(Z, S) (5.27, corrected or as printed).
+
+    The tank cannot pay when empty and Z ≥ 0, nor store when full and Z ≤ −``power_band``;
+    each switch is smoothed over ``power_band`` on its own side of Z = 0. The corrected γ is
+    1 but where the tank cannot pay (there γ = β): γ never rises with Z, so the switching adds
+    no negative damping to the loop (docs/passivity_and_safety.md, "Smoothed switches").
+    """
     alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)
     empty = 1.0 - _step(level, 0.0, p.tank_band)
     full = _step(level, p.capacity - p.tank_band, p.capacity)
-    beta = 1.0 - empty * _step(z, -p.power_band, 0.0) - full * _step(-z, -p.power_band, 0.0)
-    beta = min(max(beta, 0.0), 1.0)
+    cannot_pay = empty * _step(z, -p.power_band, 0.0)
+    cannot_store = full * _step(-z, 0.0, p.power_band)
+    beta = min(max(1.0 - cannot_pay - cannot_store, 0.0), 1.0)
     if p.gamma_law == "corrected":
-        gamma = beta + (1.0 - beta) * _step(-z, 0.0, p.power_band)  # γ = 1 only where Z < 0
+        gamma = 1.0 - cannot_pay  # = β where Z ≥ 0; 1 ≥ β where Z < 0
     else:
         gamma = beta + (1.0 - beta) * _step(z, 0.0, p.power_band)  # as printed: not passive
     return alpha, beta, gamma

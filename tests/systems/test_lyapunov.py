@@ -7,11 +7,11 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
+from synthetic import straight_reach_gmr
 
+from lfd_drake import check, lyapunov
 from lfd_drake.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
-from lfd_drake.scenarios.field_assistance import add_field_assistance
-from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
     TangentialNormalImpedance,
@@ -120,20 +120,39 @@ def test_chapter_5_storage_never_increases_without_a_human():
     """Chapter 5 with no patient and no environment: V = ½ vᵀM v + U + S (5.28–5.31) is
     non-increasing along the discrete loop, from seeded starts near the path and tank levels."""
     potential, velocity = learned_fields()
-    rng = np.random.default_rng(3)
-    for _ in range(3):
-        builder = DiagramBuilder()
-        rig = QuanserRig.add_to(builder, H, sampled_output_ports=False)
-        nobody = builder.AddSystem(ConstantVectorSource([0.0, 0.0]))
-        port = rig.connect_human_forces(builder, nobody.get_output_port())
-        tank = TankParameters(capacity=2.0, initial_level=rng.uniform(0.0, 2.0))
-        assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
-        energy = LogVectorOutput(assistance.monitor.energy_port, builder, H)
-        path = potential.samples
-        start = path[rng.integers(len(path) // 2)] + rng.normal(0.0, 0.005, size=2)
-        simulator = rig.simulator(builder.Build(), start, "runge_kutta2")
-        simulator.AdvanceTo(1.5)
-        storage = energy.FindLog(simulator.get_context()).data()[0]
-        assert storage[0] > 0.0
-        assert np.all(np.diff(storage) <= 1e-9)
-        assert storage[-1] < storage[0]
+    runs = lyapunov.field_runs(
+        potential,
+        velocity,
+        TankParameters(capacity=2.0, initial_level=2.0),
+        np.random.default_rng(3),
+        "fields",
+    )
+    assert len(runs) == lyapunov.STARTS
+    for run in runs:
+        assert run.storage[0] > 0.0
+        assert run.non_increasing and run.largest_rise <= 1e-9
+        assert run.storage[-1] < run.storage[0]
+
+
+def test_library_impedance_runs_decay_and_a_rise_is_caught():
+    runs = lyapunov.impedance_runs(
+        ImpedanceParameters.table_3_1("N<T", 4.0), np.random.default_rng(1), "N<T S=4"
+    )
+    assert all(r.non_increasing and r.storage[-1] < 0.05 * r.storage[0] for r in runs)
+    rising = lyapunov.StorageRun("x", np.arange(3.0), np.array([1.0, 0.9, 0.9 + 1e-6]))
+    assert not rising.non_increasing and rising.largest_rise == pytest.approx(1e-6)
+
+
+def test_tnvic_on_a_learned_schedule_holds_with_the_shipped_time_constant_only():
+    """V = ½ Σ k_ς(t) x̃_ς² falls while k̇ ≤ 2k/τ (docs §5): with τ = 0.15 s (Table 4.1) on a
+    GMR's schedule it never rises; with τ = 50 s the deviation decays too slowly for the
+    stiffness growing along the reach, and the check says so."""
+    gmr, time_range = straight_reach_gmr(), (0.0, 11.0)
+    shipped = lyapunov.tnvic_runs(gmr, time_range, TnvicParameters(), np.random.default_rng(2))
+    assert all(r.non_increasing for r in shipped)
+    slow = lyapunov.tnvic_runs(
+        gmr, time_range, TnvicParameters(time_constant=50.0), np.random.default_rng(2)
+    )
+    assert not any(r.non_increasing for r in slow)
+    text, ok = check.lyapunov_report(shipped + slow)
+    assert not ok and "NO" in text

@@ -10,6 +10,7 @@ from synthetic import straight_reach_gmr
 
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -20,6 +21,7 @@ from lfd_drake.systems.humans import (
     Tremor,
     WorstCasePatient,
 )
+from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
@@ -54,7 +56,7 @@ def _split(z, inputs: dict, state):
     return out, (None if state is None else z[offset:])
 
 
-def check_derivatives(system, inputs: dict, state=None, t=0.0, active=None):
+def check_derivatives(system, inputs: dict, state=None, t=0.0, carries=True):
     """AutoDiffXd derivatives of ``system`` against central differences of the float one."""
     inputs = {k: np.asarray(v, float) for k, v in inputs.items()}
     z = np.concatenate([*inputs.values(), *([] if state is None else [np.asarray(state, float)])])
@@ -73,7 +75,7 @@ def check_derivatives(system, inputs: dict, state=None, t=0.0, active=None):
             - _evaluate(system, *_split(minus, inputs, state), t)
         ) / (2.0 * step)
     np.testing.assert_allclose(drake, ours, atol=1e-6 * max(1.0, np.abs(drake).max()), rtol=1e-5)
-    assert np.abs(drake).max() > 1e-3  # derivatives that carry something
+    assert (np.abs(drake).max() > 1e-3) == carries  # derivatives that carry something
     return drake
 
 
@@ -180,3 +182,31 @@ def test_master_to_slave():
 
 def test_direct_force_reflection():
     check_derivatives(DirectForceReflection(ForceLimit(40.0), 1.5), {"slave_force": [30.0, 20.0]})
+
+
+@pytest.mark.parametrize("state", [[0.02, 0.011, 0.05, 0.03], [0.02, 0.011, 0.05, -3.0]])
+def test_stiff_wall(state):
+    """Penetrating and pushing; penetrating but leaving fast enough that it does not pull."""
+    wall = StiffWall([0.0, 1.0], 0.01)
+    drake = check_derivatives(wall, {"end_effector_state": state}, carries=state[3] > 0)
+    assert np.all(drake == 0.0) == (state[3] < 0)
+
+
+def test_viscous_environment():
+    check_derivatives(ViscousEnvironment(8.0), {"end_effector_state": STATE})
+
+
+def test_pick_and_place_monitor_is_logic():
+    """Converts; the AutoDiffXd copy picks the token as the float one does, and its logic
+    state carries no derivative."""
+    monitor = PickAndPlaceMonitor(Box((0.02, -0.01), 0.015), Box((0.1, 0.0)))
+    z = np.concatenate([STATE, [0.0, 0.0, np.nan]])
+    inputs = {"slave_state": STATE}
+    result = _evaluate(
+        monitor.ToAutoDiffXd(), *_split(InitializeAutoDiff(z), inputs, z[4:]), 0.2, AutoDiffXd
+    )
+    expected = _evaluate(monitor, *_split(z, inputs, z[4:]), 0.2)
+    np.testing.assert_array_equal(ExtractValue(result).ravel(), expected)
+    assert expected[0] == 1.0  # the coil is energised in A
+    update = ExtractGradient(result)[:3]  # the next state; the outputs copy the current one
+    assert np.all(update[np.isfinite(update)] == 0.0)

@@ -38,9 +38,23 @@ def test_the_tank_neither_drains_below_empty_nor_fills_above_full():
     p = TankParameters()
     for z in POWERS[POWERS >= 0]:
         assert tank_gains(0.0, z, p)[1] == 0.0  # empty and Z ≥ 0: β = 0 (5.26)
-    for z in POWERS[POWERS <= 0]:
+    for z in POWERS[POWERS <= -p.power_band]:
         alpha, beta, _ = tank_gains(p.capacity, z, p)
-        assert alpha == 0.0 and beta == 0.0  # full and Z ≤ 0
+        assert alpha == 0.0 and beta == 0.0  # full and Z ≤ −band
+
+
+def test_corrected_gamma_never_rises_with_z():
+    """dγ/dZ ≤ 0 at every level: F_γ = γ c_T ẋ_d never grows as ẋ moves along ẋ_d, so the
+    smoothed switch adds no negative damping. (With the switches' bands meeting at Z = 0, a
+    full tank gave γ(0) = 0 between γ = 1 on both sides: dγ/dZ up to 1.5/band, a negative
+    damping c_T‖ẋ_d‖²·dγ/dZ ≈ 750 N·s/m while |Z| < 1e-4 m²/s².)"""
+    p = TankParameters()
+    z = np.linspace(-3 * p.power_band, 3 * p.power_band, 601)
+    for level in LEVELS:
+        gamma = np.array([tank_gains(level, value, p)[2] for value in z])
+        assert np.all(np.diff(gamma) <= 1e-15)
+    full = np.array([tank_gains(p.capacity, value, p)[2] for value in z])
+    np.testing.assert_array_equal(full, 1.0)
 
 
 @pytest.fixture(scope="module")
