@@ -1,5 +1,6 @@
 # Two commands on a fresh machine (each creates the virtual environment it needs):
-#   make demo   runs the thesis experiments and writes results/ (open results/index.html)
+#   make demo   runs the thesis experiments and their stability checks and writes results/
+#               (open results/index.html)
 #   make test   runs the linter and the test suite (installs headless Chromium for the
 #               report's browser test when it is missing: Debian packages, needs root or sudo)
 PYTHON ?= python3
@@ -22,6 +23,7 @@ demo: $(VENV)/.installed
 	  i=$$((i + 1)); \
 	  echo "== experiment $$i of $$#: $$name ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
 	  $(BIN)/lfd-drake run diagrams/$$name.yaml --out results/$$name --meshcat || exit $$?; \
+	  $(BIN)/lfd-drake check diagrams/$$name.yaml --out results/$$name || exit $$?; \
 	done
 	$(BIN)/lfd-drake report results
 

@@ -161,12 +161,8 @@ def _run_page(folder: Path) -> str:
     figures = [name for name in result.get("figures", []) if (folder / name).is_file()]
     if figures:
         parts.append("<h2>Figures</h2>")
-    for name in figures:
-        data = base64.b64encode((folder / name).read_bytes()).decode("ascii")
-        parts.append(
-            f'<figure><img alt="{e(name)}" src="data:image/png;base64,{data}">'
-            f"<figcaption>{_caption(name)}</figcaption></figure>"
-        )
+    parts += [_figure(folder, name, _caption(name)) for name in figures]
+    parts.extend(_stability(folder))
 
     replays = {
         trial: name
@@ -192,6 +188,70 @@ def _run_page(folder: Path) -> str:
             f"<pre>{e(json.dumps(result['config'], indent=2))}</pre></details>"
         )
     return _page(title, "".join(parts))
+
+
+def _figure(folder: Path, name: str, caption: str) -> str:
+    """A PNG of ``folder`` embedded in the page (the report is one self-contained file)."""
+    data = base64.b64encode((folder / name).read_bytes()).decode("ascii")
+    return (
+        f'<figure><img alt="{html.escape(name)}" src="data:image/png;base64,{data}">'
+        f"<figcaption>{caption}</figcaption></figure>"
+    )
+
+
+def _stability(folder: Path) -> list[str]:
+    """``lfd-drake check``'s verdicts (``stability.json``): per loop its worst operating
+    point, then the Lyapunov runs and their figure; or how to get them."""
+    e = html.escape
+    path = folder / "stability.json"
+    if not path.is_file():
+        return [
+            "<h2>Stability</h2><p>Not checked for this run: <code>lfd-drake check CONFIG "
+            f"--out {e(folder.name)}</code> linearises every closed loop and runs the Lyapunov "
+            "check, and the report then shows them here.</p>"
+        ]
+    try:
+        document = json.loads(path.read_text(encoding="utf-8"))
+        points, runs = document["points"], document["lyapunov"]["runs"]
+    except (json.JSONDecodeError, KeyError, TypeError) as error:
+        raise ReportError(f"{path}: not a stability file of lfd-drake check ({error})") from None
+    loops: dict[str, list[dict]] = {}
+    for point in points:
+        loops.setdefault(point["loop"], []).append(point)
+    rows = []
+    for loop, found in loops.items():
+        judged = [p for p in found if p.get("judged", True)] or found
+        worst = max(judged, key=lambda p: p["spectral_radius_without_neutral"])
+        along = "" if len(judged) == len(found) else " (at rest; along the way: no fast growth)"
+        rho = worst["spectral_radius_without_neutral"]
+        rows.append(
+            f"<tr><td>{e(loop + along)}</td><td>{len(found)}</td><td>{rho:.6f}</td>"
+            f"<td>{1.0 - rho:.2e}</td><td>{e(str(worst['parameters'].get('jacobian', '')))}</td>"
+            f"<td>{_verdict(all(p['stable'] for p in found))}</td></tr>"
+        )
+    parts = [
+        f"<h2>Stability (lfd-drake check): {_verdict(document.get('stable'))}</h2>"
+        "<p>Each closed loop linearised at operating points along its trial: the spectral "
+        "radius ρ of one discrete step of the whole Diagram (stable when ρ ≤ 1 − "
+        f"{document.get('margin', 0):g}, neutral storage modes set aside).</p>"
+        "<table><tr><th>loop</th><th>points</th><th>largest ρ</th><th>margin 1 − ρ</th>"
+        f"<th>Jacobian by</th><th></th></tr>{''.join(rows)}</table>"
+    ]
+    lyapunov_rows = "".join(
+        f"<tr><td>{e(r['label'])}</td><td>{r['start_J']:.3g}</td><td>{r['end_J']:.3g}</td>"
+        f"<td>{r['largest_rise_J']:.2e}</td><td>{_verdict(r['non_increasing'])}</td></tr>"
+        for r in runs
+    )
+    parts.append(
+        "<h3>Lyapunov storage by simulation</h3><p>Each controller unforced (no patient) from "
+        "seeded starts: its storage V must never rise from one step to the next.</p>"
+        "<table><tr><th>run</th><th>V at the start (J)</th><th>V at the end (J)</th>"
+        f"<th>largest rise per step (J)</th><th></th></tr>{lyapunov_rows}</table>"
+    )
+    figure = document.get("figure")
+    if figure and (folder / figure).is_file():
+        parts.append(_figure(folder, figure, "Lyapunov storage V / V(0) of every run"))
+    return parts
 
 
 def _chapter_3_tables(folder: Path, result: dict) -> list[str]:

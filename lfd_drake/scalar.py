@@ -32,6 +32,10 @@ def sin(x):
     return math.sin(x) if type(x) is float else drake_math.sin(x)
 
 
+def tanh(x):
+    return math.tanh(x) if type(x) is float else drake_math.tanh(x)
+
+
 def as_vector(scalar_type, values):
     """``values`` (floats and ``scalar_type`` entries) as a vector a ``LeafSystem_[T]`` can
     store: unchanged for float, each float made a constant AutoDiffXd otherwise."""

@@ -86,6 +86,7 @@ def test_spreadsheet_log_learn_run_report(potential_run):
     page = (out / "index.html").read_text()
     assert page.count("data:image/png;base64,") == len(result["figures"]) == 3
     assert 'src="replay_release_A.html"' in page and "passed" in page
+    assert "Not checked for this run: <code>lfd-drake check CONFIG --out run</code>" in page
 
 
 def test_gmr_from_a_spreadsheet_log_runs_the_gap_game(tmp_path):
@@ -103,8 +104,19 @@ def test_gmr_from_a_spreadsheet_log_runs_the_gap_game(tmp_path):
     result = json.loads((out / "result.json").read_text())
     assert [t["kind"] for t in result["trials"]].count("demonstration") == 0
     assert result["learned_from"] == [str(logs)] and 1 <= result["chosen_k"] <= 4
+    # The stability check of the same experiment and model, written beside the run.
+    assert main(["check", str(config), "--model", str(model), "--out", str(out)]) == 0
+    stability = json.loads((out / "stability.json").read_text())
+    assert stability["stable"] and stability["lyapunov"]["non_increasing"]
     write_report(tmp_path)  # a folder of runs: an index linking each
     assert 'href="run/index.html"' in (tmp_path / "index.html").read_text()
+    page = (out / "index.html").read_text()
+    assert 'Stability (lfd-drake check): <span class="pass">passed</span>' in page
+    assert "assisted (TNVIC, position PID)" in page and "AutoDiffXd" in page
+    assert page.count("TNVIC start ") == 3 and 'alt="lyapunov_storage.png"' in page
+    (out / "stability.json").write_text("{}")
+    with pytest.raises(ReportError, match="not a stability file"):
+        write_report(out)
 
 
 def test_report_errors(tmp_path):

@@ -84,7 +84,8 @@ class BoundedPotential:
         return np.interp(u, self._levels, self._slopes, left=1.0, right=self._slopes[-1])
 
     def _shaped(self, u: float) -> tuple[float, float]:
-        """(ψ(u), ψ'(u)) at one level, in scalar arithmetic (a controller's query)."""
+        """(ψ(u), ψ'(u)) at one level, in scalar arithmetic (a controller's query; u may be
+        an AutoDiffXd)."""
         levels = self._levels_list
         if u <= levels[0]:
             return u, 1.0
@@ -100,6 +101,9 @@ class BoundedPotential:
     def potential_and_force(self, x):
         """U_b(x) and F_b(x) for ``x (n,)`` or ``(N, n)``."""
         potential, force = self.field.potential_and_force(x)
+        if hasattr(potential, "value"):  # AutoDiffXd: ψ and ψ' are piecewise smooth in u
+            shaped, slope = self._shaped(potential)
+            return shaped, force * slope
         if np.ndim(potential) == 0:
             shaped, slope = self._shaped(float(potential))
             return shaped, force * slope

@@ -73,3 +73,14 @@ class KernelAtOnePoint:
         nearest = max(float(x @ x) - float(largest) / self._scale, 0.0)
         self._last_key, self._last = key, (w, float(w.sum()), nearest)
         return self._last
+
+
+def weights_any_scalar(x, samples: NDArray[np.float64], sigma: float):
+    """(w ``(M,)`` with the nearest sample's weight 1, Σ w, the squared distance to the nearest
+    sample) at one ``x`` whose entries may be AutoDiffXd (scalar-converted controllers; slow,
+    used to linearise)."""
+    offsets = x[None, :] - samples
+    squared = (offsets * offsets).sum(axis=1)
+    nearest = min(squared, key=lambda v: v.value() if hasattr(v, "value") else v)
+    w = np.exp(-(squared - nearest) / (2.0 * sigma * sigma))
+    return w, w.sum(), nearest

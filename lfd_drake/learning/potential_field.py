@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
-from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
+from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights, weights_any_scalar
 
 
 @dataclass(frozen=True)
@@ -113,6 +113,8 @@ class PotentialField:
         """U(x) (5.9) and F_pot(x) = −∇U(x) (5.16) for ``x (n,)`` or ``(N, n)``."""
         if type(x) is np.ndarray and x.shape == self._one_point_shape and x.dtype == float:
             return self._at_one_point(x)  # a controller's query, as fast as it goes
+        if type(x) is np.ndarray and x.shape == self._one_point_shape and x.dtype == object:
+            return self._at_one_point_any_scalar(x)
         points, single = self._points(x)
         if single:
             return self._at_one_point(points[0])
@@ -158,6 +160,17 @@ class PotentialField:
             for i in range(n)
         ]
         return potential, np.array(force)
+
+    def _at_one_point_any_scalar(self, x):
+        """U and F_pot at one ``x`` of AutoDiffXd entries (a scalar-converted controller)."""
+        weights, total, _ = weights_any_scalar(x, self.samples, self.sigma)
+        weights = weights / total
+        offsets = x[None, :] - self.samples  # (M, n)
+        spring = np.array([k @ d for k, d in zip(self.stiffness, offsets, strict=True)])
+        u = self.u0 + 0.5 * (offsets * spring).sum(axis=1)
+        potential = weights @ u
+        gradient = weights @ spring - ((weights * (u - potential)) @ offsets) / self.sigma**2
+        return potential, -gradient
 
     def potential(self, x):
         return self.potential_and_force(x)[0]

@@ -7,8 +7,13 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake import scalar
 from lfd_drake.learning.arc_length import Demonstration
-from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
+from lfd_drake.learning.kernel import (
+    KernelAtOnePoint,
+    normalised_weights,
+    weights_any_scalar,
+)
 
 
 def transition(distance, lim: float):
@@ -41,7 +46,9 @@ class VelocityField:
         return cls(samples, velocities, sigma, lim, target)
 
     def desired_velocity(self, x) -> NDArray[np.float64]:
-        """ẋ_d for ``x (n,)`` or ``(N, n)``."""
+        """ẋ_d for ``x (n,)`` or ``(N, n)``; one ``x`` may hold AutoDiffXd entries."""
+        if np.ndim(x) == 1 and np.asarray(x).dtype == object:
+            return self._at_one_point_any_scalar(np.asarray(x))
         if np.ndim(x) == 1:
             return self._at_one_point(np.asarray(x, dtype=float))
         points = np.atleast_2d(np.asarray(x, dtype=float))
@@ -60,5 +67,16 @@ class VelocityField:
         # Π (5.19) in scalar arithmetic
         transition_value = 0.5 - 0.5 * math.tanh(
             6.0 * (math.sqrt(squared) - 0.5 * self.lim) / self.lim
+        )
+        return (transition_value * taper / total) * (weights @ self.velocities)
+
+    def _at_one_point_any_scalar(self, x):
+        """The same in any scalar (AutoDiffXd for a scalar-converted controller)."""
+        weights, total, squared = weights_any_scalar(x, self.samples, self.sigma)
+        offset = x - self.target
+        to_target = min(scalar.sqrt(offset @ offset) / self.lim, 1.0)
+        taper = to_target * to_target * (3.0 - 2.0 * to_target)
+        transition_value = 0.5 - 0.5 * scalar.tanh(
+            6.0 * (scalar.sqrt(squared) - 0.5 * self.lim) / self.lim
         )
         return (transition_value * taper / total) * (weights @ self.velocities)

@@ -9,78 +9,92 @@ resort, and the tank pays for whatever it removes.
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.learning.bounded_potential import BoundedPotential
+from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
 
-class PotentialFieldForce(LeafSystem):
-    """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs ``force``
-    F_pot (n), ``potential`` U(x) (1) and ``fault`` (1).
+@TemplateSystem.define("PotentialFieldForce_", T_list=SCALARS)
+def PotentialFieldForce_(T):
+    class Impl(LeafSystem_[T]):
+        """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs
+        ``force`` F_pot (n), ``potential`` U(x) (1) and ``fault`` (1).
 
-    ``field`` is anything with ``potential_and_force(x)`` and ``dimension`` (a learned
-    :class:`~lfd_drake.learning.potential_field.PotentialField` or its bounded form). While
-    ``sensor_fault`` is set, or the state is not finite, the force is zero (no assistance
-    energy injected) and ``fault`` = 1.
-    """
+        ``field`` is anything with ``potential_and_force(x)`` and ``dimension`` (a learned
+        :class:`~lfd_drake.learning.potential_field.PotentialField` or its bounded form).
+        While ``sensor_fault`` is set, or the state is not finite, the force is zero (no
+        assistance energy injected) and ``fault`` = 1. Scalar-convertible (float,
+        AutoDiffXd): the learned fields evaluate in either.
+        """
 
-    def __init__(self, field, limit: ForceLimit = ForceLimit()) -> None:
-        super().__init__()
-        self.field = field
-        self.limit = limit
-        n = field.dimension
-        self._n = n
-        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-        self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
-        state_only = {self.end_effector_state_port.ticket()}
-        # [U, F_pot (n)], a function of the position alone: computed once per step.
-        self._value_port = self.DeclareVectorOutputPort(
-            "potential_and_force", 1 + n, self._calc_value, prerequisites_of_calc=state_only
-        )
-        inputs = {self._value_port.cache_entry().ticket(), self.sensor_fault_port.ticket()}
-        self.force_port = self.DeclareVectorOutputPort(
-            "force", n, self._calc_force, prerequisites_of_calc=inputs
-        )
-        self.potential_port = self.DeclareVectorOutputPort(
-            "potential",
-            1,
-            lambda context, output: output.SetAtIndex(0, self._value_port.Eval(context)[0]),
-            prerequisites_of_calc={self._value_port.cache_entry().ticket()},
-        )
-        self.fault_port = self.DeclareVectorOutputPort(
-            "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
-        )
+        def _construct(self, field, limit: ForceLimit = ForceLimit(), converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self.field = field
+            self.limit = limit
+            n = field.dimension
+            self._n = n
+            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
+            self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
+            state_only = {self.end_effector_state_port.ticket()}
+            # [U, F_pot (n)], a function of the position alone: computed once per step.
+            self._value_port = self.DeclareVectorOutputPort(
+                "potential_and_force", 1 + n, self._calc_value, prerequisites_of_calc=state_only
+            )
+            inputs = {self._value_port.cache_entry().ticket(), self.sensor_fault_port.ticket()}
+            self.force_port = self.DeclareVectorOutputPort(
+                "force", n, self._calc_force, prerequisites_of_calc=inputs
+            )
+            self.potential_port = self.DeclareVectorOutputPort(
+                "potential",
+                1,
+                lambda context, output: output.SetAtIndex(0, self._value_port.Eval(context)[0]),
+                prerequisites_of_calc={self._value_port.cache_entry().ticket()},
+            )
+            self.fault_port = self.DeclareVectorOutputPort(
+                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
+            )
 
-    def set_field(self, field) -> None:
-        """Use ``field`` from the next evaluation on (live tuning of K_min, K_max), bounded as
-        the current one is; the stored energy U changes with it, which the passivity monitor
-        will see. Outputs already computed in a context keep their value until its state
-        changes (see :meth:`LiveTuning.advance`)."""
-        if field.dimension != self._n:
-            raise ValueError(f"the new field is {field.dimension}-D, this system is {self._n}-D")
-        if isinstance(self.field, BoundedPotential) and not isinstance(field, BoundedPotential):
-            field = self.field.reshaped(field)
-        self.field = field
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.field, other.limit, converter)
 
-    def _calc_value(self, context, output: BasicVector) -> None:
-        x = self.end_effector_state_port.Eval(context)[: self._n]
-        if not is_finite(x):
-            output.SetFromVector(np.zeros(1 + self._n))
-            return
-        potential, force = self.field.potential_and_force(x)
-        output.SetAtIndex(0, float(potential))
-        output.get_mutable_value()[1:] = force
+        def set_field(self, field) -> None:
+            """Use ``field`` from the next evaluation on (live tuning of K_min, K_max),
+            bounded as the current one is; the stored energy U changes with it, which the
+            passivity monitor will see. Outputs already computed in a context keep their
+            value until its state changes (see :meth:`LiveTuning.advance`)."""
+            if field.dimension != self._n:
+                raise ValueError(
+                    f"the new field is {field.dimension}-D, this system is {self._n}-D"
+                )
+            if isinstance(self.field, BoundedPotential) and not isinstance(field, BoundedPotential):
+                field = self.field.reshaped(field)
+            self.field = field
 
-    def _faulted(self, context) -> bool:
-        x = self.end_effector_state_port.Eval(context)[: self._n]
-        return self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(x)
+        def _calc_value(self, context, output) -> None:
+            x = self.end_effector_state_port.Eval(context)[: self._n]
+            if not is_finite(x):
+                output.SetFromVector(np.zeros(1 + self._n))
+                return
+            potential, force = self.field.potential_and_force(x)
+            output.SetFromVector(np.concatenate([[potential], force]))
 
-    def _calc_force(self, context, output: BasicVector) -> None:
-        if self._faulted(context):
-            output.SetFromVector(np.zeros(self._n))
-            return
-        output.SetFromVector(self.limit.clamp(self._value_port.Eval(context)[1:]))
+        def _faulted(self, context) -> bool:
+            x = self.end_effector_state_port.Eval(context)[: self._n]
+            return self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(x)
 
-    def _calc_fault(self, context, output: BasicVector) -> None:
-        output.SetAtIndex(0, 1.0 if self._faulted(context) else 0.0)
+        def _calc_force(self, context, output) -> None:
+            if self._faulted(context):
+                output.SetFromVector(np.zeros(self._n))
+                return
+            output.SetFromVector(self.limit.clamp(self._value_port.Eval(context)[1:]))
+
+        def _calc_fault(self, context, output) -> None:
+            output.SetAtIndex(0, 1.0 if self._faulted(context) else 0.0)
+
+    return Impl
+
+
+PotentialFieldForce = PotentialFieldForce_[None]

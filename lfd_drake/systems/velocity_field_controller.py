@@ -27,8 +27,10 @@ import operator
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
+from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
@@ -90,183 +92,208 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
     return alpha, beta, gamma
 
 
-class VelocityFieldController(LeafSystem):
-    """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
-    ``potential`` U(x) (1) and ``potential_force`` F_pot (n, as delivered); continuous state
-    S (the tank).
+@TemplateSystem.define("VelocityFieldController_", T_list=scalar.SCALARS)
+def VelocityFieldController_(T):
+    class Impl(LeafSystem_[T]):
+        """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
+        ``potential`` U(x) (1) and ``potential_force`` F_pot (n, as delivered); continuous state
+        S (the tank).
 
-    Outputs ``force`` F_vel (n), ``tank_level`` S (1), ``tank_flows`` [harvested, spent] (2,
-    W, over the last step), ``desired_velocity`` ẋ_d (n) and ``fault`` (1). F_vel is scaled
-    down so that |F_pot + F_vel| ≤ ``limit`` (the tank's flows use what was delivered). While
-    ``sensor_fault`` is set or the state is not finite, F_vel = −c_N ẋ (damping kept, on the
-    measured velocity's safe value), the tank is frozen and ``fault`` = 1.
-    """
+        Outputs ``force`` F_vel (n), ``tank_level`` S (1), ``tank_flows`` [harvested, spent] (2,
+        W, over the last step), ``desired_velocity`` ẋ_d (n) and ``fault`` (1). F_vel is scaled
+        down so that |F_pot + F_vel| ≤ ``limit`` (the tank's flows use what was delivered). While
+        ``sensor_fault`` is set or the state is not finite, F_vel = −c_N ẋ (damping kept, on the
+        measured velocity's safe value), the tank is frozen and ``fault`` = 1.
+        Scalar-convertible (float, AutoDiffXd).
+        """
 
-    def __init__(
-        self,
-        field: VelocityField,
-        parameters: TankParameters = TankParameters(),
-        limit: ForceLimit = ForceLimit(),
-        period: float = 1e-3,
-    ) -> None:
-        super().__init__()
-        if not (math.isfinite(period) and period > 0.0):
-            raise ValueError(f"period must be a finite time > 0 s, got {period}")
-        self.field, self.parameters, self.limit, self.period = field, parameters, limit, period
-        n = field.dimension
-        self._n = n
-        self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-        self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
-        self.potential_port = self.DeclareVectorInputPort("potential", 1)
-        self.potential_force_port = self.DeclareVectorInputPort("potential_force", n)
-        self._tank = self.DeclareContinuousState(BasicVector([parameters.initial_level]))
-        # The last step: x_k, F_D, F_γ, F_pot (n each), U_k, S_k, α_k, valid.
-        self._step = self.DeclareDiscreteState(4 * n + 4)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._record_step)
-        # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time.
-        inputs = {
-            self.end_effector_state_port.ticket(),
-            self.sensor_fault_port.ticket(),
-            self.potential_force_port.ticket(),
-            self.xc_ticket(),
-        }
-        self._terms_port = self.DeclareVectorOutputPort(
-            "terms", 4 * n + 1, self._calc_terms, prerequisites_of_calc=inputs
-        )
-        terms = {self._terms_port.cache_entry().ticket()}
-        self.force_port = self.DeclareVectorOutputPort(
-            "force",
-            n,
-            lambda c, o: o.SetFromVector(self._terms(c)[:n]),
-            prerequisites_of_calc=terms,
-        )
-        self.tank_level_port = self.DeclareVectorOutputPort(
-            "tank_level",
-            1,
-            lambda context, output: output.SetAtIndex(0, self._level(context)),
-            prerequisites_of_calc={self.xc_ticket()},
-        )
-        self.tank_flows_port = self.DeclareVectorOutputPort(
-            "tank_flows",
-            2,
-            lambda c, o: o.SetFromVector(self._flows(c)[:2]),
-            prerequisites_of_calc={
-                self.xd_ticket(),
+        def _construct(
+            self,
+            field: VelocityField,
+            parameters: TankParameters = TankParameters(),
+            limit: ForceLimit = ForceLimit(),
+            period: float = 1e-3,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            if not (math.isfinite(period) and period > 0.0):
+                raise ValueError(f"period must be a finite time > 0 s, got {period}")
+            self.field, self.parameters, self.limit, self.period = field, parameters, limit, period
+            n = field.dimension
+            self._n = n
+            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
+            self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
+            self.potential_port = self.DeclareVectorInputPort("potential", 1)
+            self.potential_force_port = self.DeclareVectorInputPort("potential_force", n)
+            self._tank = self.DeclareContinuousState(
+                BasicVector_[T](scalar.as_vector(T, [parameters.initial_level]))
+            )
+            # The last step: x_k, F_D, F_γ, F_pot (n each), U_k, S_k, α_k, valid.
+            self._step = self.DeclareDiscreteState(4 * n + 4)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._record_step)
+            # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time.
+            inputs = {
                 self.end_effector_state_port.ticket(),
                 self.sensor_fault_port.ticket(),
-                self.potential_port.ticket(),
-            },
-        )
-        self.desired_velocity_port = self.DeclareVectorOutputPort(
-            "desired_velocity",
-            n,
-            lambda c, o: o.SetFromVector(self._terms(c)[3 * n : 4 * n]),
-            prerequisites_of_calc=terms,
-        )
-        self.fault_port = self.DeclareVectorOutputPort(
-            "fault",
-            1,
-            lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]),
-            prerequisites_of_calc=terms,
-        )
+                self.potential_force_port.ticket(),
+                self.xc_ticket(),
+            }
+            self._terms_port = self.DeclareVectorOutputPort(
+                "terms", 4 * n + 1, self._calc_terms, prerequisites_of_calc=inputs
+            )
+            terms = {self._terms_port.cache_entry().ticket()}
+            self.force_port = self.DeclareVectorOutputPort(
+                "force",
+                n,
+                lambda c, o: o.SetFromVector(self._terms(c)[:n]),
+                prerequisites_of_calc=terms,
+            )
+            self.tank_level_port = self.DeclareVectorOutputPort(
+                "tank_level",
+                1,
+                lambda context, output: output.SetAtIndex(0, self._level(context)),
+                prerequisites_of_calc={self.xc_ticket()},
+            )
+            self.tank_flows_port = self.DeclareVectorOutputPort(
+                "tank_flows",
+                2,
+                lambda c, o: o.SetFromVector(self._flows(c)[:2]),
+                prerequisites_of_calc={
+                    self.xd_ticket(),
+                    self.end_effector_state_port.ticket(),
+                    self.sensor_fault_port.ticket(),
+                    self.potential_port.ticket(),
+                },
+            )
+            self.desired_velocity_port = self.DeclareVectorOutputPort(
+                "desired_velocity",
+                n,
+                lambda c, o: o.SetFromVector(self._terms(c)[3 * n : 4 * n]),
+                prerequisites_of_calc=terms,
+            )
+            self.fault_port = self.DeclareVectorOutputPort(
+                "fault",
+                1,
+                lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]),
+                prerequisites_of_calc=terms,
+            )
 
-    def set_parameters(self, parameters: TankParameters) -> None:
-        """Use ``parameters`` from the next evaluation on (live tuning of c_T, c_N …)."""
-        self.parameters = parameters
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self, other.field, other.parameters, other.limit, other.period, converter
+            )
 
-    def set_initial_level(self, context, level: float) -> None:
-        context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
+        def set_parameters(self, parameters: TankParameters) -> None:
+            """Use ``parameters`` from the next evaluation on (live tuning of c_T, c_N …)."""
+            self.parameters = parameters
 
-    def _level(self, context) -> float:
-        return context.get_continuous_state_vector().GetAtIndex(0)
+        def set_initial_level(self, context, level: float) -> None:
+            context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
 
-    def _terms(self, context):
-        return self._terms_port.Eval(context)
+        def _level(self, context) -> float:
+            return context.get_continuous_state_vector().GetAtIndex(0)
 
-    def _calc_terms(self, context, output: BasicVector) -> None:
-        n, p = self._n, self.parameters
-        state = self.end_effector_state_port.Eval(context)
-        faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
-        if faulted:
-            velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
-            damping = -p.normal_damping * velocity
-            damping *= self._budget_scale(damping, context)
-            output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
-            return
-        damped, tracking, desired = self._nominal(state, self._level(context))
-        scale = self._budget_scale(damped + tracking, context)
-        damped, tracking = scale * damped, scale * tracking
-        output.SetFromVector(np.concatenate([damped + tracking, damped, tracking, desired, [0.0]]))
+        def _terms(self, context):
+            return self._terms_port.Eval(context)
 
-    def _budget_scale(self, force, context) -> float:
-        """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit − |F_pot|)."""
-        potential = self.potential_force_port.Eval(context)
-        budget = max(self.limit.max_norm - math.sqrt(float(potential @ potential)), 0.0)
-        norm = math.sqrt(float(force @ force))
-        return budget / norm if norm > budget else 1.0
+        def _calc_terms(self, context, output) -> None:
+            n, p = self._n, self.parameters
+            state = self.end_effector_state_port.Eval(context)
+            faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
+            if faulted:
+                velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
+                damping = -p.normal_damping * velocity
+                damping *= self._budget_scale(damping, context)
+                output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
+                return
+            damped, tracking, desired = self._nominal(state, self._level(context))
+            scale = self._budget_scale(damped + tracking, context)
+            damped, tracking = scale * damped, scale * tracking
+            output.SetFromVector(
+                np.concatenate([damped + tracking, damped, tracking, desired, [0.0]])
+            )
 
-    def _nominal(self, state, level: float):
-        """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
-        # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
-        p, n = self.parameters, self._n
-        desired = self.field.desired_velocity(state[:n])
-        velocity, wanted = state[n:].tolist(), desired.tolist()
-        speed = math.sqrt(sum(d * d for d in wanted))
-        # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
-        extra = _step(speed, 0.0, p.speed_band) * (p.tangential_damping - p.normal_damping)
-        tangent = [d / speed for d in wanted] if speed > 0.0 else [0.0] * n
-        along = sum(map(operator.mul, tangent, velocity))
-        damped = [
-            -(p.normal_damping * v + extra * along * t)
-            for v, t in zip(velocity, tangent, strict=True)
-        ]
-        z = sum(map(operator.mul, velocity, wanted))
-        _, _, gamma = tank_gains(level, z, p)
-        # D ẋ_d = c_T ẋ_d where the blend is complete; the blend keeps D ẋ_d consistent.
-        tracking = gamma * (p.normal_damping + extra)
-        return np.array(damped), np.array([tracking * d for d in wanted]), desired
+        def _budget_scale(self, force, context) -> float:
+            """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit −
+            |F_pot|)."""
+            potential = self.potential_force_port.Eval(context)
+            budget = max(self.limit.max_norm - scalar.sqrt(potential @ potential), 0.0)
+            norm = scalar.sqrt(force @ force)
+            return budget / norm if norm > budget else 1.0
 
-    def _record_step(self, context, discrete_state) -> None:
-        """At each plant step: x_k and the forces delivered over the step, U_k, S_k, α(S_k)."""
-        n, p = self._n, self.parameters
-        terms = self._terms(context)
-        level = self._level(context)
-        alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)  # (5.25)
-        potential_force = self.potential_force_port.Eval(context)
-        record = np.concatenate(
-            [
-                self.end_effector_state_port.Eval(context)[:n],
-                terms[n : 3 * n],
-                potential_force,
-                [self.potential_port.Eval(context)[0], level, alpha, 1.0 - terms[4 * n]],
+        def _nominal(self, state, level: float):
+            """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
+            # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
+            p, n = self.parameters, self._n
+            desired = self.field.desired_velocity(state[:n])
+            velocity, wanted = state[n:].tolist(), desired.tolist()
+            speed = scalar.sqrt(sum(d * d for d in wanted))
+            # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
+            extra = _step(speed, 0.0, p.speed_band) * (p.tangential_damping - p.normal_damping)
+            tangent = [d / speed for d in wanted] if speed > 0.0 else [0.0] * n
+            along = sum(map(operator.mul, tangent, velocity))
+            damped = [
+                -(p.normal_damping * v + extra * along * t)
+                for v, t in zip(velocity, tangent, strict=True)
             ]
-        )
-        if not is_finite(record):
-            record = np.zeros(4 * n + 4)  # not valid: no flow over this step
-        discrete_state.set_value(self._step, record)
+            z = sum(map(operator.mul, velocity, wanted))
+            _, _, gamma = tank_gains(level, z, p)
+            # D ẋ_d = c_T ẋ_d where the blend is complete; the blend keeps D ẋ_d consistent.
+            tracking = gamma * (p.normal_damping + extra)
+            return np.array(damped), np.array([tracking * d for d in wanted]), desired
 
-    def _flows(self, context) -> tuple[float, float, float]:
-        """(α·harvested, spent, Ṡ) over the current plant step, in W (see the module note)."""
-        n, p = self._n, self.parameters
-        record = context.get_discrete_state(self._step).value().tolist()
-        x_k = record[:n]
-        dissipative, tracking = record[n : 2 * n], record[2 * n : 3 * n]
-        potential_force = record[3 * n : 4 * n]
-        u_k, level, alpha, valid = record[4 * n :]
-        state = self.end_effector_state_port.Eval(context)
-        if valid == 0.0 or self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state):
-            return 0.0, 0.0, 0.0
-        dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
-        e_d = -sum(map(operator.mul, dissipative, dx))
-        e_t = sum(map(operator.mul, tracking, dx))
-        e_p = (
-            self.potential_port.Eval(context)[0] - u_k + sum(map(operator.mul, potential_force, dx))
-        )
-        gain = max(e_d, 0.0) + max(-e_t, 0.0) + max(-e_p, 0.0)
-        cost = max(-e_d, 0.0) + max(e_t, 0.0) + max(e_p, 0.0)
-        change = min(max(alpha * gain - cost, -level), p.capacity - level)
-        h = self.period
-        return alpha * gain / h, cost / h, change / h
+        def _record_step(self, context, discrete_state) -> None:
+            """At each plant step: x_k and the forces delivered over the step, U_k, S_k, α(S_k)."""
+            n, p = self._n, self.parameters
+            terms = self._terms(context)
+            level = self._level(context)
+            alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)  # (5.25)
+            potential_force = self.potential_force_port.Eval(context)
+            record = np.concatenate(
+                [
+                    self.end_effector_state_port.Eval(context)[:n],
+                    terms[n : 3 * n],
+                    potential_force,
+                    [self.potential_port.Eval(context)[0], level, alpha, 1.0 - terms[4 * n]],
+                ]
+            )
+            if not is_finite(record):
+                record = np.zeros(4 * n + 4)  # not valid: no flow over this step
+            discrete_state.set_value(self._step, record)
 
-    def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
-        derivatives.get_mutable_vector().SetAtIndex(0, self._flows(context)[2])
+        def _flows(self, context) -> tuple[float, float, float]:
+            """(α·harvested, spent, Ṡ) over the current plant step, in W (see the module note)."""
+            n, p = self._n, self.parameters
+            record = context.get_discrete_state(self._step).CopyToVector().tolist()
+            x_k = record[:n]
+            dissipative, tracking = record[n : 2 * n], record[2 * n : 3 * n]
+            potential_force = record[3 * n : 4 * n]
+            u_k, level, alpha, valid = record[4 * n :]
+            state = self.end_effector_state_port.Eval(context)
+            if (
+                valid == 0.0
+                or self.sensor_fault_port.Eval(context)[0] != 0.0
+                or not is_finite(state)
+            ):
+                return 0.0, 0.0, 0.0
+            dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
+            e_d = -sum(map(operator.mul, dissipative, dx))
+            e_t = sum(map(operator.mul, tracking, dx))
+            e_p = (
+                self.potential_port.Eval(context)[0]
+                - u_k
+                + sum(map(operator.mul, potential_force, dx))
+            )
+            gain = max(e_d, 0.0) + max(-e_t, 0.0) + max(-e_p, 0.0)
+            cost = max(-e_d, 0.0) + max(e_t, 0.0) + max(e_p, 0.0)
+            change = min(max(alpha * gain - cost, -level), p.capacity - level)
+            h = self.period
+            return alpha * gain / h, cost / h, change / h
+
+        def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
+            derivatives.get_mutable_vector().SetAtIndex(0, self._flows(context)[2])
+
+    return Impl
+
+
+VelocityFieldController = VelocityFieldController_[None]

@@ -8,6 +8,7 @@ from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, Ini
 from pydrake.multibody.plant import MultibodyPlant
 from synthetic import straight_reach_gmr
 
+from lfd_drake.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
@@ -22,6 +23,7 @@ from lfd_drake.systems.humans import (
     WorstCasePatient,
 )
 from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.potential_field_force import PotentialFieldForce
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
@@ -30,20 +32,28 @@ from lfd_drake.systems.tangential_normal_impedance import (
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 from lfd_drake.systems.teleoperation import DirectForceReflection, MasterToSlave
 from lfd_drake.systems.tnvic import Tnvic
+from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
 
 NEVER = -1e9
 
 
 def _evaluate(system, inputs: dict, state, t, scalar=float):
-    """[the discrete update of state group 0 (when there is one); every output]."""
+    """[the discrete update of state group 0 (when there is one); the time derivatives (when
+    there is continuous state, which then ends ``state``); every output]."""
     context = system.CreateDefaultContext()
     context.SetTime(t if scalar is float else AutoDiffXd(t))
     for name, value in inputs.items():
         system.GetInputPort(name).FixValue(context, value)
     parts = []
-    if state is not None:
+    continuous = context.num_continuous_states()
+    if continuous:
+        context.SetContinuousState(state[-continuous:])
+        state = state[:-continuous]
+    if state is not None and len(state):
         context.SetDiscreteState(0, state)
         parts.append(system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector())
+    if continuous:
+        parts.append(system.EvalTimeDerivatives(context).CopyToVector())
     parts += [system.get_output_port(i).Eval(context) for i in range(system.num_output_ports())]
     return np.concatenate(parts)
 
@@ -210,3 +220,42 @@ def test_pick_and_place_monitor_is_logic():
     assert expected[0] == 1.0  # the coil is energised in A
     update = ExtractGradient(result)[:3]  # the next state; the outputs copy the current one
     assert np.all(update[np.isfinite(update)] == 0.0)
+
+
+@pytest.fixture(scope="module")
+def fields():
+    return learned_fields()
+
+
+def _near_the_path(potential, velocity_along=(0.03, 0.01)):
+    x = potential.samples[30] + np.array([0.003, -0.002])
+    return np.concatenate([x, velocity_along])
+
+
+def test_potential_field_force(fields):
+    """F_b = ψ'(U) F_pot of the learned, bounded field; its derivative is −∇²U_b."""
+    potential, _ = fields
+    system = PotentialFieldForce(potential)
+    state = _near_the_path(potential)
+    drake = check_derivatives(system, {"end_effector_state": state, "sensor_fault": [0.0]})
+    force_rows = drake[1:3, :2]  # ∂F/∂x (the value port [U, F] comes first)
+    np.testing.assert_allclose(force_rows, force_rows.T, rtol=1e-6, atol=1e-9)  # a Hessian
+
+
+@pytest.mark.parametrize("level", [19.98, 10.0, 0.02])  # nearly full, half, nearly empty
+def test_velocity_field_controller(fields, level):
+    """F_vel, the per-step record and the tank's rate (continuous state), against finite
+    differences, with the tank in its full switch band, half full and in its empty band."""
+    potential, velocity = fields
+    tank = TankParameters(capacity=20.0, initial_level=min(level, 20.0))
+    system = VelocityFieldController(velocity, tank)
+    state = _near_the_path(potential)
+    x_k = state[:2] - 1e-3 * state[2:]
+    record = np.concatenate([x_k, [-0.6, -0.2], [0.5, 0.1], [1.0, -2.0], [0.01, level, 1.0, 1.0]])
+    inputs = {
+        "end_effector_state": state,
+        "sensor_fault": [0.0],
+        "potential": [0.0105],
+        "potential_force": [1.0, -2.0],
+    }
+    check_derivatives(system, inputs, np.concatenate([record, [level]]))
