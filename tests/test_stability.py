@@ -276,6 +276,18 @@ def _reference(config, waypoints):
     )
 
 
+def _ch5_release_right(probe):
+    from lfd_drake.scenarios import ch5_fields as ch5
+    from lfd_drake.scenarios.field_assistance import bounded_field
+
+    config = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")[0]
+    (trial,) = [t for t in config.trials if t.name == "release_right"]
+    fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
+    potential = bounded_field(fields.potential, config.safety)
+    rng = np.random.default_rng(0)
+    return ch5.simulate_assistance(config, trial, fields, rng, potential=potential, probe=probe)
+
+
 EXPERIMENT_LOOPS = {
     "ch3 child alone": lambda probe: ch3.simulate_trial(
         _ch3_config(), "x", "child_alone", probe=probe
@@ -311,14 +323,16 @@ EXPERIMENT_LOOPS = {
         gmr_source=(straight_reach_gmr(), (0.0, 11.0)),
         probe=probe,
     ),
+    "ch5 assisted (fields, tank, monitors)": _ch5_release_right,
 }
 
 
 @pytest.mark.parametrize("loop", EXPERIMENT_LOOPS)
 def test_drake_autodiff_step_map_matches_finite_differences_on_the_experiments(loop):
-    """The shipped chapter 3 and 4 Diagrams convert to AutoDiffXd whole (plant, humans,
-    adapters, GMR source, T–N impedance or TNVIC, PIDs with their continuous integrals,
-    loggers), and Drake's derivative of one step equals the finite-difference one."""
+    """The shipped Diagrams convert to AutoDiffXd whole (plant, humans, adapters, GMR source,
+    T–N impedance or TNVIC, PIDs with their continuous integrals, the learned fields and the
+    tank, monitors, loggers), and Drake's derivative of one step equals the finite-difference
+    one."""
     drake, ours, names = _jacobians_along(EXPERIMENT_LOOPS[loop])
     keep = loop_states(drake)
     np.testing.assert_array_equal(loop_states(ours), keep)
@@ -326,9 +340,10 @@ def test_drake_autodiff_step_map_matches_finite_differences_on_the_experiments(l
     np.testing.assert_allclose(ours, drake, atol=1e-5 * max(1.0, np.abs(drake).max()))
     assert np.abs(drake - np.eye(len(keep))).max() > 1e-3  # a real coupling
     # The controllers' own states are in the loop, not only the plant's.
-    if "assisted" in loop:
-        controller = "tnvic" if "TNVIC" in loop else "tangential_normal_impedance"
-        assert any(names[i].startswith(controller) for i in keep)
+    controller = {"TNVIC": "tnvic", "T–N": "tangential_normal_impedance"}
+    for word, system in controller.items():
+        if word in loop:
+            assert any(names[i].startswith(system) for i in keep)
 
 
 @pytest.mark.slow
@@ -349,7 +364,7 @@ def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
     methods = {m.loop.split(" (")[0]: m.parameters["jacobian"] for m in modes}
     assert methods == {
         "demonstration": "AutoDiffXd",
-        "assisted release_right": "finite differences",
+        "assisted release_right": "AutoDiffXd",
     }
     text, ok = check.lyapunov_report(storages)
     assert ok and "fields and tank, release_right" in text

@@ -15,94 +15,117 @@ from collections.abc import Callable
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
+from lfd_drake.scalar import SCALARS, as_vector, value
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.task_space import FrameKinematics
 
 _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 
 
-class PassivityMonitor(LeafSystem):
-    """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
-    effector whose ``kinematics`` are given) and ``tank_level`` S (1); ``potential(x)`` gives
-    U at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
-    ``storage_terms`` = [kinetic energy, U, S] (J) at the last plant step, updated every
-    ``period`` (the plant's step)."""
+@TemplateSystem.define("PassivityMonitor_", T_list=SCALARS)
+def PassivityMonitor_(T):
+    class Impl(LeafSystem_[T]):
+        """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
+        effector whose ``kinematics`` are given) and ``tank_level`` S (1); ``potential(x)`` gives
+        U at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
+        ``storage_terms`` = [kinetic energy, U, S] (J) at the last plant step, updated every
+        ``period`` (the plant's step). Scalar-convertible: a monitor, it books values (its
+        state carries no derivative and feeds nothing back)."""
 
-    def __init__(
-        self,
-        plant: MultibodyPlant,
-        kinematics: FrameKinematics,
-        potential: Callable[[np.ndarray], float],
-        period: float,
-    ) -> None:
-        super().__init__()
-        self._plant = plant
-        self._plant_context = plant.CreateDefaultContext()
-        self._kinematics, self._potential = kinematics, potential
-        nq, nv = plant.num_positions(), plant.num_velocities()
-        self._nq = nq
-        self.plant_state_port = self.DeclareVectorInputPort(
-            "plant_state", plant.num_multibody_states()
-        )
-        self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
-        self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
-        # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
-        self._state = self.DeclareDiscreteState(_Q + nq + nv)
-        self.DeclareInitializationDiscreteUpdateEvent(self._start)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        self.energy_port = declare_state_slice_output(self, "energy", self._state, slice(0, 3))
-        self.storage_terms_port = declare_state_slice_output(
-            self, "storage_terms", self._state, slice(4, 7)
-        )
+        def _construct(
+            self,
+            plant: MultibodyPlant,
+            kinematics: FrameKinematics,
+            potential: Callable[[np.ndarray], float],
+            period: float,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._plant, self.period = plant, period
+            self._plant_context = plant.CreateDefaultContext()
+            self._kinematics, self._potential = kinematics, potential
+            nq, nv = plant.num_positions(), plant.num_velocities()
+            self._nq = nq
+            self.plant_state_port = self.DeclareVectorInputPort(
+                "plant_state", plant.num_multibody_states()
+            )
+            self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
+            self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
+            # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
+            self._state = self.DeclareDiscreteState(_Q + nq + nv)
+            self.DeclareInitializationDiscreteUpdateEvent(self._start)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            self.energy_port = declare_state_slice_output(self, "energy", self._state, slice(0, 3))
+            self.storage_terms_port = declare_state_slice_output(
+                self, "storage_terms", self._state, slice(4, 7)
+            )
 
-    def storage_terms(self, context) -> list[float]:
-        """[kinetic energy, U, S] at the context's instant; V is their sum."""
-        state = self.plant_state_port.Eval(context)
-        self._plant.SetPositionsAndVelocities(self._plant_context, state)
-        kinetic = self._plant.CalcKineticEnergy(self._plant_context)
-        position = self._kinematics.at(state)[0]
-        return [
-            float(kinetic),
-            float(self._potential(position)),
-            float(self.tank_level_port.Eval(context)[0]),
-        ]
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self,
+                other._plant,
+                other._kinematics,
+                other._potential,
+                other.period,
+                converter=converter,
+            )
 
-    def _torque(self, context, state) -> np.ndarray:
-        jacobian = self._kinematics.at(state)[1]
-        return jacobian.T @ self.port_force_port.Eval(context)
+        def _values(self, port, context) -> np.ndarray:
+            values = port.Eval(context)
+            return values if T is float else np.array([value(v) for v in values])
 
-    def _start(self, context, discrete_state) -> None:
-        state = self.plant_state_port.Eval(context)
-        terms = self.storage_terms(context)
-        storage = sum(terms)
-        discrete_state.set_value(
-            self._state,
-            np.concatenate(
+        def storage_terms(self, context) -> list[float]:
+            """[kinetic energy, U, S] at the context's instant; V is their sum."""
+            state = self._values(self.plant_state_port, context)
+            self._plant.SetPositionsAndVelocities(self._plant_context, state)
+            kinetic = self._plant.CalcKineticEnergy(self._plant_context)
+            position = self._kinematics.at(state)[0]
+            return [
+                float(kinetic),
+                float(self._potential(position)),
+                float(value(self.tank_level_port.Eval(context)[0])),
+            ]
+
+        def _torque(self, context, state) -> np.ndarray:
+            jacobian = self._kinematics.at(state)[1]
+            return jacobian.T @ self._values(self.port_force_port, context)
+
+        def _start(self, context, discrete_state) -> None:
+            state = self._values(self.plant_state_port, context)
+            terms = self.storage_terms(context)
+            storage = sum(terms)
+            values = np.concatenate(
                 [
                     [storage, 0.0, 0.0, storage, *terms],
                     state[: self._nq],
                     self._torque(context, state),
                 ]
-            ),
-        )
+            )
+            discrete_state.set_value(self._state, as_vector(T, values))
 
-    def _update(self, context, discrete_state) -> None:
-        previous = context.get_discrete_state(self._state).value()
-        nq = self._nq
-        state = self.plant_state_port.Eval(context)
-        q = state[:nq]
-        work = previous[1] + float(previous[_Q + nq :] @ (q - previous[_Q : _Q + nq]))
-        terms = self.storage_terms(context)
-        storage, initial = sum(terms), previous[3]
-        discrete_state.set_value(
-            self._state,
-            np.concatenate(
+        def _update(self, context, discrete_state) -> None:
+            previous = context.get_discrete_state(self._state).CopyToVector()
+            if T is not float:
+                previous = np.array([value(v) for v in previous])
+            nq = self._nq
+            state = self._values(self.plant_state_port, context)
+            q = state[:nq]
+            work = previous[1] + float(previous[_Q + nq :] @ (q - previous[_Q : _Q + nq]))
+            terms = self.storage_terms(context)
+            storage, initial = sum(terms), previous[3]
+            values = np.concatenate(
                 [
                     [storage, work, work - (storage - initial), initial, *terms],
                     q,
                     self._torque(context, state),
                 ]
-            ),
-        )
+            )
+            discrete_state.set_value(self._state, as_vector(T, values))
+
+    return Impl
+
+
+PassivityMonitor = PassivityMonitor_[None]

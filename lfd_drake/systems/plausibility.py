@@ -14,8 +14,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
 
+from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety import NEVER, held_fault
 
 
@@ -55,78 +57,99 @@ class ReadingBounds:
         return cls((-sensor_range,) * dimension, (sensor_range,) * dimension, (True,) * dimension)
 
 
-class PlausibleReading(LeafSystem):
-    """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
-    ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
-    state, updated every ``period``: the last plausible reading and the time of the last
-    implausible one."""
+@TemplateSystem.define("PlausibleReading_", T_list=SCALARS)
+def PlausibleReading_(T):
+    class Impl(LeafSystem_[T]):
+        """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
+        ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
+        state, updated every ``period``: the last plausible reading and the time of the last
+        implausible one. Scalar-convertible: a plausible reading passes with its derivative.
+        """
 
-    def __init__(self, bounds: ReadingBounds, hold_time: float = 0.05, period: float = 1e-3):
-        super().__init__()
-        if not (math.isfinite(hold_time) and hold_time >= 0.0):
-            raise ValueError(f"hold_time must be a finite number ≥ 0 s, got {hold_time}")
-        self.bounds, self.hold_time = bounds, float(hold_time)
-        n = len(bounds.lower)
-        self._n = n
-        self._checks = list(
-            zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
-        )
-        self.measured_port = self.DeclareVectorInputPort("measured", n)
-        # State: last plausible reading (n), time of the last implausible sample.
-        self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
-        self.DeclareInitializationDiscreteUpdateEvent(self._start)
-        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-        inputs = {self.measured_port.ticket(), self.xd_ticket()}
-        self.reading_port = self.DeclareVectorOutputPort(
-            "reading", n, self._calc_reading, prerequisites_of_calc=inputs
-        )
-        self.fault_port = self.DeclareVectorOutputPort(
-            "fault", 1, self._calc_fault, prerequisites_of_calc=inputs | {self.time_ticket()}
-        )
-        self.implausible_port = self.DeclareVectorOutputPort(
-            "implausible",
-            n,
-            lambda context, output: output.SetFromVector(
-                [0.0 if ok else 1.0 for ok in self._plausible(self.measured_port.Eval(context))]
-            ),
-            prerequisites_of_calc={self.measured_port.ticket()},
-        )
+        def _construct(
+            self,
+            bounds: ReadingBounds,
+            hold_time: float = 0.05,
+            period: float = 1e-3,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            if not (math.isfinite(hold_time) and hold_time >= 0.0):
+                raise ValueError(f"hold_time must be a finite number ≥ 0 s, got {hold_time}")
+            self.bounds, self.hold_time, self.period = bounds, float(hold_time), period
+            n = len(bounds.lower)
+            self._n = n
+            self._checks = list(
+                zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
+            )
+            self.measured_port = self.DeclareVectorInputPort("measured", n)
+            # State: last plausible reading (n), time of the last implausible sample.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
+            self.DeclareInitializationDiscreteUpdateEvent(self._start)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            inputs = {self.measured_port.ticket(), self.xd_ticket()}
+            self.reading_port = self.DeclareVectorOutputPort(
+                "reading", n, self._calc_reading, prerequisites_of_calc=inputs
+            )
+            self.fault_port = self.DeclareVectorOutputPort(
+                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs | {self.time_ticket()}
+            )
+            self.implausible_port = self.DeclareVectorOutputPort(
+                "implausible",
+                n,
+                lambda context, output: output.SetFromVector(
+                    [0.0 if ok else 1.0 for ok in self._plausible(self.measured_port.Eval(context))]
+                ),
+                prerequisites_of_calc={self.measured_port.ticket()},
+            )
 
-    def _plausible(self, values) -> list[bool]:
-        # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
-        return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.bounds, other.hold_time, other.period, converter=converter)
 
-    def _safe(self, values, plausible, last) -> list[float]:
-        return [
-            v if ok else (0.0 if zero else held)
-            for v, ok, held, (_, _, zero) in zip(values, plausible, last, self._checks, strict=True)
-        ]
+        def _plausible(self, values) -> list[bool]:
+            # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
+            return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
 
-    def _start(self, context, discrete_state) -> None:
-        values = self.measured_port.Eval(context).tolist()
-        plausible = self._plausible(values)
-        state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
-        discrete_state.set_value(
-            self._state, [*state, NEVER if all(plausible) else context.get_time()]
-        )
+        def _safe(self, values, plausible, last) -> list[float]:
+            return [
+                v if ok else (0.0 if zero else held)
+                for v, ok, held, (_, _, zero) in zip(
+                    values, plausible, last, self._checks, strict=True
+                )
+            ]
 
-    def _update(self, context, discrete_state) -> None:
-        values = self.measured_port.Eval(context).tolist()
-        state = context.get_discrete_state(self._state).value().tolist()
-        plausible = self._plausible(values)
-        _, last_bad = held_fault(not all(plausible), context.get_time(), state[-1], self.hold_time)
-        held = self._safe(values, plausible, state[: self._n])
-        discrete_state.set_value(self._state, [*held, last_bad])
+        def _start(self, context, discrete_state) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            plausible = self._plausible(values)
+            state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
+            discrete_state.set_value(
+                self._state, [*state, NEVER if all(plausible) else context.get_time()]
+            )
 
-    def _calc_reading(self, context, output: BasicVector) -> None:
-        values = self.measured_port.Eval(context).tolist()
-        last = context.get_discrete_state(self._state).value().tolist()[: self._n]
-        output.SetFromVector(self._safe(values, self._plausible(values), last))
+        def _update(self, context, discrete_state) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            state = context.get_discrete_state(self._state).CopyToVector().tolist()
+            plausible = self._plausible(values)
+            _, last_bad = held_fault(
+                not all(plausible), context.get_time(), state[-1], self.hold_time
+            )
+            held = self._safe(values, plausible, state[: self._n])
+            discrete_state.set_value(self._state, [*held, last_bad])
 
-    def _calc_fault(self, context, output: BasicVector) -> None:
-        values = self.measured_port.Eval(context).tolist()
-        last_bad = context.get_discrete_state(self._state).GetAtIndex(self._n)
-        faulted, _ = held_fault(
-            not all(self._plausible(values)), context.get_time(), last_bad, self.hold_time
-        )
-        output.SetAtIndex(0, 1.0 if faulted else 0.0)
+        def _calc_reading(self, context, output) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            last = context.get_discrete_state(self._state).CopyToVector().tolist()[: self._n]
+            output.SetFromVector(self._safe(values, self._plausible(values), last))
+
+        def _calc_fault(self, context, output) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            last_bad = context.get_discrete_state(self._state).GetAtIndex(self._n)
+            faulted, _ = held_fault(
+                not all(self._plausible(values)), context.get_time(), last_bad, self.hold_time
+            )
+            output.SetAtIndex(0, 1.0 if faulted else 0.0)
+
+    return Impl
+
+
+PlausibleReading = PlausibleReading_[None]
