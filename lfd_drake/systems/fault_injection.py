@@ -10,7 +10,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from lfd_drake.scalar import SCALARS
+from lfd_drake.scalar import value as value_of
 
 SIGNALS = ("end_effector_position", "end_effector_velocity", "patient_force")
 
@@ -34,31 +38,44 @@ class SignalFault:
             raise ValueError(f"duration must be a finite time > 0 s, got {self.duration}")
 
 
-class FaultInjection(LeafSystem):
-    """Input ``true`` (n); output ``measured`` (n): the true signal, with each fault's
-    ``components`` (a slice) replaced by its value while it lasts."""
+@TemplateSystem.define("FaultInjection_", T_list=SCALARS)
+def FaultInjection_(T):
+    class Impl(LeafSystem_[T]):
+        """Input ``true`` (n); output ``measured`` (n): the true signal, with each fault's
+        ``components`` (a slice) replaced by its value while it lasts. Scalar-convertible."""
 
-    def __init__(self, size: int, faults: list[tuple[SignalFault, slice]]) -> None:
-        super().__init__()
-        self._faults = [
-            (fault.start, fault.start + fault.duration, components, fault.value)
-            for fault, components in faults
-        ]
-        self.true_port = self.DeclareVectorInputPort("true", size)
-        self.measured_port = self.DeclareVectorOutputPort(
-            "measured",
-            size,
-            self._calc,
-            prerequisites_of_calc={self.true_port.ticket(), self.time_ticket()},
-        )
+        def _construct(
+            self, size: int, faults: list[tuple[SignalFault, slice]], converter=None
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._size, self._given = size, list(faults)
+            self._faults = [
+                (fault.start, fault.start + fault.duration, components, fault.value)
+                for fault, components in faults
+            ]
+            self.true_port = self.DeclareVectorInputPort("true", size)
+            self.measured_port = self.DeclareVectorOutputPort(
+                "measured",
+                size,
+                self._calc,
+                prerequisites_of_calc={self.true_port.ticket(), self.time_ticket()},
+            )
 
-    def _calc(self, context, output: BasicVector) -> None:
-        values = self.true_port.Eval(context).copy()
-        t = context.get_time()
-        for start, end, components, value in self._faults:
-            if start <= t < end:
-                values[components] = value
-        output.SetFromVector(values)
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other._size, other._given, converter=converter)
+
+        def _calc(self, context, output) -> None:
+            values = self.true_port.Eval(context).copy()
+            t = value_of(context.get_time())
+            for start, end, components, value in self._faults:
+                if start <= t < end:
+                    values[components] = value
+            output.SetFromVector(values)
+
+    return Impl
+
+
+FaultInjection = FaultInjection_[None]
 
 
 def faulted_reading(builder, true_port, faults, components: dict[str, slice], name: str):

@@ -12,6 +12,7 @@ from lfd_drake.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
+from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -23,6 +24,7 @@ from lfd_drake.systems.humans import (
     WorstCasePatient,
 )
 from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.potential_field_force import PotentialFieldForce
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.tangential_normal_impedance import (
@@ -259,3 +261,16 @@ def test_velocity_field_controller(fields, level):
         "potential_force": [1.0, -2.0],
     }
     check_derivatives(system, inputs, np.concatenate([record, [level]]))
+
+
+def test_plausible_reading_passes_a_plausible_reading_with_its_derivative():
+    guard = PlausibleReading(ReadingBounds.end_effector_state((-0.3, -0.2), (0.3, 0.2), 2.0))
+    drake = check_derivatives(guard, {"measured": STATE}, [*STATE, NEVER])
+    np.testing.assert_array_equal(drake[:4, :4], np.eye(4))  # the held reading is this one
+
+
+def test_fault_injection_replaces_the_faulted_components():
+    fault = SignalFault("end_effector_velocity", 0.1, 0.2, 5.0)
+    injection = FaultInjection(4, [(fault, slice(2, 4))])
+    drake = check_derivatives(injection, {"true": STATE}, t=0.15)
+    np.testing.assert_array_equal(drake, np.diag([1.0, 1.0, 0.0, 0.0]))
