@@ -1,4 +1,4 @@
-"""Lyapunov storages checked by simulation, as the thesis argues stability (docs §4, §5, §8).
+"""Lyapunov storages checked by simulation, as the thesis argues stability (docs §4, §5, §6.5).
 
 Each controller is simulated unforced (no patient) from seeded starts away from its target,
 and its storage V is recorded at every update:

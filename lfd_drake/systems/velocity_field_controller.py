@@ -77,7 +77,7 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
     The tank cannot pay when empty and Z ≥ 0, nor store when full and Z ≤ −``power_band``;
     each switch is smoothed over ``power_band`` on its own side of Z = 0. The corrected γ is
     1 but where the tank cannot pay (there γ = β): γ never rises with Z, so the switching adds
-    no negative damping to the loop (docs/passivity_and_safety.md, "Smoothed switches").
+    no negative damping to the loop (docs §6.4).
     """
     alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)
     empty = 1.0 - _step(level, 0.0, p.tank_band)
