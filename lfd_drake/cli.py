@@ -10,9 +10,10 @@ from pathlib import Path
 RUN_HELP = """\
 Run a thesis experiment in simulation and write its results.
 
-CONFIG is one of the files in diagrams/ (ch3_pick_and_place, ch4_tnvic_gaps,
-ch5_exp1_reaching, ch5_exp2_wire_loop, ch5_exp3_tens .yaml) or your copy of one; it holds
-every parameter of the experiment. With --model FILE.npz (from `lfd-drake learn`: a gmr
+CONFIG is a shipped experiment's name (ch3_pick_and_place, ch4_tnvic_gaps,
+ch5_exp1_reaching, ch5_exp2_wire_loop, ch5_exp3_tens; `lfd-drake list` shows their files),
+which works from any folder, or the path of an experiment file such as your copy of one; it
+holds every parameter of the experiment. With --model FILE.npz (from `lfd-drake learn`: a gmr
 model for ch3/ch4, a potential model for ch5) the run uses that model instead of simulating
 demonstrations. Written into --out: result.json (per trial: name, success, wall_contacts,
 max_normal_deviation_m, max_tangential_deviation_m, peak_patient_force_N and the
@@ -391,6 +392,9 @@ def _inspect(args) -> int:
     return 0
 
 
+CONFIG_HELP = "experiment YAML file, or a shipped experiment's name (see `lfd-drake list`)"
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -399,11 +403,11 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser(
         "run",
-        help="run a thesis experiment from a diagrams/*.yaml file",
+        help="run a thesis experiment (a shipped one by name, or an experiment file)",
         description=RUN_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    run.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    run.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     run.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     run.add_argument("--seed", type=int, default=None, help="override the YAML's seed")
     run.add_argument(
@@ -447,13 +451,19 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write each trial's time series to OUT/logs/<trial>.npz",
     )
+    commands.add_parser(
+        "list",
+        help="list the shipped experiments and where their files are",
+        description="Print each shipped experiment's name (usable as CONFIG from any folder) "
+        "and its file; copy a file to change its parameters.",
+    )
     check = commands.add_parser(
         "check",
         help="linearise every closed loop of an experiment: spectral radii and modes",
         description=CHECK_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    check.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    check.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     check.add_argument("--model", type=Path, default=None, metavar="FILE.npz")
     check.add_argument("--json", action="store_true", help="print every point as JSON")
     check.add_argument("--margin", type=float, default=1e-4, help="required 1 − ρ (default 1e-4)")
@@ -490,7 +500,7 @@ def _parser() -> argparse.ArgumentParser:
         description=SWEEP_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    sweep.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    sweep.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     sweep.add_argument(
         "--grid",
         action="append",
@@ -598,12 +608,21 @@ def _run(args) -> int:
     return 0 if summary["passed"] else 1
 
 
+def _list(args) -> int:
+    from lfd_drake.resources import DIAGRAMS, shipped_experiments
+
+    for name in shipped_experiments():
+        print(f"{name:<20} {DIAGRAMS / name}.yaml")
+    return 0
+
+
 COMMANDS = {
     "bench": _bench,
     "campaign": _campaign,
     "check": _check,
     "inspect": _inspect,
     "learn": _learn,
+    "list": _list,
     "report": _report,
     "run": _run,
     "sweep": _sweep,

@@ -1,17 +1,15 @@
-"""The rehabilitation robots of the thesis as MultibodyPlant models (files in ``models/``)."""
+"""The rehabilitation robots of the thesis as MultibodyPlant models (``package://lfd_drake/…``)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame, ModelInstanceIndex
 
-MODELS = Path(__file__).resolve().parent.parent / "models"
+from lfd_drake.resources import model_url, parser
 
 
 @dataclass(frozen=True)
@@ -25,8 +23,8 @@ class QuanserRehabRobot:
 
     @classmethod
     def add_to(cls, plant: MultibodyPlant) -> QuanserRehabRobot:
-        """Parse ``models/quanser_rehab.urdf`` into ``plant`` (before ``Finalize``)."""
-        (model,) = Parser(plant).AddModels(str(MODELS / "quanser_rehab.urdf"))
+        """Parse ``package://lfd_drake/quanser_rehab.urdf`` into ``plant`` (before Finalize)."""
+        (model,) = parser(plant).AddModels(url=model_url("quanser_rehab.urdf"))
         return cls(
             model=model,
             end_effector=plant.GetFrameByName("handle", model),
@@ -53,8 +51,8 @@ class PhantomPremium:
 
     @classmethod
     def add_to(cls, plant: MultibodyPlant) -> PhantomPremium:
-        """Parse ``models/phantom_premium.urdf`` into ``plant`` (before ``Finalize``)."""
-        (model,) = Parser(plant).AddModels(str(MODELS / "phantom_premium.urdf"))
+        """Parse ``package://lfd_drake/phantom_premium.urdf`` into ``plant`` (before Finalize)."""
+        (model,) = parser(plant).AddModels(url=model_url("phantom_premium.urdf"))
         return cls(
             model=model,
             end_effector=plant.GetFrameByName("stylus", model),

@@ -21,7 +21,7 @@ from pydrake.systems.primitives import (
 
 from lfd_drake import check
 from lfd_drake.cli import main
-from lfd_drake.robots import MODELS
+from lfd_drake.resources import MODELS
 from lfd_drake.scenarios import ch3_pick_and_place as ch3
 from lfd_drake.scenarios.common import therapist_reference
 from lfd_drake.scenarios.reference_path import SmoothPath

@@ -6,11 +6,10 @@ from dataclasses import replace
 from functools import partial
 from pathlib import Path
 
+from lfd_drake.resources import DIAGRAMS
 from lfd_drake.scenarios.bounds import check_bounds
 from lfd_drake.scenarios.config import ConfigError, from_mapping, load_yaml
 from lfd_drake.scenarios.model_task import ModelTaskWarning, fit_to_model
-
-DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"  # the shipped experiment files
 
 
 def experiment_module(name, where):

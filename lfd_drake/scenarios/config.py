@@ -18,6 +18,7 @@ from typing import Any, TypeVar
 import yaml
 
 from lfd_drake.files.demonstrations import is_number
+from lfd_drake.resources import experiment_file
 
 T = TypeVar("T")
 MAX_FILE_BYTES = 1_000_000  # an experiment file is a few kB
@@ -69,8 +70,11 @@ class ConfigError(ValueError):
 
 
 def load_yaml(path: str | Path) -> dict[str, Any]:
-    """Read a YAML mapping, with a clear error for a missing or malformed file."""
-    path = Path(path)
+    """Read an experiment file (a path or a shipped experiment's name), with clear errors."""
+    try:
+        path = experiment_file(path)
+    except FileNotFoundError as error:
+        raise ConfigError(str(error)) from None
     if not path.is_file():
         raise ConfigError(f"{path}: no such file")
     if path.stat().st_size > MAX_FILE_BYTES:
