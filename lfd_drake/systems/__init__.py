@@ -1,0 +1,102 @@
+"""The thesis's elements as Drake systems, with the parameters they take.
+
+Systems that support scalar conversion have their template too (``Tnvic_[AutoDiffXd]``); the
+plain name (``Tnvic``) is the ``float`` one.
+"""
+
+from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
+from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
+from lfd_drake.systems.friction import FrictionParameters, JointFriction
+from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
+from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, GmrTrajectorySource_
+from lfd_drake.systems.humans import (
+    SpringArrayPatient,
+    SpringArrayPatient_,
+    TensPatient,
+    TensPatient_,
+    Therapist,
+    Therapist_,
+    Tremor,
+    WorstCasePatient,
+    WorstCasePatient_,
+    recorded_patient,
+)
+from lfd_drake.systems.passivity_monitor import PassivityMonitor
+from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
+from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
+from lfd_drake.systems.potential_field_force import PotentialFieldForce
+from lfd_drake.systems.safety import ForceLimit, SafetyLimits, WorkspaceBox
+from lfd_drake.systems.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+    TangentialNormalImpedance_,
+)
+from lfd_drake.systems.task_space import (
+    CartesianForceToJointTorque,
+    CartesianForceToJointTorque_,
+    EndEffectorState,
+    EndEffectorState_,
+    FrameKinematics,
+)
+from lfd_drake.systems.teleoperation import (
+    DirectForceReflection,
+    DirectForceReflection_,
+    MasterToSlave,
+    MasterToSlave_,
+)
+from lfd_drake.systems.tnvic import Tnvic, Tnvic_
+from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
+from lfd_drake.systems.wire_loop import WireLoopMonitor
+
+__all__ = [
+    "Box",
+    "CartesianForceToJointTorque",
+    "CartesianForceToJointTorque_",
+    "DirectForceReflection",
+    "DirectForceReflection_",
+    "EndEffectorState",
+    "EndEffectorState_",
+    "FaultInjection",
+    "ForceLimit",
+    "FrameKinematics",
+    "FrictionParameters",
+    "Gap",
+    "GapGame",
+    "GapGameMonitor",
+    "GmrTrajectorySource",
+    "GmrTrajectorySource_",
+    "ImpedanceParameters",
+    "JointFriction",
+    "MasterToSlave",
+    "MasterToSlave_",
+    "PassivityMonitor",
+    "PickAndPlaceMonitor",
+    "PidGains",
+    "PlausibleReading",
+    "PotentialFieldForce",
+    "ReadingBounds",
+    "SafetyLimits",
+    "SignalFault",
+    "SpringArrayPatient",
+    "SpringArrayPatient_",
+    "StiffWall",
+    "TangentialNormalImpedance",
+    "TangentialNormalImpedance_",
+    "TankParameters",
+    "TaskSpacePositionController",
+    "TensPatient",
+    "TensPatient_",
+    "Therapist",
+    "Therapist_",
+    "Tnvic",
+    "Tnvic_",
+    "Tremor",
+    "VelocityFieldController",
+    "ViscousEnvironment",
+    "WireLoopMonitor",
+    "WorkspaceBox",
+    "WorstCasePatient",
+    "WorstCasePatient_",
+    "recorded_patient",
+]
