@@ -1,7 +1,10 @@
+from pathlib import Path
+
 import pytest
 
 from lfd_drake.cli import main
-from lfd_drake.scenarios import DIAGRAMS
+from lfd_drake.resources import shipped_experiments
+from lfd_drake.scenarios import DIAGRAMS, ConfigError, load_experiment, load_yaml
 
 
 def test_missing_config_is_one_clear_line_and_exit_code_2(tmp_path, capsys):
@@ -79,3 +82,29 @@ def test_every_command_has_help(capsys):
             main([*argv, "--help"])
         assert done.value.code == 0
         assert len(capsys.readouterr().out) > 400
+
+
+def test_a_shipped_experiment_is_found_by_name_from_any_folder(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    for name in ("ch4_tnvic_gaps", "ch5_exp1_reaching.yaml"):
+        assert load_yaml(name)["experiment"] == name.removesuffix(".yaml")
+    config, _ = load_experiment("ch3_pick_and_place")
+    assert config.experiment == "ch3_pick_and_place"
+    assert main(["list"]) == 0
+    listed = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in listed] == shipped_experiments()
+    assert all(Path(line.split()[1]).is_file() for line in listed)
+
+
+def test_a_file_in_the_folder_wins_over_a_shipped_name(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    Path("ch4_tnvic_gaps.yaml").write_text("experiment: ch4_tnvic_gaps\ngame: {}\n")
+    with pytest.raises(ConfigError, match="game.start: missing"):
+        load_experiment("ch4_tnvic_gaps.yaml")
+
+
+def test_neither_a_file_nor_a_shipped_name_is_one_clear_line(tmp_path, capsys):
+    assert main(["run", "ch4_tnvic", "--out", str(tmp_path / "out")]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "ch4_tnvic: no such file, and not the name of a shipped experiment" in line
+    assert "ch4_tnvic_gaps" in line and "lfd-drake list" in line
