@@ -3,13 +3,76 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame, ModelInstanceIndex
+from pydrake.solvers import Solve
 
 from lfd_drake.resources import model_url, parser
+
+
+@dataclass(frozen=True)
+class RobotDescription:
+    """A robot for an experiment: its model (URDF or SDFormat file, or a ``package://`` URL)
+    and the name of its end-effector frame."""
+
+    model: str
+    end_effector_frame: str
+
+    def __post_init__(self) -> None:
+        if "://" not in self.model and not Path(self.model).is_file():
+            raise ValueError(f"model: {self.model}: no such file")
+
+
+@dataclass(frozen=True)
+class EndEffectorRobot:
+    """Any welded, fully actuated robot in a plant, known by its end-effector frame; every
+    kinematic quantity comes from the plant, start poses from Drake's InverseKinematics."""
+
+    plant: MultibodyPlant
+    model: ModelInstanceIndex
+    end_effector: Frame
+
+    @classmethod
+    def add_to(cls, plant: MultibodyPlant, robot: RobotDescription) -> EndEffectorRobot:
+        """Parse ``robot.model`` into ``plant`` (before Finalize) and find its frame."""
+        try:
+            if "://" in robot.model:
+                models = parser(plant).AddModels(url=robot.model)
+            else:
+                models = parser(plant).AddModels(robot.model)
+        except RuntimeError as error:
+            raise ValueError(f"robot.model: {robot.model}: {error}") from None
+        found = [m for m in models if plant.HasFrameNamed(robot.end_effector_frame, m)]
+        if len(found) != 1:
+            names = sorted(
+                {plant.get_frame(i).name() for m in models for i in plant.GetFrameIndices(m)}
+            )
+            raise ValueError(
+                f"robot.end_effector_frame: {len(found)} frames named "
+                f"{robot.end_effector_frame!r} in {robot.model} (its frames: {', '.join(names)})"
+            )
+        return cls(plant, found[0], plant.GetFrameByName(robot.end_effector_frame, found[0]))
+
+    def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Joint positions, within their limits, that put the end-effector at ``position``
+        (world x–y; z free), by Drake's InverseKinematics from mid-range joint angles."""
+        position = np.asarray(position, dtype=float)
+        ik = InverseKinematics(self.plant)
+        lower, upper = np.full(3, -np.inf), np.full(3, np.inf)
+        lower[: len(position)] = upper[: len(position)] = position
+        world = self.plant.world_frame()
+        ik.AddPositionConstraint(self.end_effector, np.zeros(3), world, lower, upper)
+        low, high = self.plant.GetPositionLowerLimits(), self.plant.GetPositionUpperLimits()
+        guess = np.where(np.isfinite(low) & np.isfinite(high), 0.5 * (low + high), 0.0)
+        result = Solve(ik.prog(), guess)
+        if not result.is_success():
+            raise ValueError(f"position {list(np.round(position, 4))} is outside the robot's reach")
+        return self.plant.GetPositionsFromArray(self.model, result.GetSolution(ik.q()))
 
 
 @dataclass(frozen=True)

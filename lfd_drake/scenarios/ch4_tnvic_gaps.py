@@ -17,6 +17,7 @@ from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.learned_models import GmrModel
 from lfd_drake.learning import Gmr, TnvicParameters
+from lfd_drake.robots import RobotDescription
 from lfd_drake.scenarios.ch4_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
@@ -130,6 +131,7 @@ class Ch4Config:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
+    robot: RobotDescription | None = None  # the Quanser robot when absent
 
     def __post_init__(self) -> None:
         check_signals(self.faults, ("patient_force",), self.experiment)
@@ -188,7 +190,7 @@ def simulate_trial(
     """
     sim = config.simulation
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step)
+    rig = QuanserRig.add_to(builder, sim.time_step, robot=config.robot)
     game = config.game.game()
 
     assistance = None

@@ -96,6 +96,13 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: nested too deeply (or a recursive alias)") from None
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at the top level")
+    robot = data.get("robot")
+    if (
+        isinstance(robot, dict)
+        and isinstance(robot.get("model"), str)
+        and "://" not in robot["model"]
+    ):
+        robot["model"] = str(path.resolve().parent / robot["model"])  # relative to the file
     return data
 
 

@@ -1,5 +1,6 @@
-"""The Quanser robot set up for an experiment: the plant, its end-effector state, the humans'
-force input, and the TNVIC assistance chain (GMR source → TNVIC → task-space PID)."""
+"""The Quanser robot (or an experiment's own planar robot) set up for an experiment: the plant,
+its end-effector state, the humans' force input, and the TNVIC assistance chain (GMR source →
+TNVIC → task-space PID)."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource
 
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.learning.gmr import CovarianceMethod
-from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.robots import EndEffectorRobot, QuanserRehabRobot, RobotDescription
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
@@ -52,7 +53,7 @@ class ImpedanceAssistance:
 class QuanserRig:
     plant: object
     scene_graph: object
-    robot: QuanserRehabRobot
+    robot: QuanserRehabRobot | EndEffectorRobot
     end_effector: EndEffectorState
     human_torque: CartesianForceToJointTorque
     time_step: float
@@ -65,6 +66,7 @@ class QuanserRig:
         time_step: float = 1e-3,
         sampled_output_ports: bool = True,
         friction: FrictionParameters | None = None,
+        robot: RobotDescription | None = None,
     ) -> QuanserRig:
         """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
 
@@ -73,15 +75,26 @@ class QuanserRig:
         and the continuous states integrated over [t_k, t_k+1] see x_k+1: the phase the energy
         bookkeeping of the chapter 5 loop is written in. With ``friction``, a JointFriction
         system's torque is added to the humans' (the f(ẋ) of (5.1)); its ``power`` port is
-        the rig's ``friction`` system's."""
+        the rig's ``friction`` system's. With ``robot``, that robot replaces the Quanser: a
+        welded planar robot moving its end-effector in the world x–y plane, one actuator per
+        joint."""
         plant, scene_graph = AddMultibodyPlant(
             MultibodyPlantConfig(
                 time_step=time_step, use_sampled_output_ports=sampled_output_ports
             ),
             builder,
         )
-        robot = QuanserRehabRobot.add_to(plant)
+        if robot is None:
+            robot = QuanserRehabRobot.add_to(plant)
+        else:
+            robot = EndEffectorRobot.add_to(plant, robot)
         plant.Finalize()
+        if plant.num_actuators() != plant.num_velocities():
+            raise ValueError(
+                f"robot.model: {plant.num_velocities()} joint velocities but "
+                f"{plant.num_actuators()} actuators; a welded robot with one actuator per "
+                "joint is needed (a URDF <transmission> per joint)"
+            )
         kinematics = FrameKinematics(plant, robot.end_effector)  # shared by every adapter
         end_effector = builder.AddNamedSystem(
             "end_effector", EndEffectorState(plant, robot.end_effector, kinematics=kinematics)

@@ -1,0 +1,108 @@
+"""The chapter 4 experiment on a robot that is not shipped, named by the experiment file's
+``robot:`` key (its model path relative to that file)."""
+
+import numpy as np
+import pytest
+import yaml
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource
+
+from lfd_drake.resources import DIAGRAMS
+from lfd_drake.robots import RobotDescription
+from lfd_drake.scenarios import ConfigError, load_experiment
+from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+from lfd_drake.scenarios.quanser_rig import QuanserRig
+
+# Other names, link lengths (0.42 m, 0.33 m), masses and base (x 0.05, y −0.5, z 0.1, yawed
+# 0.3 rad) than the Quanser's.
+ARM = """<?xml version="1.0"?>
+<robot name="table_arm">
+  <link name="pedestal"/>
+  <joint name="bolted" type="fixed">
+    <parent link="world"/><child link="pedestal"/><origin xyz="0.05 -0.5 0.1" rpy="0 0 0.3"/>
+  </joint>
+  <link name="arm">
+    <inertial><origin xyz="0.21 0 0"/><mass value="1.0"/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="0.0147" iyz="0" izz="0.0147"/></inertial>
+  </link>
+  <joint name="j1" type="revolute">
+    <parent link="pedestal"/><child link="arm"/><axis xyz="0 0 1"/>
+    <limit lower="-3.14" upper="3.14" effort="30" velocity="10"/><dynamics damping="0.1"/>
+  </joint>
+  <link name="forearm">
+    <inertial><origin xyz="0.165 0 0"/><mass value="0.6"/>
+      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="0.0054" iyz="0" izz="0.0054"/></inertial>
+  </link>
+  <joint name="j2" type="revolute">
+    <parent link="arm"/><child link="forearm"/><origin xyz="0.42 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="0.05" upper="3.05" effort="30" velocity="10"/><dynamics damping="0.1"/>
+  </joint>
+  <link name="grip"><inertial><mass value="0.2"/>
+    <inertia ixx="3e-5" ixy="0" ixz="0" iyy="3e-5" iyz="0" izz="3e-5"/></inertial></link>
+  <joint name="grip_weld" type="fixed">
+    <parent link="forearm"/><child link="grip"/><origin xyz="0.33 0 0"/>
+  </joint>
+  <frame name="tool" link="grip" xyz="0 0 0"/>
+  <transmission type="SimpleTransmission" name="t1">
+    <actuator name="m1"/><joint name="j1"/><mechanicalReduction>1</mechanicalReduction>
+  </transmission>
+  <transmission type="SimpleTransmission" name="t2">
+    <actuator name="m2"/><joint name="j2"/><mechanicalReduction>1</mechanicalReduction>
+  </transmission>
+</robot>
+"""
+
+
+def experiment_on_the_arm(folder, **changes):
+    """The shipped chapter 4 file, shortened by ``changes``, on the arm: both in ``folder``."""
+    (folder / "robots").mkdir(parents=True)
+    (folder / "robots" / "table_arm.urdf").write_text(ARM)
+    data = yaml.safe_load((DIAGRAMS / "ch4_tnvic_gaps.yaml").read_text())
+    data["robot"] = {"model": "robots/table_arm.urdf", "end_effector_frame": "tool"}
+    data.update(changes)
+    path = folder / "ch4_on_my_arm.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def test_the_rig_takes_its_kinematics_and_start_pose_from_the_model(tmp_path, monkeypatch):
+    path = experiment_on_the_arm(tmp_path / "experiment")
+    monkeypatch.chdir(tmp_path)  # the model path is relative to the file, not to here
+    config, _ = load_experiment(path)
+    assert config.robot.model == str(tmp_path / "experiment" / "robots" / "table_arm.urdf")
+    builder = DiagramBuilder()
+    rig = QuanserRig.add_to(builder, robot=config.robot)
+    rig.make_passive(builder)
+    rig.connect_human_forces(
+        builder, builder.AddSystem(ConstantVectorSource([0.0, 0.0])).get_output_port()
+    )
+    assert {rig.plant.get_joint(i).name() for i in rig.plant.GetJointIndices()} >= {"j1", "j2"}
+    start = np.array(config.game.start)
+    simulator = rig.simulator(builder.Build(), start)
+    context = rig.end_effector.GetMyContextFromRoot(simulator.get_context())
+    np.testing.assert_allclose(rig.end_effector.state_port.Eval(context), [*start, 0, 0], atol=1e-6)
+
+
+@pytest.mark.slow
+def test_the_chapter_4_experiment_runs_on_the_arm(tmp_path):
+    """About 30 s: 3 patient-alone, 3 demonstrations, 2 assisted and 4 worst-case trials."""
+    config, _ = load_experiment(
+        experiment_on_the_arm(tmp_path, demonstrations=3, assisted_trials=2)
+    )
+    result = ch4.run(config)
+    for log in result.logs.values():
+        np.testing.assert_allclose(log.position[0], config.game.start, atol=1e-6)
+    assert result.summary["criteria"]["patient_alone_fails"]
+    assert result.summary["criteria"]["assisted_all_succeed"]
+
+
+def test_a_wrong_frame_or_file_names_what_is_wrong(tmp_path):
+    path = experiment_on_the_arm(tmp_path)
+    config, _ = load_experiment(path)
+    with pytest.raises(ValueError, match=r"'handle' in .*table_arm.urdf \(its frames: .*tool"):
+        QuanserRig.add_to(DiagramBuilder(), robot=RobotDescription(config.robot.model, "handle"))
+    data = yaml.safe_load(path.read_text())
+    data["robot"]["model"] = "robots/absent.urdf"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=r"robot: model: .*robots/absent.urdf: no such file"):
+        load_experiment(path)
