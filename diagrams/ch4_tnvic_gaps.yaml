@@ -2,6 +2,8 @@
 # Units: SI (m, s, N, N/m). World frame: the play area is centred on the origin; the robot's
 # base is 0.45 m behind it (models/quanser_rehab.urdf).
 experiment: ch4_tnvic_gaps
+# robot: {model: my_arm.urdf, end_effector_frame: tool}  # your own planar robot instead of
+#   the Quanser (a URDF/SDFormat path relative to this file, or a package:// URL)
 seed: 0
 demonstrations: 5        # cooperative therapist + patient trials (thesis: 5)
 assisted_trials: 3       # TNVIC-assisted trials (thesis: 3)

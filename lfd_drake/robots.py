@@ -9,7 +9,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import Frame, ModelInstanceIndex
+from pydrake.multibody.tree import Frame, JacobianWrtVariable, ModelInstanceIndex
 from pydrake.solvers import Solve
 
 from lfd_drake.resources import model_url, parser
@@ -60,7 +60,8 @@ class EndEffectorRobot:
 
     def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Joint positions, within their limits, that put the end-effector at ``position``
-        (world x–y; z free), by Drake's InverseKinematics from mid-range joint angles."""
+        (world x–y; z free): Drake's InverseKinematics from mid-range joint angles, then
+        Newton steps on the plant's Jacobian."""
         position = np.asarray(position, dtype=float)
         ik = InverseKinematics(self.plant)
         lower, upper = np.full(3, -np.inf), np.full(3, np.inf)
@@ -72,7 +73,16 @@ class EndEffectorRobot:
         result = Solve(ik.prog(), guess)
         if not result.is_success():
             raise ValueError(f"position {list(np.round(position, 4))} is outside the robot's reach")
-        return self.plant.GetPositionsFromArray(self.model, result.GetSolution(ik.q()))
+        q, axes = result.GetSolution(ik.q()), slice(0, len(position))
+        context = self.plant.CreateDefaultContext()
+        for _ in range(3):  # Newton steps from the solver's tolerance to rounding error
+            self.plant.SetPositions(context, q)
+            p = self.plant.CalcPointsPositions(context, self.end_effector, np.zeros(3), world)
+            jacobian = self.plant.CalcJacobianTranslationalVelocity(
+                context, JacobianWrtVariable.kQDot, self.end_effector, np.zeros(3), world, world
+            )
+            q = q + np.linalg.lstsq(jacobian[axes], position - p[axes, 0], rcond=None)[0]
+        return self.plant.GetPositionsFromArray(self.model, q)
 
 
 @dataclass(frozen=True)

@@ -7,24 +7,42 @@ from pathlib import Path
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_readme_python_example_runs(tmp_path):
+def python_example() -> str:
     blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
     assert blocks, "README has no Python example"
-    code = [
-        line
-        for line in blocks[0].splitlines()
-        if line.strip() and not line.startswith(("from ", "import "))
-    ]
-    assert len(code) < 20  # builds and runs the Diagram in under 20 lines, imports aside
-    # Run it as a user would from the repository's root, in a copy (it writes a model file).
+    return blocks[0]
+
+
+def run_example(tmp_path, example: str) -> None:
+    """Run it as a user would from the repository's root, in a copy (it writes a model file):
+    the assisted robot ends at the demonstrated goal B despite the patient's aim."""
     shutil.copytree(README.parent / "diagrams", tmp_path / "diagrams")
     script = tmp_path / "example.py"
-    script.write_text(blocks[0])
+    script.write_text(example)
     done = subprocess.run(
         [sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path
     )
     assert done.returncode == 0, done.stderr
     position = [float(v) for v in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", done.stdout)]
-    # The assisted robot ends at the demonstrated goal B despite the patient's aim.
     assert abs(position[0] - 0.10) < 0.01 and abs(position[1] - 0.04) < 0.01
     assert (tmp_path / "reaches_gmr.npz").is_file()
+
+
+def test_readme_python_example_runs(tmp_path):
+    example = python_example()
+    code = [
+        line
+        for line in example.splitlines()
+        if line.strip() and not line.startswith(("from ", "import "))
+    ]
+    assert len(code) < 20  # builds and runs the Diagram in under 20 lines, imports aside
+    run_example(tmp_path, example)
+
+
+def test_readme_python_example_runs_on_an_own_robot(tmp_path):
+    text = README.read_text()
+    (own,) = re.findall(r"`(rig = QuanserRig\.add_to\(builder, robot=.*?\)\))`", text)
+    (shipped,) = re.findall(r"^rig = QuanserRig\.add_to\(builder\).*$", python_example(), re.M)
+    (imported,) = re.findall(r"`(from lfd_drake\.robots import RobotDescription)`", text)
+    shutil.copy(README.parent / "tests" / "table_arm.urdf", tmp_path / "my_arm.urdf")
+    run_example(tmp_path, f"{imported}\n" + python_example().replace(shipped, own))

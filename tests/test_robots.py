@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 from pydrake.multibody.plant import MultibodyPlant
 
-from lfd_drake.robots import PhantomPremium, QuanserRehabRobot
+from lfd_drake.resources import model_url
+from lfd_drake.robots import EndEffectorRobot, PhantomPremium, QuanserRehabRobot, RobotDescription
 
 
 @pytest.fixture(scope="module")
@@ -45,3 +46,16 @@ def test_out_of_reach_is_a_clear_error(plant_and_robots):
         quanser.joint_positions_for(np.array([0.0, 0.5]))
     with pytest.raises(ValueError, match="outside the robot's reach"):
         phantom.joint_positions_for(np.array([1.0, 0.5, -0.1]))
+
+
+def test_a_robot_by_url_gets_its_start_pose_from_drake_inverse_kinematics(plant_and_robots):
+    _, quanser, _ = plant_and_robots
+    plant = MultibodyPlant(time_step=1e-3)
+    url = model_url("quanser_rehab.urdf")
+    robot = EndEffectorRobot.add_to(plant, RobotDescription(url, end_effector_frame="handle"))
+    plant.Finalize()
+    for point in [(-0.16, -0.06), (0.16, 0.04), (0.0, 0.1)]:
+        q = robot.joint_positions_for(np.array(point))
+        np.testing.assert_allclose(q, quanser.joint_positions_for(np.array(point)), atol=1e-12)
+    with pytest.raises(ValueError, match="outside the robot's reach"):
+        robot.joint_positions_for(np.array([0.0, 0.5]))

@@ -1,6 +1,9 @@
 """The chapter 4 experiment on a robot that is not shipped, named by the experiment file's
 ``robot:`` key (its model path relative to that file)."""
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 import yaml
@@ -13,50 +16,13 @@ from lfd_drake.scenarios import ConfigError, load_experiment
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 
-# Other names, link lengths (0.42 m, 0.33 m), masses and base (x 0.05, y −0.5, z 0.1, yawed
-# 0.3 rad) than the Quanser's.
-ARM = """<?xml version="1.0"?>
-<robot name="table_arm">
-  <link name="pedestal"/>
-  <joint name="bolted" type="fixed">
-    <parent link="world"/><child link="pedestal"/><origin xyz="0.05 -0.5 0.1" rpy="0 0 0.3"/>
-  </joint>
-  <link name="arm">
-    <inertial><origin xyz="0.21 0 0"/><mass value="1.0"/>
-      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="0.0147" iyz="0" izz="0.0147"/></inertial>
-  </link>
-  <joint name="j1" type="revolute">
-    <parent link="pedestal"/><child link="arm"/><axis xyz="0 0 1"/>
-    <limit lower="-3.14" upper="3.14" effort="30" velocity="10"/><dynamics damping="0.1"/>
-  </joint>
-  <link name="forearm">
-    <inertial><origin xyz="0.165 0 0"/><mass value="0.6"/>
-      <inertia ixx="1e-4" ixy="0" ixz="0" iyy="0.0054" iyz="0" izz="0.0054"/></inertial>
-  </link>
-  <joint name="j2" type="revolute">
-    <parent link="arm"/><child link="forearm"/><origin xyz="0.42 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="0.05" upper="3.05" effort="30" velocity="10"/><dynamics damping="0.1"/>
-  </joint>
-  <link name="grip"><inertial><mass value="0.2"/>
-    <inertia ixx="3e-5" ixy="0" ixz="0" iyy="3e-5" iyz="0" izz="3e-5"/></inertial></link>
-  <joint name="grip_weld" type="fixed">
-    <parent link="forearm"/><child link="grip"/><origin xyz="0.33 0 0"/>
-  </joint>
-  <frame name="tool" link="grip" xyz="0 0 0"/>
-  <transmission type="SimpleTransmission" name="t1">
-    <actuator name="m1"/><joint name="j1"/><mechanicalReduction>1</mechanicalReduction>
-  </transmission>
-  <transmission type="SimpleTransmission" name="t2">
-    <actuator name="m2"/><joint name="j2"/><mechanicalReduction>1</mechanicalReduction>
-  </transmission>
-</robot>
-"""
+ARM = Path(__file__).resolve().parents[1] / "table_arm.urdf"  # not a shipped robot
 
 
 def experiment_on_the_arm(folder, **changes):
     """The shipped chapter 4 file, shortened by ``changes``, on the arm: both in ``folder``."""
     (folder / "robots").mkdir(parents=True)
-    (folder / "robots" / "table_arm.urdf").write_text(ARM)
+    shutil.copy(ARM, folder / "robots")
     data = yaml.safe_load((DIAGRAMS / "ch4_tnvic_gaps.yaml").read_text())
     data["robot"] = {"model": "robots/table_arm.urdf", "end_effector_frame": "tool"}
     data.update(changes)
@@ -80,7 +46,7 @@ def test_the_rig_takes_its_kinematics_and_start_pose_from_the_model(tmp_path, mo
     start = np.array(config.game.start)
     simulator = rig.simulator(builder.Build(), start)
     context = rig.end_effector.GetMyContextFromRoot(simulator.get_context())
-    np.testing.assert_allclose(rig.end_effector.state_port.Eval(context), [*start, 0, 0], atol=1e-6)
+    np.testing.assert_allclose(rig.end_effector.state_port.Eval(context), [*start, 0, 0], atol=1e-9)
 
 
 @pytest.mark.slow
@@ -91,7 +57,7 @@ def test_the_chapter_4_experiment_runs_on_the_arm(tmp_path):
     )
     result = ch4.run(config)
     for log in result.logs.values():
-        np.testing.assert_allclose(log.position[0], config.game.start, atol=1e-6)
+        np.testing.assert_allclose(log.position[0], config.game.start, atol=1e-9)
     assert result.summary["criteria"]["patient_alone_fails"]
     assert result.summary["criteria"]["assisted_all_succeed"]
 
