@@ -50,9 +50,16 @@ def shipped_files() -> set[str]:
     return files
 
 
+@pytest.fixture
+def venv(tmp_path):
+    """A fresh virtual environment's folder, removed afterwards (about 1 GB with Drake)."""
+    yield tmp_path / "venv"
+    shutil.rmtree(tmp_path / "venv", ignore_errors=True)
+
+
 @pytest.mark.slow
-def test_a_non_editable_install_runs_a_shipped_experiment_from_another_folder(tmp_path):
-    """About a minute: 35 s to install into a fresh venv, 20 s for one chapter 5 trial."""
+def test_a_non_editable_install_runs_a_shipped_experiment_from_another_folder(tmp_path, venv):
+    """About 80 s: 35–50 s to install into a fresh venv, 20 s for one chapter 5 trial."""
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     source = tmp_path / "source"  # a clean copy: no build/ left from an earlier build
     source.mkdir()
@@ -61,7 +68,6 @@ def test_a_non_editable_install_runs_a_shipped_experiment_from_another_folder(tm
     for name in ("lfd_drake", "models", "diagrams"):
         ignore = shutil.ignore_patterns("__pycache__")
         shutil.copytree(REPOSITORY / name, source / name, ignore=ignore)
-    venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", venv], check=True, timeout=120)
     subprocess.run(
         [venv / "bin" / "python", "-m", "pip", "install", "--quiet", source],
