@@ -1,4 +1,5 @@
-"""The rehabilitation robots of the thesis as MultibodyPlant models (``package://lfd_drake/…``)."""
+"""Robots in a MultibodyPlant: the thesis's two (``package://lfd_drake/…``) and any planar
+robot an experiment names (:class:`RobotDescription`, :class:`EndEffectorRobot`)."""
 
 from __future__ import annotations
 
