@@ -8,8 +8,10 @@ from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, Ini
 from pydrake.multibody.plant import MultibodyPlant
 from synthetic import straight_reach_gmr
 
+from lfd_drake.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -20,6 +22,8 @@ from lfd_drake.systems.humans import (
     Tremor,
     WorstCasePatient,
 )
+from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.potential_field_force import PotentialFieldForce
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
@@ -28,20 +32,28 @@ from lfd_drake.systems.tangential_normal_impedance import (
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 from lfd_drake.systems.teleoperation import DirectForceReflection, MasterToSlave
 from lfd_drake.systems.tnvic import Tnvic
+from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
 
 NEVER = -1e9
 
 
 def _evaluate(system, inputs: dict, state, t, scalar=float):
-    """[the discrete update of state group 0 (when there is one); every output]."""
+    """[the discrete update of state group 0 (when there is one); the time derivatives (when
+    there is continuous state, which then ends ``state``); every output]."""
     context = system.CreateDefaultContext()
     context.SetTime(t if scalar is float else AutoDiffXd(t))
     for name, value in inputs.items():
         system.GetInputPort(name).FixValue(context, value)
     parts = []
-    if state is not None:
+    continuous = context.num_continuous_states()
+    if continuous:
+        context.SetContinuousState(state[-continuous:])
+        state = state[:-continuous]
+    if state is not None and len(state):
         context.SetDiscreteState(0, state)
         parts.append(system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector())
+    if continuous:
+        parts.append(system.EvalTimeDerivatives(context).CopyToVector())
     parts += [system.get_output_port(i).Eval(context) for i in range(system.num_output_ports())]
     return np.concatenate(parts)
 
@@ -54,7 +66,7 @@ def _split(z, inputs: dict, state):
     return out, (None if state is None else z[offset:])
 
 
-def check_derivatives(system, inputs: dict, state=None, t=0.0, active=None):
+def check_derivatives(system, inputs: dict, state=None, t=0.0, carries=True):
     """AutoDiffXd derivatives of ``system`` against central differences of the float one."""
     inputs = {k: np.asarray(v, float) for k, v in inputs.items()}
     z = np.concatenate([*inputs.values(), *([] if state is None else [np.asarray(state, float)])])
@@ -73,7 +85,7 @@ def check_derivatives(system, inputs: dict, state=None, t=0.0, active=None):
             - _evaluate(system, *_split(minus, inputs, state), t)
         ) / (2.0 * step)
     np.testing.assert_allclose(drake, ours, atol=1e-6 * max(1.0, np.abs(drake).max()), rtol=1e-5)
-    assert np.abs(drake).max() > 1e-3  # derivatives that carry something
+    assert (np.abs(drake).max() > 1e-3) == carries  # derivatives that carry something
     return drake
 
 
@@ -180,3 +192,70 @@ def test_master_to_slave():
 
 def test_direct_force_reflection():
     check_derivatives(DirectForceReflection(ForceLimit(40.0), 1.5), {"slave_force": [30.0, 20.0]})
+
+
+@pytest.mark.parametrize("state", [[0.02, 0.011, 0.05, 0.03], [0.02, 0.011, 0.05, -3.0]])
+def test_stiff_wall(state):
+    """Penetrating and pushing; penetrating but leaving fast enough that it does not pull."""
+    wall = StiffWall([0.0, 1.0], 0.01)
+    drake = check_derivatives(wall, {"end_effector_state": state}, carries=state[3] > 0)
+    assert np.all(drake == 0.0) == (state[3] < 0)
+
+
+def test_viscous_environment():
+    check_derivatives(ViscousEnvironment(8.0), {"end_effector_state": STATE})
+
+
+def test_pick_and_place_monitor_is_logic():
+    """Converts; the AutoDiffXd copy picks the token as the float one does, and its logic
+    state carries no derivative."""
+    monitor = PickAndPlaceMonitor(Box((0.02, -0.01), 0.015), Box((0.1, 0.0)))
+    z = np.concatenate([STATE, [0.0, 0.0, np.nan]])
+    inputs = {"slave_state": STATE}
+    result = _evaluate(
+        monitor.ToAutoDiffXd(), *_split(InitializeAutoDiff(z), inputs, z[4:]), 0.2, AutoDiffXd
+    )
+    expected = _evaluate(monitor, *_split(z, inputs, z[4:]), 0.2)
+    np.testing.assert_array_equal(ExtractValue(result).ravel(), expected)
+    assert expected[0] == 1.0  # the coil is energised in A
+    update = ExtractGradient(result)[:3]  # the next state; the outputs copy the current one
+    assert np.all(update[np.isfinite(update)] == 0.0)
+
+
+@pytest.fixture(scope="module")
+def fields():
+    return learned_fields()
+
+
+def _near_the_path(potential, velocity_along=(0.03, 0.01)):
+    x = potential.samples[30] + np.array([0.003, -0.002])
+    return np.concatenate([x, velocity_along])
+
+
+def test_potential_field_force(fields):
+    """F_b = ψ'(U) F_pot of the learned, bounded field; its derivative is −∇²U_b."""
+    potential, _ = fields
+    system = PotentialFieldForce(potential)
+    state = _near_the_path(potential)
+    drake = check_derivatives(system, {"end_effector_state": state, "sensor_fault": [0.0]})
+    force_rows = drake[1:3, :2]  # ∂F/∂x (the value port [U, F] comes first)
+    np.testing.assert_allclose(force_rows, force_rows.T, rtol=1e-6, atol=1e-9)  # a Hessian
+
+
+@pytest.mark.parametrize("level", [19.98, 10.0, 0.02])  # nearly full, half, nearly empty
+def test_velocity_field_controller(fields, level):
+    """F_vel, the per-step record and the tank's rate (continuous state), against finite
+    differences, with the tank in its full switch band, half full and in its empty band."""
+    potential, velocity = fields
+    tank = TankParameters(capacity=20.0, initial_level=min(level, 20.0))
+    system = VelocityFieldController(velocity, tank)
+    state = _near_the_path(potential)
+    x_k = state[:2] - 1e-3 * state[2:]
+    record = np.concatenate([x_k, [-0.6, -0.2], [0.5, 0.1], [1.0, -2.0], [0.01, level, 1.0, 1.0]])
+    inputs = {
+        "end_effector_state": state,
+        "sensor_fault": [0.0],
+        "potential": [0.0105],
+        "potential_force": [1.0, -2.0],
+    }
+    check_derivatives(system, inputs, np.concatenate([record, [level]]))
