@@ -4,7 +4,12 @@ Systems that support scalar conversion have their template too (``Tnvic_[AutoDif
 plain name (``Tnvic``) is the ``float`` one.
 """
 
-from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
+from lfd_drake.systems.environment import (
+    StiffWall,
+    StiffWall_,
+    ViscousEnvironment,
+    ViscousEnvironment_,
+)
 from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
@@ -22,10 +27,10 @@ from lfd_drake.systems.humans import (
     recorded_patient,
 )
 from lfd_drake.systems.passivity_monitor import PassivityMonitor
-from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor, PickAndPlaceMonitor_
 from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
-from lfd_drake.systems.potential_field_force import PotentialFieldForce
+from lfd_drake.systems.potential_field_force import PotentialFieldForce, PotentialFieldForce_
 from lfd_drake.systems.safety import ForceLimit, SafetyLimits, WorkspaceBox
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
@@ -46,7 +51,11 @@ from lfd_drake.systems.teleoperation import (
     MasterToSlave_,
 )
 from lfd_drake.systems.tnvic import Tnvic, Tnvic_
-from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
+from lfd_drake.systems.velocity_field_controller import (
+    TankParameters,
+    VelocityFieldController,
+    VelocityFieldController_,
+)
 from lfd_drake.systems.wire_loop import WireLoopMonitor
 
 __all__ = [
@@ -72,15 +81,18 @@ __all__ = [
     "MasterToSlave_",
     "PassivityMonitor",
     "PickAndPlaceMonitor",
+    "PickAndPlaceMonitor_",
     "PidGains",
     "PlausibleReading",
     "PotentialFieldForce",
+    "PotentialFieldForce_",
     "ReadingBounds",
     "SafetyLimits",
     "SignalFault",
     "SpringArrayPatient",
     "SpringArrayPatient_",
     "StiffWall",
+    "StiffWall_",
     "TangentialNormalImpedance",
     "TangentialNormalImpedance_",
     "TankParameters",
@@ -93,7 +105,9 @@ __all__ = [
     "Tnvic_",
     "Tremor",
     "VelocityFieldController",
+    "VelocityFieldController_",
     "ViscousEnvironment",
+    "ViscousEnvironment_",
     "WireLoopMonitor",
     "WorkspaceBox",
     "WorstCasePatient",

@@ -2,24 +2,30 @@ import importlib
 import pkgutil
 
 from pydrake.systems.framework import Diagram, LeafSystem
+from pydrake.systems.scalar_conversion import TemplateSystem
 
 import lfd_drake.systems
 
 
+def defined_in(value, module: str) -> bool:
+    """A system class, or a system template (``Tnvic_``), that ``module`` defines."""
+    if isinstance(value, TemplateSystem):
+        return value[None].__module__ == module
+    is_system = isinstance(value, type) and issubclass(value, LeafSystem | Diagram)
+    return is_system and value.__module__ == module
+
+
 def test_every_public_system_is_exported_from_the_package():
-    defined = set()
+    defined = {}
     for info in pkgutil.iter_modules(lfd_drake.systems.__path__):
         module = importlib.import_module(f"lfd_drake.systems.{info.name}")
         defined |= {
-            value
+            name: value
             for name, value in vars(module).items()
-            if not name.startswith("_")
-            and isinstance(value, type)
-            and issubclass(value, LeafSystem | Diagram)
-            and value.__module__ == module.__name__
+            if name.isidentifier()
+            and not name.startswith("_")
+            and defined_in(value, module.__name__)
         }
-    exported = {getattr(lfd_drake.systems, name) for name in lfd_drake.systems.__all__}
-    from lfd_drake.systems import EndEffectorState, Tnvic, VelocityFieldController
-
-    assert {EndEffectorState, Tnvic, VelocityFieldController} <= defined
-    assert {system.__name__ for system in defined - exported} == set()
+    assert {"EndEffectorState", "Tnvic", "Tnvic_", "VelocityFieldController_"} <= set(defined)
+    exported = [getattr(lfd_drake.systems, name) for name in lfd_drake.systems.__all__]
+    assert [name for name, value in defined.items() if value not in exported] == []
