@@ -21,7 +21,7 @@ from systems.synthetic import straight_reach_gmr
 
 from lfd_drake import check
 from lfd_drake.cli import main
-from lfd_drake.robots import MODELS
+from lfd_drake.resources import MODELS
 from lfd_drake.scenarios import ch3_pick_and_place as ch3
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
 from lfd_drake.scenarios.common import therapist_reference
