@@ -10,7 +10,7 @@ from lfd_drake.systems.environment import (
     ViscousEnvironment,
     ViscousEnvironment_,
 )
-from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
+from lfd_drake.systems.fault_injection import FaultInjection, FaultInjection_, SignalFault
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, GmrTrajectorySource_
@@ -26,9 +26,9 @@ from lfd_drake.systems.humans import (
     WorstCasePatient_,
     recorded_patient,
 )
-from lfd_drake.systems.passivity_monitor import PassivityMonitor
+from lfd_drake.systems.passivity_monitor import PassivityMonitor, PassivityMonitor_
 from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor, PickAndPlaceMonitor_
-from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
+from lfd_drake.systems.plausibility import PlausibleReading, PlausibleReading_, ReadingBounds
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.potential_field_force import PotentialFieldForce, PotentialFieldForce_
 from lfd_drake.systems.safety import ForceLimit, SafetyLimits, WorkspaceBox
@@ -56,7 +56,7 @@ from lfd_drake.systems.velocity_field_controller import (
     VelocityFieldController,
     VelocityFieldController_,
 )
-from lfd_drake.systems.wire_loop import WireLoopMonitor
+from lfd_drake.systems.wire_loop import WireLoopMonitor, WireLoopMonitor_
 
 __all__ = [
     "Box",
@@ -67,6 +67,7 @@ __all__ = [
     "EndEffectorState",
     "EndEffectorState_",
     "FaultInjection",
+    "FaultInjection_",
     "ForceLimit",
     "FrameKinematics",
     "FrictionParameters",
@@ -80,10 +81,12 @@ __all__ = [
     "MasterToSlave",
     "MasterToSlave_",
     "PassivityMonitor",
+    "PassivityMonitor_",
     "PickAndPlaceMonitor",
     "PickAndPlaceMonitor_",
     "PidGains",
     "PlausibleReading",
+    "PlausibleReading_",
     "PotentialFieldForce",
     "PotentialFieldForce_",
     "ReadingBounds",
@@ -109,6 +112,7 @@ __all__ = [
     "ViscousEnvironment",
     "ViscousEnvironment_",
     "WireLoopMonitor",
+    "WireLoopMonitor_",
     "WorkspaceBox",
     "WorstCasePatient",
     "WorstCasePatient_",
