@@ -32,10 +32,11 @@ NEUTRAL = 1e-6  # |λ − 1| below this: a neutral (storage) mode, reported apar
 # holds along the way: PassivityMonitor).
 REST = 0.995
 # Along the way they must show no fast growth: |λ| ≤ exp(h · FLOW_GROWTH). Nearby trajectories
-# of a learned field may part at the field's own rate (measured ≤ 0.2 /s on the shipped
-# fields); a loop instability grows at the step rate (the smoothed tank switch once gave
-# |λ| = 1.107 per 1 ms step, 100 /s: tests/test_stability.py).
-FLOW_GROWTH = 1.0  # 1/s
+# of a learned field may part at the field's own rate (measured ≤ 1.3 /s on the shipped
+# fields, exp. 3's stiffer field); a loop instability grows at the step's rate (the smoothed
+# tank switch once gave |λ| = 1.107 per 1 ms step, 100 /s; the former chapter 3 grip 1.366,
+# 310 /s). 10 /s lies between, with a factor of 7 either way.
+FLOW_GROWTH = 10.0  # 1/s
 
 
 class _Enough(Exception):

@@ -349,7 +349,7 @@ def test_drake_autodiff_step_map_matches_finite_differences_on_the_experiments(l
 @pytest.mark.slow
 def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
     """Along a chapter 5 trial no mode grows faster than the field's own flow (|λ| ≤
-    exp(h · 1 /s)); at rest ρ < 1. Before the tank's smoothed switches were made monotone, the
+    exp(h · 10 /s)); at rest ρ < 1. Before the tank's smoothed switches were made monotone, the
     start of release_right had |λ| = 1.107 (a negative damping inside the power band). The
     Lyapunov runs of the trial's fields are written beside the verdicts."""
     config, _ = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")
