@@ -1,7 +1,7 @@
 """Arithmetic for float and AutoDiffXd alike, so that a system can be scalar-converted.
 
 ``math`` takes floats only; ``pydrake.math`` takes both but costs more per call on floats,
-which the 1 kHz systems feel. Each function here uses ``math`` for a float.
+which the 1 kHz systems feel. Each function here uses ``math`` unless given an AutoDiffXd.
 """
 
 from __future__ import annotations
@@ -21,19 +21,19 @@ def value(x) -> float:
 
 
 def sqrt(x):
-    return math.sqrt(x) if type(x) is float else drake_math.sqrt(x)
+    return drake_math.sqrt(x) if isinstance(x, AutoDiffXd) else math.sqrt(x)
 
 
 def cos(x):
-    return math.cos(x) if type(x) is float else drake_math.cos(x)
+    return drake_math.cos(x) if isinstance(x, AutoDiffXd) else math.cos(x)
 
 
 def sin(x):
-    return math.sin(x) if type(x) is float else drake_math.sin(x)
+    return drake_math.sin(x) if isinstance(x, AutoDiffXd) else math.sin(x)
 
 
 def tanh(x):
-    return math.tanh(x) if type(x) is float else drake_math.tanh(x)
+    return drake_math.tanh(x) if isinstance(x, AutoDiffXd) else math.tanh(x)
 
 
 def as_vector(scalar_type, values):

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -60,22 +58,18 @@ class VelocityField:
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
 
     def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        weights, total, squared = self._kernel.unnormalised(x)
-        offset = x - self.target
-        to_target = min(math.sqrt(offset @ offset) / self.lim, 1.0)
-        taper = to_target * to_target * (3.0 - 2.0 * to_target)
-        # Π (5.19) in scalar arithmetic
-        transition_value = 0.5 - 0.5 * math.tanh(
-            6.0 * (math.sqrt(squared) - 0.5 * self.lim) / self.lim
-        )
-        return (transition_value * taper / total) * (weights @ self.velocities)
+        return self._blended(x, *self._kernel.unnormalised(x))
 
     def _at_one_point_any_scalar(self, x):
         """The same in any scalar (AutoDiffXd for a scalar-converted controller)."""
-        weights, total, squared = weights_any_scalar(x, self.samples, self.sigma)
+        return self._blended(x, *weights_any_scalar(x, self.samples, self.sigma))
+
+    def _blended(self, x, weights, total, squared):
+        """Π(dis) · taper · Σ w̃ ẋ^i from the unnormalised weights, in scalar arithmetic."""
         offset = x - self.target
         to_target = min(scalar.sqrt(offset @ offset) / self.lim, 1.0)
         taper = to_target * to_target * (3.0 - 2.0 * to_target)
+        # Π (5.19) in scalar arithmetic
         transition_value = 0.5 - 0.5 * scalar.tanh(
             6.0 * (scalar.sqrt(squared) - 0.5 * self.lim) / self.lim
         )
