@@ -11,7 +11,7 @@ from lfd_drake.systems.environment import (
     ViscousEnvironment_,
 )
 from lfd_drake.systems.fault_injection import FaultInjection, FaultInjection_, SignalFault
-from lfd_drake.systems.friction import FrictionParameters, JointFriction
+from lfd_drake.systems.friction import FrictionParameters, JointFriction, JointFriction_
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, GmrTrajectorySource_
 from lfd_drake.systems.humans import (
@@ -78,6 +78,7 @@ __all__ = [
     "GmrTrajectorySource_",
     "ImpedanceParameters",
     "JointFriction",
+    "JointFriction_",
     "MasterToSlave",
     "MasterToSlave_",
     "PassivityMonitor",

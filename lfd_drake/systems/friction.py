@@ -17,7 +17,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from lfd_drake.scalar import SCALARS
 
 
 @dataclass(frozen=True)
@@ -44,8 +47,11 @@ class FrictionParameters:
             )
 
     def torque(self, joint_speeds: NDArray[np.float64]) -> NDArray[np.float64]:
-        """τ (nv,) for joint speeds ``q̇ (nv,)``, by the law in the module's docstring."""
-        speed = np.asarray(joint_speeds, dtype=float)
+        """τ (nv,) for joint speeds ``q̇ (nv,)``, by the law in the module's docstring (the
+        speeds may be AutoDiffXd)."""
+        speed = np.asarray(joint_speeds)
+        if speed.dtype != object:
+            speed = speed.astype(float)
         static = max(self.static, self.coulomb)
         level = self.coulomb + (static - self.coulomb) * np.exp(
             -((speed / self.stribeck_speed) ** 2)
@@ -53,36 +59,52 @@ class FrictionParameters:
         return -level * np.tanh(speed / self.smoothing_speed) - self.viscous * speed
 
 
-class JointFriction(LeafSystem):
-    """Input ``plant_state`` [q; q̇] of a plant with ``nq`` positions and ``nv`` velocities;
-    outputs ``torque`` τ (nv), to be summed into the plant's generalized forces, and
-    ``power`` q̇ᵀτ (1, W, never positive) for energy accounting."""
+@TemplateSystem.define("JointFriction_", T_list=SCALARS)
+def JointFriction_(T):
+    class Impl(LeafSystem_[T]):
+        """Input ``plant_state`` [q; q̇] of a plant with ``nq`` positions and ``nv`` velocities;
+        outputs ``torque`` τ (nv), to be summed into the plant's generalized forces, and
+        ``power`` q̇ᵀτ (1, W, never positive) for energy accounting. Scalar-convertible."""
 
-    def __init__(self, parameters: FrictionParameters, num_positions: int, num_velocities: int):
-        super().__init__()
-        self.parameters = parameters
-        self._nq, self._nv = num_positions, num_velocities
-        self.plant_state_port = self.DeclareVectorInputPort(
-            "plant_state", num_positions + num_velocities
-        )
-        needs = {self.plant_state_port.ticket()}
-        self.torque_port = self.DeclareVectorOutputPort(
-            "torque", num_velocities, self._calc_torque, prerequisites_of_calc=needs
-        )
-        self.power_port = self.DeclareVectorOutputPort(
-            "power", 1, self._calc_power, prerequisites_of_calc=needs
-        )
+        def _construct(
+            self,
+            parameters: FrictionParameters,
+            num_positions: int,
+            num_velocities: int,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            self.parameters = parameters
+            self._nq, self._nv = num_positions, num_velocities
+            self.plant_state_port = self.DeclareVectorInputPort(
+                "plant_state", num_positions + num_velocities
+            )
+            needs = {self.plant_state_port.ticket()}
+            self.torque_port = self.DeclareVectorOutputPort(
+                "torque", num_velocities, self._calc_torque, prerequisites_of_calc=needs
+            )
+            self.power_port = self.DeclareVectorOutputPort(
+                "power", 1, self._calc_power, prerequisites_of_calc=needs
+            )
 
-    @classmethod
-    def for_plant(cls, plant, parameters: FrictionParameters) -> JointFriction:
-        return cls(parameters, plant.num_positions(), plant.num_velocities())
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.parameters, other._nq, other._nv, converter=converter)
 
-    def _speeds(self, context) -> NDArray[np.float64]:
-        return self.plant_state_port.Eval(context)[self._nq :]
+        @classmethod
+        def for_plant(cls, plant, parameters: FrictionParameters):
+            return cls(parameters, plant.num_positions(), plant.num_velocities())
 
-    def _calc_torque(self, context, output: BasicVector) -> None:
-        output.SetFromVector(self.parameters.torque(self._speeds(context)))
+        def _speeds(self, context) -> NDArray[np.float64]:
+            return self.plant_state_port.Eval(context)[self._nq :]
 
-    def _calc_power(self, context, output: BasicVector) -> None:
-        speeds = self._speeds(context)
-        output.SetAtIndex(0, float(speeds @ self.parameters.torque(speeds)))
+        def _calc_torque(self, context, output) -> None:
+            output.SetFromVector(self.parameters.torque(self._speeds(context)))
+
+        def _calc_power(self, context, output) -> None:
+            speeds = self._speeds(context)
+            output.SetAtIndex(0, speeds @ self.parameters.torque(speeds))
+
+    return Impl
+
+
+JointFriction = JointFriction_[None]

@@ -13,6 +13,7 @@ from lfd_drake.learning import TnvicParameters
 from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
 from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
+from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.humans import (
     SampledReference,
@@ -274,3 +275,10 @@ def test_fault_injection_replaces_the_faulted_components():
     injection = FaultInjection(4, [(fault, slice(2, 4))])
     drake = check_derivatives(injection, {"true": STATE}, t=0.15)
     np.testing.assert_array_equal(drake, np.diag([1.0, 1.0, 0.0, 0.0]))
+
+
+def test_joint_friction():
+    """Stribeck, Coulomb (smoothed) and viscous friction, near and away from rest."""
+    parameters = FrictionParameters(coulomb=0.1, static=0.3, viscous=2.0)
+    friction = JointFriction(parameters, 2, 2)
+    check_derivatives(friction, {"plant_state": [0.3, 1.2, 0.01, -0.05]})
