@@ -1,0 +1,79 @@
+"""Two Contexts of one Diagram, stepped alternately, give the results of separate runs: no
+system keeps a value outside its Context that one run could leave for the other (the
+last-value caches are keyed by their inputs)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from systems.synthetic import straight_reach_gmr
+
+from lfd_drake import check
+from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+from lfd_drake.scenarios import ch5_fields as ch5
+from lfd_drake.scenarios.field_assistance import bounded_field
+from lfd_drake.stability import get_state
+
+DIAGRAMS = Path(__file__).resolve().parents[1] / "diagrams"
+STEPS = 400  # 0.4 s at 1 kHz
+
+
+class _Built(Exception):
+    pass
+
+
+def _diagram_and_start(simulate):
+    """An experiment's own Diagram and its initialised start Context."""
+    found = {}
+
+    def probe(diagram, simulator):
+        found["diagram"], found["start"] = diagram, simulator.get_context().Clone()
+        raise _Built
+
+    with pytest.raises(_Built):
+        simulate(probe)
+    return found["diagram"], found["start"]
+
+
+def _tnvic_trial(probe):
+    config = check.shortened(check.load(DIAGRAMS / "ch4_tnvic_gaps.yaml")[0], 1.0)
+    source = (straight_reach_gmr(), (0.0, 11.0))
+    rng = np.random.default_rng(0)
+    return ch4.simulate_trial(config, "x", "assisted", rng, gmr_source=source, probe=probe)
+
+
+def _field_trial(probe):
+    config = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")[0]
+    fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
+    potential = bounded_field(fields.potential, config.safety)
+    rng = np.random.default_rng(0)
+    trial = config.trials[0]
+    return ch5.simulate_assistance(config, trial, fields, rng, potential=potential, probe=probe)
+
+
+@pytest.mark.parametrize("simulate", [_tnvic_trial, _field_trial], ids=["tnvic", "fields"])
+def test_two_contexts_stepped_alternately_match_separate_runs(simulate):
+    diagram, start = _diagram_and_start(simulate)
+    other = start.Clone()
+    plant = diagram.GetSubsystemByName("plant")
+    plant_context = plant.GetMyMutableContextFromRoot(other)
+    # The second run starts elsewhere: the plant's first joint turned by 0.05 rad.
+    plant.SetPositions(plant_context, plant.GetPositions(plant_context) + [0.05, 0.0])
+
+    def run_alone(context):
+        simulator = Simulator(diagram, context.Clone())
+        simulator.Initialize()
+        simulator.AdvanceTo(STEPS * 1e-3)
+        return get_state(simulator.get_context())
+
+    alone = [run_alone(start), run_alone(other)]
+    together = [Simulator(diagram, start.Clone()), Simulator(diagram, other.Clone())]
+    for simulator in together:
+        simulator.Initialize()
+    for k in range(1, STEPS + 1):
+        for simulator in together:
+            simulator.AdvanceTo(k * 1e-3)
+    for simulator, reference in zip(together, alone, strict=True):
+        np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
+    assert np.abs(alone[0] - alone[1]).max() > 1e-3  # two different runs
