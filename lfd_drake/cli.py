@@ -152,10 +152,11 @@ assisted and worst case; chapter 5: demonstration and every assisted trial) is s
 the experiment runs it, and at operating points along the trial (its start, 10, 50, 90 %) the
 Jacobian of one discrete step of the whole Diagram (plant, controllers, humans, and the
 continuous PID integrals and tank under the experiment's integrator) is taken by Drake's
-AutoDiffXd where every system converts (chapters 3 and 4) and by central finite differences
-otherwise (chapter 5, whose learned fields and monitors are float-only). Printed per loop:
-the largest spectral radius ρ over the points, its margin 1 − ρ, and the slowest and
-fastest modes (Hz, damping ratio). Without --model, the assisted loops use a model learned
+AutoDiffXd (every shipped system converts; a Diagram with one that does not is
+differentiated by central finite differences instead). Printed per loop: the largest
+spectral radius ρ over the points, its margin 1 − ρ, and the slowest and fastest modes (Hz,
+damping ratio). Chapter 5's trials are judged at rest at the goal; along the way no mode may
+grow faster than 10 /s. Without --model, the assisted loops use a model learned
 from the experiment's simulated demonstrations, as `run` does.
 
 Then the Lyapunov check by simulation: every controller of the experiment (each Table 3.1
