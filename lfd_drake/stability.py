@@ -12,10 +12,10 @@ s = ln(λ)/h: frequency |s|/2π (Hz) and damping ratio −Re(s)/|s|.
 
 A is taken by Drake's AutoDiffXd where every system of the Diagram is scalar-convertible
 (:class:`AutoDiffStepMap`: one step of the converted Diagram, integrators included), and by
-central finite differences of one float simulator step otherwise (:class:`StepMap`: the
-experiments' monitors, game logic and the learned fields of chapter 5 are float-only). The
-two agree on the closed loops of chapters 3 and 4 (``tests/test_stability.py``), and where a
-Diagram is also purely discrete Drake's ``Linearize`` gives the same A. States that feed no
+central finite differences of one float simulator step otherwise (:class:`StepMap`, for a
+Diagram holding a float-only system). The two agree on the shipped closed loops of chapters
+3, 4 and 5 (``tests/test_stability.py``), and where a Diagram is also purely discrete Drake's
+``Linearize`` gives the same A. States that feed no
 other state (monitors, fault timers) do not take part in the loop and are left out: their
 rows are decoupled and their eigenvalues (1 for a counter) say nothing about the loop.
 """
