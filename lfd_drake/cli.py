@@ -10,9 +10,10 @@ from pathlib import Path
 RUN_HELP = """\
 Run a thesis experiment in simulation and write its results.
 
-CONFIG is one of the files in diagrams/ (ch3_pick_and_place, ch4_tnvic_gaps,
-ch5_exp1_reaching, ch5_exp2_wire_loop, ch5_exp3_tens .yaml) or your copy of one; it holds
-every parameter of the experiment. With --model FILE.npz (from `lfd-drake learn`: a gmr
+CONFIG is a shipped experiment's name (ch3_pick_and_place, ch4_tnvic_gaps,
+ch5_exp1_reaching, ch5_exp2_wire_loop, ch5_exp3_tens; `lfd-drake list` shows their files),
+which works from any folder, or the path of an experiment file such as your copy of one; it
+holds every parameter of the experiment. With --model FILE.npz (from `lfd-drake learn`: a gmr
 model for ch3/ch4, a potential model for ch5) the run uses that model instead of simulating
 demonstrations. Written into --out: result.json (per trial: name, success, wall_contacts,
 max_normal_deviation_m, max_tangential_deviation_m, peak_patient_force_N and the
@@ -150,14 +151,23 @@ therapist's demonstration, every Table 3.1 assisted set; chapter 4: demonstratio
 assisted and worst case; chapter 5: demonstration and every assisted trial) is simulated as
 the experiment runs it, and at operating points along the trial (its start, 10, 50, 90 %) the
 Jacobian of one discrete step of the whole Diagram (plant, controllers, humans, and the
-continuous PID integrals and tank under the experiment's integrator) is taken by finite
-differences. Printed per loop: the largest spectral radius ρ over the points, its margin
-1 − ρ, and the slowest and fastest modes (Hz, damping ratio). Without --model, the assisted
-loops use a model learned from the experiment's simulated demonstrations, as `run` does.
+continuous PID integrals and tank under the experiment's integrator) is taken by Drake's
+AutoDiffXd (every shipped system converts; a Diagram with one that does not is
+differentiated by central finite differences instead). Printed per loop: the largest
+spectral radius ρ over the points, its margin 1 − ρ, and the slowest and fastest modes (Hz,
+damping ratio). Chapter 5's trials are judged at rest at the goal; along the way no mode may
+grow faster than 10 /s. Without --model, the assisted loops use a model learned
+from the experiment's simulated demonstrations, as `run` does.
+
+Then the Lyapunov check by simulation: every controller of the experiment (each Table 3.1
+T–N impedance, the TNVIC on the learned schedule, the chapter 5 fields and tank of each
+trial) is simulated with no patient from 3 seeded starts, and its storage V must never rise.
 
 Exit code: 0 when every loop is stable with the margin (ρ ≤ 1 − margin, neutral storage
-modes such as the energy tank set aside), 1 when any is not (the loop, the operating point
-and its parameters are named), 2 on a usage or input error.
+modes such as the energy tank set aside) and every storage is non-increasing, 1 when any is
+not (the loop, the operating point and its parameters are named), 2 on a usage or input
+error. With --out DIR, DIR/stability.json and DIR/lyapunov_storage.png are written too: give
+a run's results folder and `lfd-drake report` shows them beside the run.
 """
 
 
@@ -167,13 +177,20 @@ def _check(args) -> int:
     from lfd_drake import check
 
     config, model = check.load(args.config, args.model)
-    verdicts = [check.verdict(m, args.margin) for m in check.check_experiment(config, model)]
-    text, ok = check.report(verdicts, args.margin)
-    print(
-        json.dumps({"stable": ok, "margin": args.margin, "points": verdicts}, indent=2)
-        if args.json
-        else text
-    )
+    modes, storages = check.check_experiment(config, model)
+    verdicts = [check.verdict(m, args.margin) for m in modes]
+    text, linear_ok = check.report(verdicts, args.margin)
+    lyapunov_text, lyapunov_ok = check.lyapunov_report(storages)
+    ok = linear_ok and lyapunov_ok
+    if args.out is not None:
+        check.write_results(args.out, verdicts, storages, args.margin, ok)
+    if args.json:
+        from lfd_drake.lyapunov import summary
+
+        document = {"stable": ok, "margin": args.margin, "points": verdicts}
+        print(json.dumps({**document, "lyapunov": summary(storages)}, indent=2))
+    else:
+        print(f"{text}\n\n{lyapunov_text}")
     return 0 if ok else 1
 
 
@@ -391,6 +408,9 @@ def _inspect(args) -> int:
     return 0
 
 
+CONFIG_HELP = "experiment YAML file, or a shipped experiment's name (see `lfd-drake list`)"
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="lfd-drake",
@@ -399,11 +419,11 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     run = commands.add_parser(
         "run",
-        help="run a thesis experiment from a diagrams/*.yaml file",
+        help="run a thesis experiment (a shipped one by name, or an experiment file)",
         description=RUN_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    run.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    run.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     run.add_argument("--out", type=Path, required=True, metavar="DIR", help="output folder")
     run.add_argument("--seed", type=int, default=None, help="override the YAML's seed")
     run.add_argument(
@@ -447,16 +467,30 @@ def _parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write each trial's time series to OUT/logs/<trial>.npz",
     )
+    commands.add_parser(
+        "list",
+        help="list the shipped experiments and where their files are",
+        description="Print each shipped experiment's name (usable as CONFIG from any folder) "
+        "and its file; copy a file to change its parameters.",
+    )
     check = commands.add_parser(
         "check",
         help="linearise every closed loop of an experiment: spectral radii and modes",
         description=CHECK_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    check.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    check.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     check.add_argument("--model", type=Path, default=None, metavar="FILE.npz")
     check.add_argument("--json", action="store_true", help="print every point as JSON")
     check.add_argument("--margin", type=float, default=1e-4, help="required 1 − ρ (default 1e-4)")
+    check.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also write DIR/stability.json and DIR/lyapunov_storage.png (a run's results "
+        "folder: the report shows them)",
+    )
     campaign = commands.add_parser(
         "campaign",
         help="adversarial patients on the chapter 5 loop, energy booked independently",
@@ -490,7 +524,7 @@ def _parser() -> argparse.ArgumentParser:
         description=SWEEP_HELP,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    sweep.add_argument("config", type=Path, metavar="CONFIG", help="experiment YAML file")
+    sweep.add_argument("config", type=Path, metavar="CONFIG", help=CONFIG_HELP)
     sweep.add_argument(
         "--grid",
         action="append",
@@ -598,12 +632,21 @@ def _run(args) -> int:
     return 0 if summary["passed"] else 1
 
 
+def _list(args) -> int:
+    from lfd_drake.resources import DIAGRAMS, shipped_experiments
+
+    for name in shipped_experiments():
+        print(f"{name:<20} {DIAGRAMS / name}.yaml")
+    return 0
+
+
 COMMANDS = {
     "bench": _bench,
     "campaign": _campaign,
     "check": _check,
     "inspect": _inspect,
     "learn": _learn,
+    "list": _list,
     "report": _report,
     "run": _run,
     "sweep": _sweep,

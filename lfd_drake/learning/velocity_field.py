@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake import scalar
 from lfd_drake.learning.arc_length import Demonstration
-from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
+from lfd_drake.learning.kernel import (
+    KernelAtOnePoint,
+    normalised_weights,
+    weights_any_scalar,
+)
 
 
 def transition(distance, lim: float):
@@ -41,7 +44,9 @@ class VelocityField:
         return cls(samples, velocities, sigma, lim, target)
 
     def desired_velocity(self, x) -> NDArray[np.float64]:
-        """ẋ_d for ``x (n,)`` or ``(N, n)``."""
+        """ẋ_d for ``x (n,)`` or ``(N, n)``; one ``x`` may hold AutoDiffXd entries."""
+        if np.ndim(x) == 1 and np.asarray(x).dtype == object:
+            return self._at_one_point_any_scalar(np.asarray(x))
         if np.ndim(x) == 1:
             return self._at_one_point(np.asarray(x, dtype=float))
         points = np.atleast_2d(np.asarray(x, dtype=float))
@@ -53,12 +58,19 @@ class VelocityField:
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
 
     def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        weights, total, squared = self._kernel.unnormalised(x)
+        return self._blended(x, *self._kernel.unnormalised(x))
+
+    def _at_one_point_any_scalar(self, x):
+        """The same in any scalar (AutoDiffXd for a scalar-converted controller)."""
+        return self._blended(x, *weights_any_scalar(x, self.samples, self.sigma))
+
+    def _blended(self, x, weights, total, squared):
+        """Π(dis) · taper · Σ w̃ ẋ^i from the unnormalised weights, in scalar arithmetic."""
         offset = x - self.target
-        to_target = min(math.sqrt(offset @ offset) / self.lim, 1.0)
+        to_target = min(scalar.sqrt(offset @ offset) / self.lim, 1.0)
         taper = to_target * to_target * (3.0 - 2.0 * to_target)
         # Π (5.19) in scalar arithmetic
-        transition_value = 0.5 - 0.5 * math.tanh(
-            6.0 * (math.sqrt(squared) - 0.5 * self.lim) / self.lim
+        transition_value = 0.5 - 0.5 * scalar.tanh(
+            6.0 * (scalar.sqrt(squared) - 0.5 * self.lim) / self.lim
         )
         return (transition_value * taper / total) * (weights @ self.velocities)
