@@ -5,12 +5,10 @@ finite differences of the float system; the float copy gives the same values."""
 import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
-from pydrake.multibody.plant import MultibodyPlant
 from synthetic import straight_reach_gmr
 
 from lfd_drake.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
-from lfd_drake.robots import QuanserRehabRobot
 from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
 from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
@@ -92,14 +90,6 @@ def check_derivatives(system, inputs: dict, state=None, t=0.0, carries=True):
     return drake
 
 
-@pytest.fixture(scope="module")
-def quanser():
-    plant = MultibodyPlant(time_step=1e-3)
-    robot = QuanserRehabRobot.add_to(plant)
-    plant.Finalize()
-    return plant, robot
-
-
 TNVIC_INPUTS = {
     "patient_force": [3.0, -2.0],
     "target": [0.02, 0.01],
@@ -144,16 +134,16 @@ def test_gmr_source(t):
     assert drake[8, 8] == (0.0 if moving else 1.0)
 
 
-def test_end_effector_state(quanser):
-    plant, robot = quanser
+def test_end_effector_state(robot_plant):
+    plant, robot = robot_plant
     check_derivatives(
         EndEffectorState(plant, robot.end_effector), {"plant_state": [0.3, 1.2, 0.1, -0.2]}
     )
 
 
 @pytest.mark.parametrize("force", [[3.0, -5.0], [60.0, 20.0]])  # below and over the limit
-def test_force_to_joint_torque(quanser, force):
-    plant, robot = quanser
+def test_force_to_joint_torque(robot_plant, force):
+    plant, robot = robot_plant
     check_derivatives(
         CartesianForceToJointTorque(plant, robot.end_effector, ForceLimit(40.0)),
         {"plant_state": [0.3, 1.2, 0.1, -0.2], "force": force},
