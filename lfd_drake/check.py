@@ -227,11 +227,12 @@ def _ch5(config, model, storages) -> list[LoopModes]:
             else ch5.relearn_with_scale(model, trial.stiffness_scale)
         )
         potential = bounded_field(fields.potential, config.safety)
-        tank = config.tank
-        if trial.tangential_damping is not None:
-            tank = replace(tank, tangential_damping=trial.tangential_damping)
         storages += lyapunov.field_runs(
-            potential, fields.velocity, tank, _rng(config), f"fields and tank, {trial.name}"
+            potential,
+            fields.velocity,
+            ch5.trial_tank(config.tank, trial),
+            _rng(config),
+            f"fields and tank, {trial.name}",
         )
         linearise_trial(
             found,

@@ -170,20 +170,11 @@ class AutoDiffStepMap:
     method = "AutoDiffXd"
 
     def __init__(self, diagram, time_step: float, integrator: str = "explicit_euler") -> None:
-        from pydrake.autodiffutils import AutoDiffXd
-        from pydrake.systems.analysis import ApplySimulatorConfig, Simulator_, SimulatorConfig
+        from lfd_drake.scenarios.quanser_rig import configured_simulator
 
         self.time_step = time_step
         self.names = _state_names(diagram)
-        self.simulator = Simulator_[AutoDiffXd](diagram.ToAutoDiffXd())
-        ApplySimulatorConfig(
-            SimulatorConfig(
-                integration_scheme=integrator,
-                max_step_size=time_step,
-                publish_every_time_step=False,
-            ),
-            self.simulator,
-        )
+        self.simulator = configured_simulator(diagram.ToAutoDiffXd(), time_step, integrator)
 
     def jacobian(self, context) -> NDArray[np.float64]:
         from pydrake.autodiffutils import ExtractGradient, InitializeAutoDiff

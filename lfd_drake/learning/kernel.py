@@ -8,6 +8,8 @@ import weakref
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake.scalar import value
+
 
 def normalised_weights(
     points: NDArray[np.float64], samples: NDArray[np.float64], sigma: float
@@ -81,6 +83,6 @@ def weights_any_scalar(x, samples: NDArray[np.float64], sigma: float):
     used to linearise)."""
     offsets = x[None, :] - samples
     squared = (offsets * offsets).sum(axis=1)
-    nearest = min(squared, key=lambda v: v.value() if hasattr(v, "value") else v)
+    nearest = min(squared, key=value)
     w = np.exp(-(squared - nearest) / (2.0 * sigma * sigma))
     return w, w.sum(), nearest

@@ -279,6 +279,13 @@ def _demonstration_log(model: FieldModel) -> TrialLog:
     )
 
 
+def trial_tank(tank: TankParameters, trial: TrialConfig) -> TankParameters:
+    """``tank`` with the trial's own c_T, when it states one (experiment 2)."""
+    if trial.tangential_damping is None:
+        return tank
+    return replace(tank, tangential_damping=trial.tangential_damping)
+
+
 def simulate_assistance(
     config: Ch5Config,
     trial: TrialConfig,
@@ -296,9 +303,7 @@ def simulate_assistance(
     ``potential`` is the field's bounded form when already computed; ``probe(diagram,
     simulator)`` runs first when given (see ``lfd_drake.check``)."""
     sim = config.simulation
-    tank = tank or config.tank
-    if trial.tangential_damping is not None:
-        tank = replace(tank, tangential_damping=trial.tangential_damping)
+    tank = trial_tank(tank or config.tank, trial)
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(
         builder, sim.time_step, sampled_output_ports=False, friction=config.friction

@@ -248,8 +248,14 @@ class QuanserRig:
 
 def configured_simulator(diagram, time_step: float, integrator: str) -> Simulator:
     """A Simulator whose continuous states (the PIDs' integrals) are integrated with
-    ``integrator`` at ``time_step``, the step of the discrete plant and controllers."""
-    simulator = Simulator(diagram)
+    ``integrator`` at ``time_step``, the step of the discrete plant and controllers; a
+    ``Simulator_[AutoDiffXd]`` for a scalar-converted ``diagram``."""
+    from pydrake.autodiffutils import AutoDiffXd
+    from pydrake.systems.analysis import Simulator_
+    from pydrake.systems.framework import System_
+
+    scalar = AutoDiffXd if isinstance(diagram, System_[AutoDiffXd]) else float
+    simulator = Simulator_[scalar](diagram)
     ApplySimulatorConfig(
         SimulatorConfig(
             integration_scheme=integrator, max_step_size=time_step, publish_every_time_step=False

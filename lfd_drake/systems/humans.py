@@ -30,13 +30,13 @@ def _saturate(force, max_norm: float):
     return force * (max_norm / norm) if norm > max_norm else force
 
 
-def _human(law: type):
-    """A scalar-convertible human (float, AutoDiffXd) from ``law``: a class whose
+def _human(name: str, law: type):
+    """A scalar-convertible human ``name_`` (float, AutoDiffXd) from ``law``: a class whose
     ``__init__`` takes the human's parameters and whose ``force(t, position, velocity)``
     gives the force it applies. Input ``end_effector_state`` [x; ẋ] (4); output ``force``
     (2), a function of that state and of time (so the integrator's stages reuse it)."""
 
-    @TemplateSystem.define(law.__name__ + "_", T_list=scalar.SCALARS)
+    @TemplateSystem.define(name + "_", T_list=scalar.SCALARS)
     def template(T):
         class Impl(law, LeafSystem_[T]):
             def _construct(self, *args, converter=None, **kwargs):
@@ -134,8 +134,7 @@ class _TensPatientLaw:
         return _saturate(total, self.max_force)
 
 
-_TensPatientLaw.__name__ = "TensPatient"
-TensPatient_ = _human(_TensPatientLaw)
+TensPatient_ = _human("TensPatient", _TensPatientLaw)
 TensPatient = TensPatient_[None]
 
 
@@ -167,8 +166,7 @@ class _TherapistLaw:
         return _saturate(correction, self.max_force)
 
 
-_TherapistLaw.__name__ = "Therapist"
-Therapist_ = _human(_TherapistLaw)
+Therapist_ = _human("Therapist", _TherapistLaw)
 Therapist = Therapist_[None]
 
 

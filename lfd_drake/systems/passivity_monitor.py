@@ -107,9 +107,12 @@ def PassivityMonitor_(T):
             discrete_state.set_value(self._state, as_vector(T, values))
 
         def _update(self, context, discrete_state) -> None:
-            previous = context.get_discrete_state(self._state).CopyToVector()
-            if T is not float:
-                previous = np.array([value(v) for v in previous])
+            stored = context.get_discrete_state(self._state)
+            previous = (
+                stored.value()
+                if T is float
+                else np.array([value(v) for v in stored.CopyToVector()])
+            )
             nq = self._nq
             state = self._values(self.plant_state_port, context)
             q = state[:nq]

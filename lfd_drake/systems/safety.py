@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from lfd_drake.scalar import sqrt
+from lfd_drake.scalar import sqrt, value
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,7 @@ def is_finite(values) -> bool:
     """True when every entry is finite; AutoDiffXd entries are judged by their value."""
     if isinstance(values, np.ndarray) and values.dtype != object:
         return bool(np.isfinite(values).all())
-    return all(np.isfinite(v.value() if hasattr(v, "value") else v) for v in values)
+    return all(np.isfinite(value(v)) for v in values)
 
 
 @dataclass(frozen=True)
