@@ -29,6 +29,14 @@ learning:                    # Table 5.1 and M, the arc-length samples
   lim: 0.03
   samples: 100
 
+friction:                    # the robot's joint friction (systems.friction); ASSUMED, the
+  coulomb: 0.05              # thesis gives none. Sliding torque, N m
+  static: 0.1                # breakaway torque at rest, N m
+  stribeck_speed: 0.05       # rad/s over which the breakaway falls to the sliding torque
+  smoothing_speed: 0.01      # rad/s below which the sign is smoothed
+  viscous: 0.0               # N m s/rad; the URDF's joint damping (0.1) is the viscous part
+compare_without_friction: [release_A]   # run again friction off (friction_on_off.png)
+
 tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; start full
   tangential_damping: 20.0
   normal_damping: 20.0
@@ -39,14 +47,20 @@ tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; st
   speed_band: 0.001
   gamma_law: corrected
 
-trials:                      # five release points; heavy damping absent in demonstration
-  - {name: release_A, start: [-0.12, -0.04], environment_damping: 40.0}
-  - {name: release_right, start: [-0.10, -0.04], environment_damping: 40.0}
-  - {name: release_up, start: [-0.12, -0.02], environment_damping: 40.0}
-  - {name: release_down, start: [-0.13, -0.06], environment_damping: 40.0}
-  - {name: release_far, start: [-0.09, -0.07], environment_damping: 40.0}
+# The environment damping b (absent in the demonstration) is not given by the thesis. With
+# F_pot supplying the demonstrated force, the speed settles near (c_T + b_arm)/(c_T + b_arm + b)
+# of the demonstrated one: 3 N s/m, as large as the demonstrated tangential force at 50 mm/s
+# over much of the path, lets c_T = 20 bring it within 20 % (the thesis: it converges to the
+# demonstrated velocity, fig. 5.9a); 40 N s/m would hold it near a third.
+trials:                      # five release points
+  - {name: release_A, start: [-0.12, -0.04], environment_damping: 3.0}
+  - {name: release_right, start: [-0.10, -0.04], environment_damping: 3.0}
+  - {name: release_up, start: [-0.12, -0.02], environment_damping: 3.0}
+  - {name: release_down, start: [-0.13, -0.06], environment_damping: 3.0}
+  - {name: release_far, start: [-0.09, -0.07], environment_damping: 3.0}
 
 criteria:
   passivity_tolerance_J: 0.001
   max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
   all_reach_goal: true
+  final_speed_within: 0.2             # last third of the reach: within 20 % of demonstrated

@@ -35,6 +35,13 @@ learning:                    # Table 5.1 and M, the arc-length samples
   lim: 0.03
   samples: 100
 
+friction:                    # the robot's joint friction (systems.friction); ASSUMED, the
+  coulomb: 0.05              # thesis gives none. Sliding torque, N m
+  static: 0.1                # breakaway torque at rest, N m
+  stribeck_speed: 0.05       # rad/s over which the breakaway falls to the sliding torque
+  smoothing_speed: 0.01      # rad/s below which the sign is smoothed
+  viscous: 0.0               # N m s/rad; the URDF's joint damping (0.1) is the viscous part
+
 tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; start full
   tangential_damping: 20.0
   normal_damping: 20.0

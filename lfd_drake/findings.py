@@ -92,6 +92,12 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "5 of 5 reach B",
         ),
         Finding(
+            "velocity_approaches_demonstration",
+            "Against that damping the velocity field brings the speed close to the "
+            "demonstrated one by the end of the reach (fig. 5.9a).",
+            "converges slowly to the demonstrated velocity",
+        ),
+        Finding(
             "passive",
             "The controller with its energy tank stays passive (5.28)–(5.31).",
             "passive",
@@ -107,6 +113,12 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "velocity_error_falls_with_tangential_damping",
             "The higher c_T, the closer the velocity follows the demonstration (figs. 5.12–5.13).",
             "error falls as c_T rises",
+        ),
+        Finding(
+            "slower_then_faster",
+            "Slower than demonstrated first (inertia, static friction) with F_vel assisting, "
+            "then faster with F_vel resisting (figs. 5.12–5.13).",
+            "slower, then faster",
         ),
     ),
     "ch5_exp3_tens": (
@@ -171,10 +183,15 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
         ),
         "gmm_k": ("K = 6 in 2, K = 7 in 14, K = 8 in 4", _CH4_RUNS),
     },
-    "ch5_exp1_reaching": {"all_reach_goal": _NO_SEED, "passive": _NO_SEED},
+    "ch5_exp1_reaching": {
+        "all_reach_goal": _NO_SEED,
+        "passive": _NO_SEED,
+        "velocity_approaches_demonstration": _NO_SEED,
+    },
     "ch5_exp2_wire_loop": {
         "no_wire_touch": _NO_SEED,
         "velocity_error_falls_with_tangential_damping": _NO_SEED,
+        "slower_then_faster": _NO_SEED,
     },
     "ch5_exp3_tens": {
         "first_touches_last_does_not": (
@@ -212,6 +229,10 @@ CRITERIA_WORDS: dict[str, str] = {
     "all_reach_goal": "every trial ends within the goal radius of B",
     "no_wire_touch": "the loop never touches the wire",
     "velocity_error_falls_with_tangential_damping": "velocity error falls as c_T rises",
+    "velocity_approaches_demonstration": "in every trial the speed over the last third of the "
+    "reach is within criteria.final_speed_within of the demonstrated one",
+    "slower_then_faster": "(observed, not a pass criterion) with c_T > 0: slower than "
+    "demonstrated in the first third, F_vel assisting; faster in a later third, F_vel resisting",
     "first_touches_last_does_not": "the first stiffness touches the wire, the last does not",
     "tank_fills_in_section_1": "in every trial the tank rises in section 1 (tremor on) by more "
     "than criteria.min_tank_rise_J",
@@ -234,6 +255,11 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "peak_patient_force_N": "largest magnitude of the force the patient (and environment) put "
     "on the robot",
     "velocity_tracking_error_mps": "RMS of ‖ẋ − ẋ_d(x)‖ where the velocity field is non-zero",
+    "speed_ratio_third_1": "speed against the demonstration's over the first third of the "
+    "reach (from A to Lim before B): the demonstration's time over it / the trial's; < 1 slower",
+    "speed_ratio_third_3": "the same over the last third of the reach",
+    "velocity_force_along_third_1_N": "mean F_vel along the motion over the first third "
+    "(ẋᵀF_vel/‖ẋ‖): > 0 assists, < 0 resists",
     "tank_min_J": "lowest energy-tank level S",
     "tank_max_J": "highest energy-tank level S",
     "tank_rise_section_1_J": "the tank's rise in section 1 (tremor on): its peak there − S(0)",
@@ -265,7 +291,8 @@ def findings_for(result: dict) -> list[dict]:
         if finding.criterion == "gmm_k":
             run = f"K = {result['chosen_k']}" if "chosen_k" in result else "—"
         else:
-            held = [v for k, v in criteria.items() if k.startswith(finding.criterion)]
+            checked = {**criteria, **result.get("observations", {})}
+            held = [v for k, v in checked.items() if k.startswith(finding.criterion)]
             run = ("holds" if all(held) else "does not hold") if held else "not checked"
         over, sweep = measured.get(finding.criterion, ("not measured", ""))
         rows.append(

@@ -45,6 +45,8 @@ from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_f
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
+from lfd_drake.scenarios.velocity_tracking import STRETCHES, stretch_tracking, within
+from lfd_drake.scenarios.velocity_tracking import metrics as tracking_metrics
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import ViscousEnvironment
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
@@ -121,6 +123,13 @@ class CriteriaConfig:
     min_tank_rise_J: float = 1e-3  # by more than these, in section 1 and in section 2
     min_tank_drop_J: float = 1e-3
     max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
+    final_speed_within: float | None = None  # last third's speed ratio within 1 ± this
+
+    def __post_init__(self) -> None:
+        if self.final_speed_within is not None and not 0.0 < self.final_speed_within < 1.0:
+            raise ValueError(
+                f"final_speed_within must be in (0, 1) (a fraction), got {self.final_speed_within}"
+            )
 
 
 @dataclass(frozen=True)
@@ -141,12 +150,19 @@ class Ch5Config:
     safety: SafetyLimits = field(default_factory=SafetyLimits)
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in every assisted trial
     friction: FrictionParameters | None = None  # the robot's joint friction (assumed values)
+    compare_without_friction: tuple[str, ...] = ()  # these trials again, friction off
 
     def __post_init__(self) -> None:
         if self.experiment not in EXPERIMENTS:
             raise ValueError(f"experiment must be one of {EXPERIMENTS}, got {self.experiment!r}")
         if not self.trials:
             raise ValueError("trials: give at least one trial")
+        names = [t.name for t in self.trials]
+        for name in self.compare_without_friction:
+            if name not in names:
+                raise ValueError(f"compare_without_friction: no trial named {name!r} ({names})")
+        if self.compare_without_friction and self.friction is None:
+            raise ValueError("compare_without_friction: needs friction (the robot has none)")
         check_signals(self.faults, STATE_SIGNALS, self.experiment)
 
     @property
@@ -461,6 +477,18 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "velocity_tracking_error_mps": float(np.sqrt(np.mean(velocity_error[moving] ** 2)))
         if moving.any()
         else 0.0,
+        **tracking_metrics(
+            stretch_tracking(
+                path,
+                config.learning.lim,
+                demo.times,
+                demo.position,
+                log.times[::step],
+                log.position[::step],
+                log.velocity[::step],
+                log.series["velocity_force"][::step],
+            )
+        ),
         **chatter_metrics(log),
         "faults": log.faults,
         "fault_events": log.outcome["fault_events"],
@@ -483,6 +511,7 @@ class Ch5Result:
     fields: dict[float, FieldModel]
     logs: dict[str, TrialLog]
     config: Ch5Config
+    without_friction: dict[str, TrialLog] = field(default_factory=dict)  # and "demonstration"
 
 
 MODEL_KIND = "field"
@@ -555,11 +584,46 @@ def run(
         "trials": trials,
         "faults": sum(t["faults"] for t in trials),
     }
+    without_friction = {}
+    compared = [t for t in config.trials if t.name in config.compare_without_friction]
+    if compared and model is None:
+        say("the same trials on a robot without friction")
+        without_friction, summary["without_friction"] = _without_friction(
+            config, compared, demo_seed, trial_seeds
+        )
     summary["criteria"] = _criteria(config, trials)
+    summary["observations"] = {"slower_then_faster": slower_then_faster(config, trials)}
     # The reshaped field never needs the force limit inside the checked workspace.
     summary["criteria"]["field_force_within_limit"] = max(largest.values()) <= ForceLimit().max_norm
     summary["passed"] = all(summary["criteria"].values())
-    return Ch5Result(summary, demo, fields, logs, config)
+    return Ch5Result(summary, demo, fields, logs, config, without_friction)
+
+
+def _without_friction(config: Ch5Config, trials, demo_seed, trial_seeds):
+    """``trials`` again, demonstrated, learned and assisted on the robot without its joint
+    friction (same seeds): the logs (and the demonstration's) and their per-trial keys."""
+    frictionless = replace(config, friction=None, compare_without_friction=())
+    demo = demonstrate(frictionless, np.random.default_rng(demo_seed))
+    logs, rows = {"demonstration": demo}, []
+    for trial in trials:
+        fields = learn_fields(demo, frictionless, trial.stiffness_scale)
+        log = simulate_assistance(
+            frictionless, trial, fields, np.random.default_rng(trial_seeds[trial.name])
+        )
+        logs[trial.name] = log
+        row = trial_summary(log, frictionless, fields, demo)
+        rows.append({key: row[key] for key in WITHOUT_FRICTION_KEYS})
+    return logs, {"trials": rows}
+
+
+WITHOUT_FRICTION_KEYS = (
+    "name",
+    "reached_goal",
+    *(f"speed_ratio_third_{k}" for k in range(1, STRETCHES + 1)),
+    *(f"velocity_force_along_third_{k}_N" for k in range(1, STRETCHES + 1)),
+    "velocity_tracking_error_mps",
+    "passivity_margin_J",
+)
 
 
 def _criteria(config: Ch5Config, trials: list[dict]) -> dict:
@@ -577,6 +641,10 @@ def _criteria(config: Ch5Config, trials: list[dict]) -> dict:
         "no_faults": all(t["faults"] == 0 for t in trials),
         "no_chatter": no_chatter(trials, c.max_force_sign_flip_fraction),
     }
+    if c.final_speed_within is not None:
+        checks["velocity_approaches_demonstration"] = all(
+            within(t[f"speed_ratio_third_{STRETCHES}"], c.final_speed_within) for t in trials
+        )
     if c.all_reach_goal:
         checks["all_reach_goal"] = all(t["reached_goal"] for t in trials)
     if c.no_wire_touch:
@@ -601,6 +669,30 @@ def _criteria(config: Ch5Config, trials: list[dict]) -> dict:
             t["tank_drop_section_2_J"] > c.min_tank_drop_J for t in trials
         )
     return checks
+
+
+def slower_then_faster(config: Ch5Config, trials: list[dict]) -> bool:
+    """The thesis's two phases of exp. 2 (figs. 5.12–5.13), in every trial with c_T > 0: over
+    the first third of the reach slower than demonstrated with F_vel assisting, over a later
+    third faster with F_vel resisting. Observed and reported, not a pass criterion."""
+
+    def phases(t: dict) -> bool:
+        ratio = [t[f"speed_ratio_third_{k}"] for k in range(1, STRETCHES + 1)]
+        force = [t[f"velocity_force_along_third_{k}_N"] for k in range(1, STRETCHES + 1)]
+        if None in ratio:
+            return False
+        later = any(r > 1.0 and f < 0.0 for r, f in zip(ratio[1:], force[1:], strict=True))
+        return ratio[0] < 1.0 and force[0] > 0.0 and later
+
+    damped = [
+        t
+        for c, t in zip(config.trials, trials, strict=True)
+        if (
+            config.tank.tangential_damping if c.tangential_damping is None else c.tangential_damping
+        )
+        > 0.0
+    ]
+    return bool(damped) and all(phases(t) for t in damped)
 
 
 def tank_rise_and_drop(tank, in_section_1) -> tuple[float, float]:

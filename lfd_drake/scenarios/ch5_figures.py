@@ -8,6 +8,7 @@ import numpy as np
 
 from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.scenarios.plotting import draw_fields, figure, save
+from lfd_drake.scenarios.velocity_tracking import progress
 
 
 def write_figures(result, config, out_dir: Path) -> list[str]:
@@ -52,7 +53,43 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         names += _wire_loop_figures(result, config, out_dir)
     if config.experiment == "ch5_exp3_tens":
         names += _tens_figures(result, out_dir)
+    if result.without_friction:
+        names.append(_friction_figure(result, out_dir))
     return names
+
+
+def _friction_figure(result, out_dir: Path) -> str:
+    """Speed and F_vel along the path, the demonstration and each compared trial, with the
+    robot's joint friction (solid) and without (dashed): figs. 5.9a/5.12 with friction on/off."""
+    path = next(iter(result.fields.values())).resampled.positions
+    fig, axes = figure(2)
+    a, b = axes[0]
+    runs = (("friction on", "-", result.demonstration, result.logs), ("off", "--", None, None))
+    for label, style, demo, logs in runs:
+        if demo is None:
+            demo, logs = result.without_friction["demonstration"], result.without_friction
+        a.plot(
+            progress(path, demo.position),
+            np.linalg.norm(demo.velocity, axis=1),
+            style,
+            color="tab:red",
+            lw=2,
+            label=f"demonstration, {label}",
+        )
+        for name in result.without_friction:
+            if name == "demonstration":
+                continue
+            log = logs[name]
+            speed = np.linalg.norm(log.velocity, axis=1)
+            along = np.einsum("ni,ni->n", log.series["velocity_force"], log.velocity)
+            arc = progress(path, log.position)
+            a.plot(arc, speed, style, lw=1, label=f"{name}, {label}")
+            b.plot(arc, along / np.maximum(speed, 1e-6), style, lw=1, label=f"{name}, {label}")
+    a.legend(fontsize=7)
+    a.set(title="(a) speed along the path", xlabel="arc length (m)", ylabel="‖ẋ‖ (m/s)")
+    b.legend(fontsize=7)
+    b.set(title="(b) F_vel along the motion (> 0 assists)", xlabel="arc length (m)", ylabel="N")
+    return save(fig, out_dir / "friction_on_off.png")
 
 
 def _wire_loop_figures(result, config, out_dir: Path) -> list[str]:

@@ -46,6 +46,18 @@ def test_experiment_1_every_release_point_converges_to_b(tmp_path_factory):
     assert len(result["trials"]) == 5
     assert all(t["final_distance_to_goal_m"] < 0.01 for t in result["trials"])
     assert result["field"]["equilibrium_shift_m"] < 1e-3
+    # Against environment damping the demonstration did not have, F_vel assists along the
+    # middle and last thirds and the speed there is within 20 % of the demonstrated one.
+    for trial in result["trials"]:
+        assert 0.8 <= trial["speed_ratio_third_3"] <= 1.2
+        assert trial["velocity_force_along_third_2_N"] > 0.05
+        assert trial["velocity_force_along_third_3_N"] > 0.05
+    assert result["criteria"]["velocity_approaches_demonstration"]
+    (off,) = result["without_friction"]["trials"]
+    on = result["trials"][0]
+    assert off["name"] == on["name"] == "release_A" and off["reached_goal"]
+    assert off["speed_ratio_third_3"] != on["speed_ratio_third_3"]  # friction is on the robot
+    assert "friction_on_off.png" in result["figures"]
 
 
 def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
@@ -56,6 +68,13 @@ def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
     assert all(
         t["wall_contacts"] == 0 and t["max_wire_distance_m"] < 0.015 for t in result["trials"]
     )
+    # Not the thesis's slower-then-faster: the robot leaves A faster than demonstrated, F_vel
+    # resisting, then runs within 5 % of the demonstration (README, chapter 5).
+    assert not result["observations"]["slower_then_faster"]
+    for trial in result["trials"][1:]:  # c_T > 0
+        assert trial["speed_ratio_third_1"] > 1.1 and trial["velocity_force_along_third_1_N"] < 0
+        assert abs(trial["speed_ratio_third_2"] - 1.0) < 0.05
+    assert "friction_on_off.png" in result["figures"]
 
 
 def test_experiment_3_stiffer_field_keeps_the_tremor_off_the_wire(tmp_path_factory):
