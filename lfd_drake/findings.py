@@ -147,7 +147,7 @@ _CH4_RUNS = (
     "lfd-drake sweep --seeds 20 (1.5–3.5 min each)"
 )
 _CH3_RUNS = "lfd-drake sweep diagrams/ch3_pick_and_place.yaml --seeds 20 --workers 1 (27 min)"
-_CH5_RUNS = "lfd-drake sweep diagrams/ch5_exp3_tens.yaml --seeds 20 --workers 1 (8.5 min)"
+_CH5_RUNS = "lfd-drake sweep diagrams/ch5_exp3_tens.yaml --seeds 20 --workers 1 (9 min)"
 _NO_SEED = (
     "the same in every seed: without a tremor nothing in the experiment is random "
     "(tests/scenarios/test_ch5_seeds.py), so every seed runs seed 0's trials",
@@ -195,16 +195,16 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
     },
     "ch5_exp3_tens": {
         "first_touches_last_does_not": (
-            "holds in 20 of 20 seeds (200/600: 4–8 touches, 16.8–19.1 mm from the wire; "
-            "600/1800: none, 8.9–10.3 mm; the loop's radius is 15 mm)",
+            "holds in 20 of 20 seeds (200/600: 1–5 touches, 16.0–18.0 mm from the wire; "
+            "600/1800: none, 8.6–10.0 mm; the loop's radius is 15 mm)",
             _CH5_RUNS,
         ),
         "tank_fills_in_section_1": (
-            "holds in 20 of 20 seeds (rises by 1.47–1.79 J and 0.43–0.58 J)",
+            "holds in 20 of 20 seeds (rises by 1.28–1.50 J and 0.40–0.55 J)",
             _CH5_RUNS,
         ),
         "tank_drains_in_section_2": (
-            "holds in 20 of 20 seeds in both trials (falls by 38–50 mJ and 31–41 mJ; "
+            "holds in 20 of 20 seeds in both trials (falls by 41–54 mJ and 34–43 mJ; "
             "the criterion: > 10 mJ)",
             _CH5_RUNS,
         ),

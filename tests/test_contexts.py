@@ -1,7 +1,8 @@
 """Two Contexts of one Diagram, stepped alternately, give the results of separate runs: no
 system keeps a value outside its Context that one run could leave for the other (the
-last-value caches are keyed by their inputs)."""
+last-value caches are keyed by their inputs), and tunables tuned in one Context stay in it."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -77,3 +78,47 @@ def test_two_contexts_stepped_alternately_match_separate_runs(simulate):
     for simulator, reference in zip(together, alone, strict=True):
         np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
     assert np.abs(alone[0] - alone[1]).max() > 1e-3  # two different runs
+
+
+def _tune_tnvic(diagram, context):
+    tnvic = diagram.GetSubsystemByName("tnvic")
+    own = tnvic.GetMyMutableContextFromRoot(context)
+    tnvic.set_parameters(own, replace(tnvic.get_parameters(own), max_stiffness=400.0))
+
+
+def _tune_fields(diagram, context):
+    velocity = diagram.GetSubsystemByName("velocity_field")
+    own = velocity.GetMyMutableContextFromRoot(context)
+    velocity.set_parameters(own, replace(velocity.get_parameters(own), tangential_damping=60.0))
+
+
+@pytest.mark.parametrize(
+    "simulate, tune",
+    [(_tnvic_trial, _tune_tnvic), (_field_trial, _tune_fields)],
+    ids=["tnvic", "fields"],
+)
+def test_parameters_tuned_in_one_context_stay_in_it(simulate, tune):
+    """The tunables are Context parameters: a Context tuned before its run gives the tuned
+    run, its twin the untuned one, stepped alternately or alone; the systems keep their
+    defaults."""
+    diagram, start = _diagram_and_start(simulate)
+    tuned = start.Clone()
+    tune(diagram, tuned)
+
+    def run_alone(context):
+        simulator = Simulator(diagram, context.Clone())
+        simulator.Initialize()
+        simulator.AdvanceTo(STEPS * 1e-3)
+        return get_state(simulator.get_context())
+
+    alone = [run_alone(start), run_alone(tuned)]
+    together = [Simulator(diagram, start.Clone()), Simulator(diagram, tuned.Clone())]
+    for simulator in together:
+        simulator.Initialize()
+    for k in range(1, STEPS + 1):
+        for simulator in together:
+            simulator.AdvanceTo(k * 1e-3)
+    for simulator, reference in zip(together, alone, strict=True):
+        np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
+    assert np.abs(alone[0] - alone[1]).max() > 1e-6  # the tuning changed the run
+    assert np.array_equal(run_alone(start), alone[0])  # the tuning did not reach the systems

@@ -353,7 +353,7 @@ def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
     start of release_right had |λ| = 1.107 (a negative damping inside the power band). The
     Lyapunov runs of the trial's fields are written beside the verdicts."""
     config, _ = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")
-    config = replace(config, trials=tuple(t for t in config.trials if t.name == "release_right"))
+    config = config.with_trials(["release_right"])
     modes, storages = check.check_experiment(config)
     verdicts = [check.verdict(m) for m in modes]
     assisted = [v for v in verdicts if v["loop"].startswith("assisted release_right")]

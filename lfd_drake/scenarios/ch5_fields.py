@@ -165,6 +165,14 @@ class Ch5Config:
             raise ValueError("compare_without_friction: needs friction (the robot has none)")
         check_signals(self.faults, STATE_SIGNALS, self.experiment)
 
+    def with_trials(self, names) -> Ch5Config:
+        """Only the trials named in ``names`` (and only those compared without friction)."""
+        return replace(
+            self,
+            trials=tuple(t for t in self.trials if t.name in names),
+            compare_without_friction=tuple(n for n in self.compare_without_friction if n in names),
+        )
+
     @property
     def start(self) -> NDArray[np.float64]:
         return np.asarray(self.path_waypoints[0], dtype=float)
@@ -532,7 +540,7 @@ def run(
     demo_seed = seeds[0]
     trial_seeds = {t.name: seed for t, seed in zip(config.trials, seeds[1:], strict=True)}
     chosen = options.selected([t.name for t in config.trials])
-    config = replace(config, trials=tuple(t for t in config.trials if t.name in chosen))
+    config = config.with_trials(chosen)
     if model is None:
         say("demonstration")
         demo = demonstrate(config, np.random.default_rng(demo_seed))
@@ -592,7 +600,8 @@ def run(
             config, compared, demo_seed, trial_seeds
         )
     summary["criteria"] = _criteria(config, trials)
-    summary["observations"] = {"slower_then_faster": slower_then_faster(config, trials)}
+    if config.experiment == "ch5_exp2_wire_loop":
+        summary["observations"] = {"slower_then_faster": slower_then_faster(config, trials)}
     # The reshaped field never needs the force limit inside the checked workspace.
     summary["criteria"]["field_force_within_limit"] = max(largest.values()) <= ForceLimit().max_norm
     summary["passed"] = all(summary["criteria"].values())

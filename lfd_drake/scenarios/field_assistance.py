@@ -86,11 +86,11 @@ def add_field_assistance(
         PassivityMonitor(
             rig.plant,
             rig.end_effector.kinematics,
-            lambda x: potential.field.potential_and_force(x)[0],
             rig.time_step,
         ),
     )
     builder.Connect(rig.plant.get_state_output_port(), monitor.plant_state_port)
     builder.Connect(port_force, monitor.port_force_port)
     builder.Connect(velocity.tank_level_port, monitor.tank_level_port)
+    builder.Connect(potential.field_port, monitor.field_port)
     return FieldAssistance(potential, velocity, monitor, reading, command)

@@ -2,8 +2,9 @@
 simulation, and a Stop button ends the run cleanly.
 
 The simulation advances in short chunks of simulated time; between chunks the sliders are
-read and any change is applied to the running controller (a new value acts from the next
-control step) and recorded with its time, so a tuned run can be told from a plain one.
+read and any change is written into the running Context as the controller's parameters (a
+new value acts from the next control step; the systems themselves are not changed) and
+recorded with its time, so a tuned run can be told from a plain one.
 """
 
 from __future__ import annotations
@@ -25,14 +26,15 @@ class StoppedFromMeshcat(Exception):  # noqa: N818 (it is a request, not an erro
 
 @dataclass
 class Tunable:
-    """One slider: its label, range, step, starting value and what a new value does."""
+    """One slider: its label, range, step, starting value and what a new value does:
+    ``apply(root_context, value)`` writes it into the Diagram's Context."""
 
     name: str
     minimum: float
     maximum: float
     step: float
     value: float
-    apply: Callable[[float], None]
+    apply: Callable[[object, float], None]
 
     def __post_init__(self) -> None:
         if not self.minimum <= self.value <= self.maximum:
@@ -57,16 +59,16 @@ class LiveTuning:
         self.meshcat.AddButton(STOP_BUTTON)
         self._stop_clicks = self.meshcat.GetButtonClicks(STOP_BUTTON)
 
-    def poll(self, time: float) -> bool:
-        """Apply any slider change (True if there was one); raise :class:`StoppedFromMeshcat`
-        after a Stop click."""
+    def poll(self, context, time: float) -> bool:
+        """Apply any slider change to the root ``context`` (True if there was one); raise
+        :class:`StoppedFromMeshcat` after a Stop click."""
         if self.meshcat.GetButtonClicks(STOP_BUTTON) > self._stop_clicks:
             raise StoppedFromMeshcat(self.trial, time)
         changed = False
         for t in self.tunables:
             value = self.meshcat.GetSliderValue(t.name)
             if value != t.value:
-                t.apply(value)
+                t.apply(context, value)
                 t.value = value
                 self.changes.append({"time_s": round(time, 6), "parameter": t.name, "value": value})
                 changed = True
@@ -76,10 +78,7 @@ class LiveTuning:
         """``simulator.AdvanceTo(end_time)`` in chunks, polling the controls between them."""
         time = simulator.get_context().get_time()
         while time < end_time:
-            if self.poll(time):
-                # The systems' outputs are cached against their inputs and state, which a
-                # tuned parameter does not touch: mark the state changed so they recompute.
-                simulator.get_mutable_context().get_mutable_state()
+            self.poll(simulator.get_mutable_context(), time)
             time = min(time + CHUNK, end_time)
             simulator.AdvanceTo(time)
 
@@ -90,10 +89,11 @@ def table_3_1_scale_tunable(impedance) -> list[Tunable]:
     base = impedance.parameters
     scale = min(base.mass) / 50.0
 
-    def apply(value: float) -> None:
+    def apply(root, value: float) -> None:
         ratio = value / scale
         impedance.set_parameters(
-            type(base)(*(tuple(ratio * v for v in pair) for pair in astuple(base)))
+            impedance.GetMyMutableContextFromRoot(root),
+            type(base)(*(tuple(ratio * v for v in pair) for pair in astuple(base))),
         )
 
     return [Tunable("S (Table 3.1 scale)", 0.25, 8.0, 0.25, scale, apply)]
@@ -103,7 +103,11 @@ def tnvic_tunables(tnvic) -> list[Tunable]:
     """F_P,max and k_max of a running TNVIC (Table 4.1)."""
 
     def setter(name):
-        return lambda value: tnvic.set_parameters(replace(tnvic.parameters, **{name: value}))
+        def apply(root, value: float) -> None:
+            context = tnvic.GetMyMutableContextFromRoot(root)
+            tnvic.set_parameters(context, replace(tnvic.get_parameters(context), **{name: value}))
+
+        return apply
 
     p = tnvic.parameters
     return [
@@ -121,20 +125,25 @@ def field_tunables(potential_force, velocity_controller, model) -> list[Tunable]
     }
 
     def set_stiffness(name):
-        def apply(value: float) -> None:
+        def apply(root, value: float) -> None:
             stiffness[name] = value
             if (
                 stiffness["min_stiffness"] > stiffness["max_stiffness"]
             ):  # (5.13) needs K_min ≤ K_max
                 other = "max_stiffness" if name == "min_stiffness" else "min_stiffness"
                 stiffness[other] = value
-            potential_force.set_field(model.relearned(**stiffness).potential)
+            potential_force.set_field(
+                potential_force.GetMyMutableContextFromRoot(root),
+                model.relearned(**stiffness).potential,
+            )
 
         return apply
 
-    def set_tangential_damping(value: float) -> None:
+    def set_tangential_damping(root, value: float) -> None:
+        context = velocity_controller.GetMyMutableContextFromRoot(root)
         velocity_controller.set_parameters(
-            replace(velocity_controller.parameters, tangential_damping=value)
+            context,
+            replace(velocity_controller.get_parameters(context), tangential_damping=value),
         )
 
     return [

@@ -11,9 +11,8 @@ same instant as the positions the work is measured between. Passivity is ``Σ W 
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -29,8 +28,9 @@ _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 def PassivityMonitor_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
-        effector whose ``kinematics`` are given) and ``tank_level`` S (1); ``potential(x)`` gives
-        U at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
+        effector whose ``kinematics`` are given), ``tank_level`` S (1) and ``field`` (abstract:
+        the potential field in use, anything with ``potential_and_force(x)``), whose U it
+        books at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
         ``storage_terms`` = [kinetic energy, U, S] (J) at the last plant step, updated every
         ``period`` (the plant's step). Scalar-convertible: a monitor, it books values (its
         state carries no derivative and feeds nothing back)."""
@@ -39,14 +39,13 @@ def PassivityMonitor_(T):
             self,
             plant: MultibodyPlant,
             kinematics: FrameKinematics,
-            potential: Callable[[np.ndarray], float],
             period: float,
             converter=None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
             self._plant, self.period = plant, period
             self._plant_context = plant.CreateDefaultContext()
-            self._kinematics, self._potential = kinematics, potential
+            self._kinematics = kinematics
             nq, nv = plant.num_positions(), plant.num_velocities()
             self._nq = nq
             self.plant_state_port = self.DeclareVectorInputPort(
@@ -54,6 +53,7 @@ def PassivityMonitor_(T):
             )
             self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
+            self.field_port = self.DeclareAbstractInputPort("field", AbstractValue.Make(None))
             # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
             self._state = self.DeclareDiscreteState(_Q + nq + nv)
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
@@ -68,7 +68,6 @@ def PassivityMonitor_(T):
                 self,
                 other._plant,
                 other._kinematics,
-                other._potential,
                 other.period,
                 converter=converter,
             )
@@ -85,7 +84,7 @@ def PassivityMonitor_(T):
             position = self._kinematics.at(state)[0]
             return [
                 float(kinetic),
-                float(self._potential(position)),
+                float(self.field_port.Eval(context).potential_and_force(position)[0]),
                 float(value(self.tank_level_port.Eval(context)[0])),
             ]
 

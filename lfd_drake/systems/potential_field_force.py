@@ -9,11 +9,13 @@ resort, and the tank pays for whatever it removes.
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
 
@@ -32,13 +34,13 @@ def PotentialFieldForce_(T):
 
         def _construct(self, field, limit: ForceLimit = ForceLimit(), converter=None) -> None:
             LeafSystem_[T].__init__(self, converter)
-            self.field = field
+            self._field = ContextParameters(self, field)  # the learned field, in the Context
             self.limit = limit
             n = field.dimension
             self._n = n
             self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
             self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
-            state_only = {self.end_effector_state_port.ticket()}
+            state_only = {self.end_effector_state_port.ticket(), self.all_parameters_ticket()}
             # [U, F_pot (n)], a function of the position alone: computed once per step.
             self._value_port = self.DeclareVectorOutputPort(
                 "potential_and_force", 1 + n, self._calc_value, prerequisites_of_calc=state_only
@@ -56,29 +58,43 @@ def PotentialFieldForce_(T):
             self.fault_port = self.DeclareVectorOutputPort(
                 "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
             )
+            self.field_port = self.DeclareAbstractOutputPort(  # the field in use, for monitors
+                "field",
+                lambda: AbstractValue.Make(field),
+                lambda context, output: output.set_value(self._field.get(context)),
+                prerequisites_of_calc={self.all_parameters_ticket()},
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.field, other.limit, converter)
 
-        def set_field(self, field) -> None:
-            """Use ``field`` from the next evaluation on (live tuning of K_min, K_max),
-            bounded as the current one is; the stored energy U changes with it, which the
-            passivity monitor will see. Outputs already computed in a context keep their
-            value until its state changes (see :meth:`LiveTuning.advance`)."""
+        @property
+        def field(self):
+            """The default field (each Context holds its own: :meth:`get_field`)."""
+            return self._field.default
+
+        def get_field(self, context):
+            return self._field.get(context)
+
+        def set_field(self, context, field) -> None:
+            """Use ``field`` in ``context`` from the next evaluation on (live tuning of K_min,
+            K_max), bounded as the current one is; the stored energy U changes with it, which
+            the passivity monitor will see."""
             if field.dimension != self._n:
                 raise ValueError(
                     f"the new field is {field.dimension}-D, this system is {self._n}-D"
                 )
-            if isinstance(self.field, BoundedPotential) and not isinstance(field, BoundedPotential):
-                field = self.field.reshaped(field)
-            self.field = field
+            current = self._field.get(context)
+            if isinstance(current, BoundedPotential) and not isinstance(field, BoundedPotential):
+                field = current.reshaped(field)
+            self._field.set(context, field)
 
         def _calc_value(self, context, output) -> None:
             x = self.end_effector_state_port.Eval(context)[: self._n]
             if not is_finite(x):
                 output.SetFromVector(np.zeros(1 + self._n))
                 return
-            potential, force = self.field.potential_and_force(x)
+            potential, force = self._field.get(context).potential_and_force(x)
             output.SetFromVector(np.concatenate([[potential], force]))
 
         def _faulted(self, context) -> bool:

@@ -15,6 +15,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
 from lfd_drake.scalar import SCALARS, value
+from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
@@ -92,7 +93,8 @@ def TangentialNormalImpedance_(T):
                 raise ValueError(f"period must be > 0, got {period}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
             self.workspace = workspace
-            self.set_parameters(parameters)
+            # m, c, k per axis in the Context; each axis's exact discretisation derived from them.
+            self._tuned = ContextParameters(self, parameters, self._discretised)
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
@@ -109,15 +111,25 @@ def TangentialNormalImpedance_(T):
                 port = declare_state_slice_output(self, name, self._state, indices)
                 setattr(self, f"{name}_port", port)
 
-        def set_parameters(self, parameters: ImpedanceParameters) -> None:
-            """Use ``parameters`` from the next step on (live tuning of a running trial)."""
-            self.parameters = parameters
-            self._axes = [
+        def _discretised(self, parameters: ImpedanceParameters) -> list:
+            return [
                 _zero_order_hold(m, c, k, self.period)
                 for m, c, k in zip(
                     parameters.mass, parameters.damping, parameters.stiffness, strict=True
                 )
             ]
+
+        @property
+        def parameters(self) -> ImpedanceParameters:
+            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
+            return self._tuned.default
+
+        def get_parameters(self, context) -> ImpedanceParameters:
+            return self._tuned.get(context)
+
+        def set_parameters(self, context, parameters: ImpedanceParameters) -> None:
+            """Use ``parameters`` in ``context`` from the next step on (live tuning)."""
+            self._tuned.set(context, parameters)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -161,7 +173,7 @@ def TangentialNormalImpedance_(T):
                 state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
             new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)
-            for i, (a, b) in enumerate(self._axes):
+            for i, (a, b) in enumerate(self._tuned.derived(context)):
                 new[2 * i : 2 * i + 2] = a @ state[2 * i : 2 * i + 2] + b * force_tn[i]
             new[4:6] = self.workspace.clamp(target + to_world(new[[0, 2]], cos, sin))
             new[6:8] = (new[4:6] - state[4:6]) / self.period

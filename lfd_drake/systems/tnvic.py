@@ -17,6 +17,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 
@@ -48,7 +49,11 @@ def Tnvic_(T):
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
-            self.set_parameters(parameters)
+            # k_max, F_P,max, τ in the Context; a = exp(−Δt k/c) of each step's exact solution,
+            # with k/c = 1/τ (4.12) on both axes, derived from them.
+            self._tuned = ContextParameters(
+                self, parameters, lambda p: math.exp(-period / p.time_constant)
+            )
             self.workspace = workspace
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
@@ -69,6 +74,11 @@ def Tnvic_(T):
                 port = declare_state_slice_output(self, name, self._state, indices)
                 setattr(self, f"{name}_port", port)
 
+        @property
+        def parameters(self) -> TnvicParameters:
+            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
+            return self._tuned.default
+
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self,
@@ -80,11 +90,13 @@ def Tnvic_(T):
                 converter,
             )
 
-        def set_parameters(self, parameters: TnvicParameters) -> None:
-            """Use ``parameters`` (k_max, F_P,max, τ) from the next step on (live tuning)."""
-            self.parameters = parameters
-            # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
-            self._decay = math.exp(-self.period / parameters.time_constant)
+        def get_parameters(self, context) -> TnvicParameters:
+            return self._tuned.get(context)
+
+        def set_parameters(self, context, parameters: TnvicParameters) -> None:
+            """Use ``parameters`` (k_max, F_P,max, τ) in ``context`` from the next step on
+            (live tuning)."""
+            self._tuned.set(context, parameters)
 
         def set_initial_position(self, context, position) -> None:
             """Start with the desired position at ``position``: the first step sets the
@@ -117,13 +129,13 @@ def Tnvic_(T):
                 discrete_state.set_value(self._state, state)
                 return
             sigma, stiffness, _ = one_schedule_values(
-                covariance, [cos, sin, -sin, cos], self.parameters
+                covariance, [cos, sin, -sin, cos], self._tuned.get(context)
             )
             force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
             if state[12] != 0.0:
                 d0, d1 = state[2] - target[0], state[3] - target[1]
                 state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
-            decay = self._decay  # a (set with the parameters)
+            decay = self._tuned.derived(context)  # a
             deviation = [
                 decay * previous + (1.0 - decay) * force / k
                 for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)

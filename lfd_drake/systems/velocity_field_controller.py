@@ -32,6 +32,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
+from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
 
@@ -118,7 +119,8 @@ def VelocityFieldController_(T):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(period) and period > 0.0):
                 raise ValueError(f"period must be a finite time > 0 s, got {period}")
-            self.field, self.parameters, self.limit, self.period = field, parameters, limit, period
+            self.field, self.limit, self.period = field, limit, period
+            self._tuned = ContextParameters(self, parameters)  # c_T, c_N, S̄ … in the Context
             n = field.dimension
             self._n = n
             self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
@@ -137,6 +139,7 @@ def VelocityFieldController_(T):
                 self.sensor_fault_port.ticket(),
                 self.potential_force_port.ticket(),
                 self.xc_ticket(),
+                self.all_parameters_ticket(),
             }
             self._terms_port = self.DeclareVectorOutputPort(
                 "terms", 4 * n + 1, self._calc_terms, prerequisites_of_calc=inputs
@@ -163,6 +166,7 @@ def VelocityFieldController_(T):
                     self.end_effector_state_port.ticket(),
                     self.sensor_fault_port.ticket(),
                     self.potential_port.ticket(),
+                    self.all_parameters_ticket(),
                 },
             )
             self.desired_velocity_port = self.DeclareVectorOutputPort(
@@ -183,9 +187,18 @@ def VelocityFieldController_(T):
                 self, other.field, other.parameters, other.limit, other.period, converter
             )
 
-        def set_parameters(self, parameters: TankParameters) -> None:
-            """Use ``parameters`` from the next evaluation on (live tuning of c_T, c_N …)."""
-            self.parameters = parameters
+        @property
+        def parameters(self) -> TankParameters:
+            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
+            return self._tuned.default
+
+        def get_parameters(self, context) -> TankParameters:
+            return self._tuned.get(context)
+
+        def set_parameters(self, context, parameters: TankParameters) -> None:
+            """Use ``parameters`` in ``context`` from the next evaluation on (live tuning of
+            c_T, c_N …; the tank's level is state and stays as it is)."""
+            self._tuned.set(context, parameters)
 
         def set_initial_level(self, context, level: float) -> None:
             context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
@@ -197,7 +210,7 @@ def VelocityFieldController_(T):
             return self._terms_port.Eval(context)
 
         def _calc_terms(self, context, output) -> None:
-            n, p = self._n, self.parameters
+            n, p = self._n, self._tuned.get(context)
             state = self.end_effector_state_port.Eval(context)
             faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
             if faulted:
@@ -206,7 +219,7 @@ def VelocityFieldController_(T):
                 damping *= self._budget_scale(damping, context)
                 output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
                 return
-            damped, tracking, desired = self._nominal(state, self._level(context))
+            damped, tracking, desired = self._nominal(state, self._level(context), p)
             scale = self._budget_scale(damped + tracking, context)
             damped, tracking = scale * damped, scale * tracking
             output.SetFromVector(
@@ -221,10 +234,10 @@ def VelocityFieldController_(T):
             norm = scalar.sqrt(force @ force)
             return budget / norm if norm > budget else 1.0
 
-        def _nominal(self, state, level: float):
+        def _nominal(self, state, level: float, p: TankParameters):
             """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
             # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
-            p, n = self.parameters, self._n
+            n = self._n
             desired = self.field.desired_velocity(state[:n])
             velocity, wanted = state[n:].tolist(), desired.tolist()
             speed = scalar.sqrt(sum(d * d for d in wanted))
@@ -244,7 +257,7 @@ def VelocityFieldController_(T):
 
         def _record_step(self, context, discrete_state) -> None:
             """At each plant step: x_k and the forces delivered over the step, U_k, S_k, α(S_k)."""
-            n, p = self._n, self.parameters
+            n, p = self._n, self._tuned.get(context)
             terms = self._terms(context)
             level = self._level(context)
             alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)  # (5.25)
@@ -263,7 +276,7 @@ def VelocityFieldController_(T):
 
         def _flows(self, context) -> tuple[float, float, float]:
             """(α·harvested, spent, Ṡ) over the current plant step, in W (see the module note)."""
-            n, p = self._n, self.parameters
+            n, p = self._n, self._tuned.get(context)
             record = context.get_discrete_state(self._step).CopyToVector().tolist()
             x_k = record[:n]
             dissipative, tracking = record[n : 2 * n], record[2 * n : 3 * n]

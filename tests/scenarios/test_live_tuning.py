@@ -132,15 +132,22 @@ def test_s_slider_gives_the_table_3_1_set_at_the_new_scale(ordering):
     impedance = TangentialNormalImpedance(ImpedanceParameters.table_3_1(ordering, 2.0))
     (s_slider,) = table_3_1_scale_tunable(impedance)
     assert s_slider.value == pytest.approx(2.0)
-    s_slider.apply(4.0)
+    tuned, untouched = impedance.CreateDefaultContext(), impedance.CreateDefaultContext()
+    s_slider.apply(tuned, 4.0)
     expected = ImpedanceParameters.table_3_1(ordering, 4.0)
     for name in ("mass", "damping", "stiffness"):
-        np.testing.assert_allclose(getattr(impedance.parameters, name), getattr(expected, name))
-    # the running system's per-axis discretisation follows
-    for ours, theirs in zip(
-        impedance._axes, TangentialNormalImpedance(expected)._axes, strict=True
-    ):
-        for a, b in zip(ours, theirs, strict=True):
+        np.testing.assert_allclose(
+            getattr(impedance.get_parameters(tuned), name), getattr(expected, name)
+        )
+    # only that Context is tuned: the system and another Context keep S = 2
+    assert impedance.get_parameters(untouched) == impedance.parameters
+    assert impedance.parameters == ImpedanceParameters.table_3_1(ordering, 2.0)
+    # the Context's per-axis discretisation follows
+    reference = TangentialNormalImpedance(expected)
+    ours = impedance._tuned.derived(tuned)
+    theirs = reference._tuned.derived(reference.CreateDefaultContext())
+    for axis, other in zip(ours, theirs, strict=True):
+        for a, b in zip(axis, other, strict=True):
             np.testing.assert_allclose(a, b)
 
 

@@ -5,6 +5,7 @@ finite differences of the float system; the float copy gives the same values."""
 import numpy as np
 import pytest
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
+from pydrake.systems.framework import PortDataType
 from synthetic import straight_reach_gmr
 
 from lfd_drake.campaign import learned_fields
@@ -40,7 +41,7 @@ NEVER = -1e9
 
 def _evaluate(system, inputs: dict, state, t, scalar=float):
     """[the discrete update of state group 0 (when there is one); the time derivatives (when
-    there is continuous state, which then ends ``state``); every output]."""
+    there is continuous state, which then ends ``state``); every vector output]."""
     context = system.CreateDefaultContext()
     context.SetTime(t if scalar is float else AutoDiffXd(t))
     for name, value in inputs.items():
@@ -55,7 +56,8 @@ def _evaluate(system, inputs: dict, state, t, scalar=float):
         parts.append(system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector())
     if continuous:
         parts.append(system.EvalTimeDerivatives(context).CopyToVector())
-    parts += [system.get_output_port(i).Eval(context) for i in range(system.num_output_ports())]
+    ports = [system.get_output_port(i) for i in range(system.num_output_ports())]
+    parts += [p.Eval(context) for p in ports if p.get_data_type() == PortDataType.kVectorValued]
     return np.concatenate(parts)
 
 

@@ -1,0 +1,54 @@
+"""A system's tunable values held in the Drake Context, not in the system.
+
+The values (one immutable object: a frozen dataclass of gains, or a learned field) are an
+abstract parameter of the system, so every Context has its own: two Contexts of one Diagram,
+or a Monte Carlo run, never see each other's tuning. Values derived from them (a
+discretisation, a decay factor) are a cache entry that Drake recomputes when the parameter
+changes, and so are the outputs that read them: live tuning writes the parameter and
+nothing else.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import AbstractParameterIndex, ValueProducer
+
+
+class ContextParameters:
+    """Declare on ``system`` an abstract parameter whose default is ``default`` and, with
+    ``derive``, a cache entry ``derive(parameters)`` that depends on it alone."""
+
+    def __init__(self, system, default: Any, derive: Callable[[Any], Any] | None = None):
+        self.default, self._type = default, type(default)
+        self._index = system.DeclareAbstractParameter(AbstractValue.Make(default))
+        self._derived = None
+        if derive is not None:
+
+            def calc(context, abstract_value) -> None:
+                abstract_value.set_value(derive(self.get(context)))
+
+            self._derived = system.DeclareCacheEntry(
+                "values derived from the parameters",
+                ValueProducer(allocate=lambda: AbstractValue.Make(derive(default)), calc=calc),
+                {system.abstract_parameter_ticket(AbstractParameterIndex(self._index))},
+            )
+
+    def get(self, context) -> Any:
+        """The parameters in ``context`` (the system's own Context)."""
+        return context.get_abstract_parameter(self._index).get_value()
+
+    def set(self, context, parameters: Any) -> None:
+        """Write ``parameters`` (of the default's type) into ``context``: from the next
+        evaluation on, every output and update of that Context uses them."""
+        if not isinstance(parameters, self._type):
+            raise TypeError(
+                f"parameters must be a {self._type.__name__}, got {type(parameters).__name__}"
+            )
+        context.get_mutable_abstract_parameter(self._index).set_value(parameters)
+
+    def derived(self, context) -> Any:
+        """``derive(parameters)`` for the parameters in ``context`` (cached)."""
+        return self._derived.Eval(context)
