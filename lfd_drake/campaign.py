@@ -131,8 +131,7 @@ def independent_margin(rig, potential, data) -> tuple[float, int]:
     end = int(faulted[0]) if len(faulted) else len(states)
     work, margins, initial = 0.0, [0.0], None
     for k in range(end):
-        plant.SetPositionsAndVelocities(plant_context, states[k])
-        position, jacobian, _ = kinematics.at(states[k])
+        position, jacobian, _ = kinematics.evaluate(plant_context, states[k])
         storage = plant.CalcKineticEnergy(plant_context) + potential.potential(position) + tank[k]
         if initial is None:
             initial = storage

@@ -1,6 +1,7 @@
 """Two Contexts of one Diagram, stepped alternately, give the results of separate runs: no
 system keeps a value outside its Context that one run could leave for the other (the
-last-value caches are keyed by their inputs), and tunables tuned in one Context stay in it."""
+kinematics are cache entries of each Context, the kernel keeps nothing between calls), and
+tunables tuned in one Context stay in it."""
 
 from dataclasses import replace
 from pathlib import Path

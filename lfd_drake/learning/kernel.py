@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
-import weakref
-
 import numpy as np
 from numpy.typing import NDArray
 
@@ -30,14 +27,10 @@ def normalised_weights(
 class KernelAtOnePoint:
     """w̃(x) for one ``x (n,)`` against fixed ``samples (M, n)``: the same weights as
     :func:`normalised_weights`, by ‖x − xᵢ‖² = ‖xᵢ‖² − 2 xᵢ·x + ‖x‖² with ‖xᵢ‖² set up once
-    (the ‖x‖² term cancels in the normalisation). What a 1 kHz controller asks for.
-
-    :meth:`shared` gives every field over the same samples and σ one instance, which keeps
-    the weights of the last x: the potential and velocity fields learned from one
-    demonstration ask at the same x in each control step.
+    (the ‖x‖² term cancels in the normalisation). What a 1 kHz controller asks for. It holds
+    only what it is built with: nothing is kept between calls, so any number of Contexts or
+    threads may share it.
     """
-
-    _instances: weakref.WeakValueDictionary = weakref.WeakValueDictionary()
 
     def __init__(self, samples: NDArray[np.float64], sigma: float) -> None:
         self.samples = samples
@@ -45,17 +38,6 @@ class KernelAtOnePoint:
         # −‖xᵢ − x‖²/2σ² + ‖x‖²/2σ² = −‖xᵢ‖²/2σ² + xᵢ·x/σ²: one (M, n) @ (n,) product.
         self._scaled_norms = -self._scale * np.einsum("mi,mi->m", samples, samples)
         self._scaled_samples = 2.0 * self._scale * samples
-        self._last_key, self._last = None, None
-
-    @classmethod
-    def shared(cls, samples: NDArray[np.float64], sigma: float) -> KernelAtOnePoint:
-        samples = np.ascontiguousarray(samples, dtype=np.float64)
-        key = (float(sigma), samples.shape, hashlib.blake2b(samples.tobytes()).digest())
-        kernel = cls._instances.get(key)
-        if kernel is None:
-            kernel = cls(samples, sigma)
-            cls._instances[key] = kernel
-        return kernel
 
     def weights(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
         """(w̃ ``(M,)``, the squared distance to the nearest sample)."""
@@ -65,16 +47,12 @@ class KernelAtOnePoint:
     def unnormalised(self, x: NDArray[np.float64]) -> tuple[NDArray[np.float64], float, float]:
         """(w ``(M,)`` with the nearest sample's weight 1, Σ w, the squared distance to the
         nearest sample): w̃ = w / Σ w, left to the caller to apply to its (few) sums.
-        Not to be modified."""
-        key = x.tobytes()
-        if key == self._last_key:
-            return self._last
+        """
         log_w = self._scaled_norms + self._scaled_samples @ x
         largest = log_w.max()
         w = np.exp(log_w - largest)
         nearest = max(float(x @ x) - float(largest) / self._scale, 0.0)
-        self._last_key, self._last = key, (w, float(w.sum()), nearest)
-        return self._last
+        return w, float(w.sum()), nearest
 
 
 def weights_any_scalar(x, samples: NDArray[np.float64], sigma: float):

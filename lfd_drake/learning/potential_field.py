@@ -87,7 +87,7 @@ class PotentialField:
         self.sigma = float(sigma)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
-        self._kernel = KernelAtOnePoint.shared(self.samples, self.sigma)
+        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
         self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
         self._centre = self.samples.mean(axis=0)
         self._one_point_table = _one_point_table(

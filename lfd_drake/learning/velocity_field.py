@@ -33,7 +33,7 @@ class VelocityField:
         self.sigma, self.lim = float(sigma), float(lim)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
-        self._kernel = KernelAtOnePoint.shared(self.samples, self.sigma)
+        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
 
     @classmethod
     def from_demonstrations(cls, resampled: list[Demonstration], sigma: float, lim: float):

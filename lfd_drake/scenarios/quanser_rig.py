@@ -95,7 +95,7 @@ class QuanserRig:
                 f"{plant.num_actuators()} actuators; a welded robot with one actuator per "
                 "joint is needed (a URDF <transmission> per joint)"
             )
-        kinematics = FrameKinematics(plant, robot.end_effector)  # shared by every adapter
+        kinematics = FrameKinematics(plant, robot.end_effector)  # the frame every adapter uses
         end_effector = builder.AddNamedSystem(
             "end_effector", EndEffectorState(plant, robot.end_effector, kinematics=kinematics)
         )
@@ -107,6 +107,7 @@ class QuanserRig:
             ),
         )
         builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
+        builder.Connect(end_effector.kinematics_port, human_torque.kinematics_port)
         joint_friction = None
         if friction is None:
             builder.Connect(
@@ -127,7 +128,7 @@ class QuanserRig:
 
     @property
     def kinematics(self) -> FrameKinematics:
-        """The end-effector kinematics every task-space adapter of this robot shares."""
+        """The end-effector frame and axes every task-space adapter of this robot uses."""
         return self.end_effector.kinematics
 
     def connect_human_forces(self, builder, *force_ports):
@@ -151,6 +152,7 @@ class QuanserRig:
             ),
         )
         builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
+        builder.Connect(self.end_effector.kinematics_port, command.kinematics_port)
         builder.Connect(force_port, command.force_port)
         builder.Connect(command.torque_port, self.plant.get_actuation_input_port())
         return command

@@ -81,18 +81,21 @@ class TeleoperationRig:
             plant, scene_graph, master, slave, master_state, slave_state, link, time_step, []
         )
 
-    def _human_torque(self, builder, frame, force_port):
-        torque = builder.AddSystem(CartesianForceToJointTorque(self.plant, frame, limit=None))
+    def _human_torque(self, builder, state, force_port):
+        torque = builder.AddSystem(
+            CartesianForceToJointTorque(self.plant, state.kinematics.frame, limit=None)
+        )
         builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)
+        builder.Connect(state.kinematics_port, torque.kinematics_port)
         builder.Connect(force_port, torque.force_port)
         self._human_torques.append(torque.torque_port)
 
     def child_acts_on_master(self, builder, force_port) -> None:
-        self._human_torque(builder, self.master.end_effector, force_port)
+        self._human_torque(builder, self.master_state, force_port)
 
     def acts_on_slave(self, builder, force_port) -> None:
         """A force in the slave's play plane (the therapist's, or the environment's)."""
-        self._human_torque(builder, self.slave.end_effector, force_port)
+        self._human_torque(builder, self.slave_state, force_port)
 
     def finish_human_forces(self, builder) -> None:
         """Sum every force added above into the plant's applied generalized force."""
@@ -125,6 +128,7 @@ class TeleoperationRig:
             ),
         )
         builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)
+        builder.Connect(self.master_state.kinematics_port, torque.kinematics_port)
         builder.Connect(reflection.master_force_port, torque.force_port)
         builder.Connect(torque.torque_port, self.plant.get_actuation_input_port(self.master.model))
         return reflection

@@ -19,7 +19,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, as_vector, value
 from lfd_drake.systems.ports import declare_state_slice_output
-from lfd_drake.systems.task_space import FrameKinematics
+from lfd_drake.systems.task_space import ContextKinematics, FrameKinematics
 
 _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 
@@ -44,13 +44,17 @@ def PassivityMonitor_(T):
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
             self._plant, self.period = plant, period
-            self._plant_context = plant.CreateDefaultContext()
             self._kinematics = kinematics
             nq, nv = plant.num_positions(), plant.num_velocities()
             self._nq = nq
-            self.plant_state_port = self.DeclareVectorInputPort(
-                "plant_state", plant.num_multibody_states()
+            # p, J at the plant state (booked as floats), per Context on its own scratch.
+            self._at_state = ContextKinematics(
+                self,
+                kinematics,
+                shared_input=False,
+                read_state=lambda c: self._values(self.plant_state_port, c),
             )
+            self.plant_state_port = self._at_state.plant_state_port
             self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
             self.field_port = self.DeclareAbstractInputPort("field", AbstractValue.Make(None))
@@ -78,18 +82,16 @@ def PassivityMonitor_(T):
 
         def storage_terms(self, context) -> list[float]:
             """[kinetic energy, U, S] at the context's instant; V is their sum."""
-            state = self._values(self.plant_state_port, context)
-            self._plant.SetPositionsAndVelocities(self._plant_context, state)
-            kinetic = self._plant.CalcKineticEnergy(self._plant_context)
-            position = self._kinematics.at(state)[0]
+            position = self._at_state.at(context)[0]
+            kinetic = self._plant.CalcKineticEnergy(self._at_state.scratch(context))
             return [
                 float(kinetic),
                 float(self.field_port.Eval(context).potential_and_force(position)[0]),
                 float(value(self.tank_level_port.Eval(context)[0])),
             ]
 
-        def _torque(self, context, state) -> np.ndarray:
-            jacobian = self._kinematics.at(state)[1]
+        def _torque(self, context) -> np.ndarray:
+            jacobian = self._at_state.at(context)[1]
             return jacobian.T @ self._values(self.port_force_port, context)
 
         def _start(self, context, discrete_state) -> None:
@@ -100,7 +102,7 @@ def PassivityMonitor_(T):
                 [
                     [storage, 0.0, 0.0, storage, *terms],
                     state[: self._nq],
-                    self._torque(context, state),
+                    self._torque(context),
                 ]
             )
             discrete_state.set_value(self._state, as_vector(T, values))
@@ -122,7 +124,7 @@ def PassivityMonitor_(T):
                 [
                     [storage, work, work - (storage - initial), initial, *terms],
                     q,
-                    self._torque(context, state),
+                    self._torque(context),
                 ]
             )
             discrete_state.set_value(self._state, as_vector(T, values))

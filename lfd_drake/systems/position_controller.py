@@ -77,6 +77,7 @@ class TaskSpacePositionController(Diagram):
             ),
         )
         builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
+        builder.Connect(end_effector.kinematics_port, jacobian_transpose.kinematics_port)
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)
         plant_state = builder.ExportInput(end_effector.plant_state_port, "plant_state")
         builder.ConnectInput(plant_state, jacobian_transpose.plant_state_port)

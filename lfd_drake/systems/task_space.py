@@ -9,9 +9,10 @@ task-space force on those axes to joint torque by τ = Jᵀ F. Both are scalar-c
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, ModelInstanceIndex
-from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
@@ -21,45 +22,103 @@ PLANE = (0, 1)
 
 
 class FrameKinematics:
-    """p, J and the joint velocities of ``frame``'s origin on ``axes`` at a plant state.
-
-    The task-space adapters of one robot share one of these: each 1 kHz step evaluates
-    them at the same plant state, and the last result is reused while it is unchanged (for
-    float states; an AutoDiffXd plant's are computed each time).
+    """Which frame's origin, on which world axes: p, J and the joint velocities at a plant
+    state. It keeps no result: systems evaluate it into a cache entry of their own Context
+    (:class:`ContextKinematics`), so Contexts and threads never share an evaluation.
     """
 
     def __init__(self, plant: MultibodyPlant, frame: Frame, axes: tuple[int, ...] = PLANE):
         if not axes or any(a not in (0, 1, 2) for a in axes) or len(set(axes)) != len(axes):
             raise ValueError(f"axes must be distinct world axes among 0, 1, 2, got {axes}")
         self.plant, self.frame, self.axes = plant, frame, tuple(axes)
-        self._context = plant.CreateDefaultContext()
         self._rows, self._origin, self._world = list(axes), np.zeros(3), plant.world_frame()
-        self._last_key, self._last = None, None
 
     def converted(self, plant) -> FrameKinematics:
         """The same frame and axes on ``plant``, a scalar-converted copy of this one's."""
         return FrameKinematics(plant, plant.get_frame(self.frame.index()), self.axes)
 
-    def at(self, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(p (m,), J (m, nv), v (nv,)) at the plant ``state`` [q; v]."""
-        cached = state.dtype != object
-        key = state.tobytes() if cached else None
-        if cached and key == self._last_key:
-            return self._last
-        plant, context, world, origin = self.plant, self._context, self._world, self._origin
-        plant.SetPositionsAndVelocities(context, state)
-        axes = self._rows
-        position = plant.CalcPointsPositions(context, self.frame, origin, world)
+    def evaluate(self, plant_context, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p (m,), J (m, nv), v (nv,)) at the plant ``state`` [q; v], computed on
+        ``plant_context`` (a scratch Context of this plant, which it overwrites)."""
+        plant, world, origin, axes = self.plant, self._world, self._origin, self._rows
+        plant.SetPositionsAndVelocities(plant_context, state)
+        position = plant.CalcPointsPositions(plant_context, self.frame, origin, world)
         jacobian = plant.CalcJacobianTranslationalVelocity(
-            context, JacobianWrtVariable.kV, self.frame, origin, world, world
+            plant_context, JacobianWrtVariable.kV, self.frame, origin, world, world
         )[axes]
-        result = (position[axes, 0], jacobian, plant.GetVelocities(context))
-        if cached:
-            self._last_key, self._last = key, result
-        return result
+        return position[axes, 0], jacobian, plant.GetVelocities(plant_context)
+
+    def at(self, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`evaluate` on a fresh scratch Context (for offline use, outside Diagrams)."""
+        return self.evaluate(self.plant.CreateDefaultContext(), state)
 
 
-def _plant_kinematics(system, plant, frame, axes, kinematics, converted_from=None):
+class _Evaluated:
+    """A Context's scratch plant Context and the kinematics last computed on it."""
+
+    def __init__(self, plant_context) -> None:
+        self.plant_context, self.result = plant_context, None
+
+    def __deepcopy__(self, memo):
+        # A cloned Context gets its own scratch, and the result its cache may still hold.
+        copy = _Evaluated(self.plant_context.Clone())
+        copy.result = self.result
+        return copy
+
+
+class ContextKinematics:
+    """On ``system``: the ``plant_state`` input and a cache entry with (p, J, v) at it, each
+    Context computing on its own scratch plant Context. With ``shared_input``, also an
+    abstract ``kinematics`` input: connected to an :class:`EndEffectorState`'s ``kinematics``
+    output, the robot's adapters share its one evaluation per step instead. ``read_state``
+    (context → [q; v]) replaces reading the input as it is (a monitor books float values)."""
+
+    def __init__(
+        self, system, kinematics: FrameKinematics, shared_input: bool, read_state=None
+    ) -> None:
+        self.kinematics = kinematics
+        plant = kinematics.plant
+        self.plant_state_port = system.DeclareVectorInputPort(
+            "plant_state", plant.num_multibody_states()
+        )
+        self.shared_port = (
+            system.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
+            if shared_input
+            else None
+        )
+
+        read = read_state or self.plant_state_port.Eval
+
+        def calc(context, abstract_value) -> None:
+            evaluated = abstract_value.get_mutable_value()
+            evaluated.result = kinematics.evaluate(evaluated.plant_context, read(context))
+
+        self._entry = system.DeclareCacheEntry(
+            "end-effector kinematics",
+            ValueProducer(
+                allocate=lambda: AbstractValue.Make(_Evaluated(plant.CreateDefaultContext())),
+                calc=calc,
+            ),
+            {self.plant_state_port.ticket()},
+        )
+
+    def tickets(self) -> set:
+        shared = {self.shared_port.ticket()} if self.shared_port is not None else set()
+        return {self.plant_state_port.ticket(), *shared}
+
+    def at(self, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if self.shared_port is not None and self.shared_port.HasValue(context):
+            return self.shared_port.Eval(context)
+        return self._entry.Eval(context).result
+
+    def scratch(self, context):
+        """This Context's scratch plant Context, holding the plant state ``at`` computed at."""
+        return self._entry.Eval(context).plant_context
+
+
+def _plant_kinematics(
+    system, plant, frame, axes, kinematics, converted_from=None, shared_input=True
+):
     """Shared set-up: the plant-state input and the frame's kinematics at it. A converted
     copy (``converted_from``) gets its own kinematics on a converted copy of the plant."""
     if converted_from is not None:
@@ -74,16 +133,18 @@ def _plant_kinematics(system, plant, frame, axes, kinematics, converted_from=Non
     ):
         raise ValueError("kinematics must be of the same plant, frame and axes")
     system._plant, system._frame, system._axes = plant, kinematics.frame, tuple(axes)
-    system.kinematics = kinematics  # shared with the robot's other adapters
-    system.plant_state_port = system.DeclareVectorInputPort(
-        "plant_state", plant.num_multibody_states()
-    )
+    system.kinematics = kinematics  # which frame and axes (it holds no values)
+    system._kinematics = ContextKinematics(system, kinematics, shared_input)
+    system.plant_state_port = system._kinematics.plant_state_port
+    if shared_input:
+        system.kinematics_port = system._kinematics.shared_port
 
 
 @TemplateSystem.define("EndEffectorState_", T_list=SCALARS)
 def EndEffectorState_(T):
     class Impl(LeafSystem_[T]):
-        """Output ``state`` = [p; ṗ] of ``frame``'s origin on ``axes`` (default x₁, x₂)."""
+        """Output ``state`` = [p; ṗ] of ``frame``'s origin on ``axes`` (default x₁, x₂), and
+        ``kinematics`` (abstract: p, J, v) for the adapters of the same robot to share."""
 
         def _construct(
             self,
@@ -95,19 +156,26 @@ def EndEffectorState_(T):
             _converted_from=None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from)
+            _plant_kinematics(
+                self, plant, frame, axes, kinematics, _converted_from, shared_input=False
+            )
+            needs = {self.plant_state_port.ticket()}
             self.state_port = self.DeclareVectorOutputPort(
-                "state",
-                2 * len(axes),
-                self._calc_state,
-                prerequisites_of_calc={self.plant_state_port.ticket()},
+                "state", 2 * len(axes), self._calc_state, prerequisites_of_calc=needs
+            )
+            # (p, J, v) for the robot's other adapters, so that they share this evaluation.
+            self.kinematics_port = self.DeclareAbstractOutputPort(
+                "kinematics",
+                lambda: AbstractValue.Make(None),
+                lambda context, output: output.set_value(self._kinematics.at(context)),
+                prerequisites_of_calc=needs,
             )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, None, None, other._axes, None, converter, other)
 
         def _calc_state(self, context, output) -> None:
-            position, jacobian, velocity = self.kinematics.at(self.plant_state_port.Eval(context))
+            position, jacobian, velocity = self._kinematics.at(context)
             output.SetFromVector(np.concatenate([position, jacobian @ velocity]))
 
     return Impl
@@ -125,7 +193,8 @@ def CartesianForceToJointTorque_(T):
         only those of ``model_instance`` (for that instance's actuation port). With a
         ``limit`` (on by default) it is a command path: the force norm is clamped and a
         non-finite force gives zero torque and ``fault`` = 1. With ``limit=None`` it maps a
-        physical force (a human's).
+        physical force (a human's). Its ``kinematics`` input, when connected to the robot's
+        :class:`EndEffectorState` output of that name, saves evaluating them again.
         """
 
         def _construct(
@@ -154,7 +223,7 @@ def CartesianForceToJointTorque_(T):
                 "torque",
                 size,
                 self._calc_torque,
-                prerequisites_of_calc={self.force_port.ticket(), self.plant_state_port.ticket()},
+                prerequisites_of_calc={self.force_port.ticket(), *self._kinematics.tickets()},
             )
             self.fault_port = self.DeclareVectorOutputPort(
                 "fault", 1, self._calc_fault, prerequisites_of_calc={self.force_port.ticket()}
@@ -180,7 +249,7 @@ def CartesianForceToJointTorque_(T):
                     output.SetFromVector(np.zeros(output.size()))
                     return
                 force = self._limit.clamp(force)
-            jacobian = self.kinematics.at(self.plant_state_port.Eval(context))[1]
+            jacobian = self._kinematics.at(context)[1]
             torque = jacobian.T @ force
             if self._model_instance is not None:
                 torque = self._plant.GetVelocitiesFromArray(self._model_instance, torque)
