@@ -90,7 +90,9 @@ def add_field_assistance(
         ),
     )
     builder.Connect(rig.plant.get_state_output_port(), monitor.plant_state_port)
+    builder.Connect(rig.end_effector.kinematics_port, monitor.kinematics_port)
     builder.Connect(port_force, monitor.port_force_port)
     builder.Connect(velocity.tank_level_port, monitor.tank_level_port)
     builder.Connect(potential.field_port, monitor.field_port)
+    builder.Connect(potential.potential_at_port, monitor.potential_at_port)
     return FieldAssistance(potential, velocity, monitor, reading, command)

@@ -103,7 +103,7 @@ class QuanserRig:
         human_torque = builder.AddNamedSystem(
             "human_torque",
             CartesianForceToJointTorque(
-                plant, robot.end_effector, limit=None, kinematics=kinematics
+                plant, robot.end_effector, limit=None, kinematics=kinematics, shared_kinematics=True
             ),
         )
         builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
@@ -148,7 +148,11 @@ class QuanserRig:
         command = builder.AddNamedSystem(
             "command_torque",
             CartesianForceToJointTorque(
-                self.plant, self.robot.end_effector, limit, kinematics=self.kinematics
+                self.plant,
+                self.robot.end_effector,
+                limit,
+                kinematics=self.kinematics,
+                shared_kinematics=True,
             ),
         )
         builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
@@ -220,10 +224,16 @@ class QuanserRig:
         controller = builder.AddNamedSystem(
             "position_controller",
             TaskSpacePositionController(
-                self.plant, self.robot.end_effector, gains, limit, kinematics=self.kinematics
+                self.plant,
+                self.robot.end_effector,
+                gains,
+                limit,
+                kinematics=self.kinematics,
+                end_effector_inputs=True,
             ),
         )
-        builder.Connect(self.plant.get_state_output_port(), controller.GetInputPort("plant_state"))
+        builder.Connect(self.end_effector.state_port, controller.GetInputPort("end_effector_state"))
+        builder.Connect(self.end_effector.kinematics_port, controller.GetInputPort("kinematics"))
         builder.Connect(
             impedance.GetOutputPort("desired_state"), controller.GetInputPort("desired_state")
         )

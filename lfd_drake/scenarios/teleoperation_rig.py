@@ -83,7 +83,9 @@ class TeleoperationRig:
 
     def _human_torque(self, builder, state, force_port):
         torque = builder.AddSystem(
-            CartesianForceToJointTorque(self.plant, state.kinematics.frame, limit=None)
+            CartesianForceToJointTorque(
+                self.plant, state.kinematics.frame, limit=None, shared_kinematics=True
+            )
         )
         builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)
         builder.Connect(state.kinematics_port, torque.kinematics_port)
@@ -124,7 +126,11 @@ class TeleoperationRig:
         torque = builder.AddNamedSystem(
             "master_reflection_torque",
             CartesianForceToJointTorque(
-                self.plant, self.master.end_effector, limit, model_instance=self.master.model
+                self.plant,
+                self.master.end_effector,
+                limit,
+                model_instance=self.master.model,
+                shared_kinematics=True,
             ),
         )
         builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)

@@ -27,10 +27,13 @@ _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 @TemplateSystem.define("PassivityMonitor_", T_list=SCALARS)
 def PassivityMonitor_(T):
     class Impl(LeafSystem_[T]):
-        """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
-        effector whose ``kinematics`` are given), ``tank_level`` S (1) and ``field`` (abstract:
+        """Inputs ``plant_state`` [q; v], ``kinematics`` (abstract: the robot's
+        :class:`EndEffectorState` output), ``port_force`` F_pa + F_ext (n, world, on the end
+        effector whose ``kinematics`` are given), ``tank_level`` S (1), ``field`` (abstract:
         the potential field in use, anything with ``potential_and_force(x)``), whose U it
-        books at the true end-effector position. Outputs ``energy`` = [V, W, margin] and
+        books at the true end-effector position, and ``potential_at`` [x; U(x)] (n + 1, the
+        potential-field system's): U is taken from there when x is the true position (the
+        reading was true), computed otherwise. Outputs ``energy`` = [V, W, margin] and
         ``storage_terms`` = [kinetic energy, U, S] (J) at the last plant step, updated every
         ``period`` (the plant's step). Scalar-convertible: a monitor, it books values (its
         state carries no derivative and feeds nothing back)."""
@@ -47,17 +50,27 @@ def PassivityMonitor_(T):
             self._kinematics = kinematics
             nq, nv = plant.num_positions(), plant.num_velocities()
             self._nq = nq
-            # p, J at the plant state (booked as floats), per Context on its own scratch.
+            # p, J at the plant state: the robot's EndEffectorState evaluation (its
+            # ``kinematics`` output into this ``kinematics`` input); a converted copy, which
+            # books floats, evaluates them itself on its own scratch (the input unused).
             self._at_state = ContextKinematics(
                 self,
                 kinematics,
-                shared_input=False,
+                "shared" if T is float else "entry",
                 read_state=lambda c: self._values(self.plant_state_port, c),
             )
             self.plant_state_port = self._at_state.plant_state_port
+            self.kinematics_port = (
+                self._at_state.port
+                if T is float
+                else self.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
+            )
             self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
             self.field_port = self.DeclareAbstractInputPort("field", AbstractValue.Make(None))
+            self.potential_at_port = self.DeclareVectorInputPort(
+                "potential_at", len(kinematics.axes) + 1
+            )
             # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
             self._state = self.DeclareDiscreteState(_Q + nq + nv)
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
@@ -86,9 +99,15 @@ def PassivityMonitor_(T):
             kinetic = self._plant.CalcKineticEnergy(self._at_state.scratch(context))
             return [
                 float(kinetic),
-                float(self.field_port.Eval(context).potential_and_force(position)[0]),
+                self._potential(context, position),
                 float(value(self.tank_level_port.Eval(context)[0])),
             ]
+
+        def _potential(self, context, position) -> float:
+            evaluated = self._values(self.potential_at_port, context)
+            if np.array_equal(evaluated[:-1], position):
+                return float(evaluated[-1])
+            return float(self.field_port.Eval(context).potential_and_force(position)[0])
 
         def _torque(self, context) -> np.ndarray:
             jacobian = self._at_state.at(context)[1]

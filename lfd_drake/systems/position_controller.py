@@ -43,7 +43,9 @@ class PidGains:
 class TaskSpacePositionController(Diagram):
     """Inputs ``plant_state``, ``desired_state`` [p_des; ṗ_des]; outputs ``actuation`` (the
     joints of ``model_instance``, or all), ``fault`` and ``force`` (the PID force before the
-    limit)."""
+    limit). With ``end_effector_inputs``, the inputs ``end_effector_state`` and ``kinematics``
+    (the robot's :class:`EndEffectorState` outputs) replace ``plant_state``, which remains
+    only with gravity compensation."""
 
     def __init__(
         self,
@@ -55,13 +57,11 @@ class TaskSpacePositionController(Diagram):
         model_instance: ModelInstanceIndex | None = None,
         gravity_compensation: bool = False,
         kinematics: FrameKinematics | None = None,
+        end_effector_inputs: bool = False,
     ) -> None:
         super().__init__()
         builder = DiagramBuilder()
         n = len(axes)
-        end_effector = builder.AddNamedSystem(
-            "end_effector_state", EndEffectorState(plant, frame, axes, kinematics)
-        )
         pid = builder.AddNamedSystem(
             "pid",
             PidController(
@@ -73,14 +73,21 @@ class TaskSpacePositionController(Diagram):
         jacobian_transpose = builder.AddNamedSystem(
             "force_to_torque",
             CartesianForceToJointTorque(
-                plant, frame, limit, axes, model_instance, end_effector.kinematics
+                plant, frame, limit, axes, model_instance, kinematics, shared_kinematics=True
             ),
         )
-        builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
-        builder.Connect(end_effector.kinematics_port, jacobian_transpose.kinematics_port)
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)
-        plant_state = builder.ExportInput(end_effector.plant_state_port, "plant_state")
-        builder.ConnectInput(plant_state, jacobian_transpose.plant_state_port)
+        if end_effector_inputs:  # the robot's own EndEffectorState, evaluated once for all
+            builder.ExportInput(pid.get_input_port_estimated_state(), "end_effector_state")
+            builder.ExportInput(jacobian_transpose.kinematics_port, "kinematics")
+            plant_state = None
+        else:
+            end_effector = builder.AddNamedSystem(
+                "end_effector_state", EndEffectorState(plant, frame, axes, kinematics)
+            )
+            builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
+            builder.Connect(end_effector.kinematics_port, jacobian_transpose.kinematics_port)
+            plant_state = builder.ExportInput(end_effector.plant_state_port, "plant_state")
         builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
         actuation = jacobian_transpose.torque_port
         if gravity_compensation:
@@ -88,7 +95,12 @@ class TaskSpacePositionController(Diagram):
                 "gravity_compensation",
                 InverseDynamics(plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
             )
-            builder.ConnectInput(plant_state, gravity.get_input_port_estimated_state())
+            if plant_state is None:
+                plant_state = builder.ExportInput(
+                    gravity.get_input_port_estimated_state(), "plant_state"
+                )
+            else:
+                builder.ConnectInput(plant_state, gravity.get_input_port_estimated_state())
             nv = plant.num_velocities()
             selection = (
                 np.eye(nv)

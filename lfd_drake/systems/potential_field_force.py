@@ -58,6 +58,23 @@ def PotentialFieldForce_(T):
             self.fault_port = self.DeclareVectorOutputPort(
                 "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
             )
+            # [x; U(x)] at the position it was evaluated at, for a monitor to reuse.
+            self.potential_at_port = self.DeclareVectorOutputPort(
+                "potential_at",
+                n + 1,
+                lambda context, output: output.SetFromVector(
+                    np.concatenate(
+                        [
+                            self.end_effector_state_port.Eval(context)[:n],
+                            self._value_port.Eval(context)[:1],
+                        ]
+                    )
+                ),
+                prerequisites_of_calc={
+                    self.end_effector_state_port.ticket(),
+                    self._value_port.cache_entry().ticket(),
+                },
+            )
             self.field_port = self.DeclareAbstractOutputPort(  # the field in use, for monitors
                 "field",
                 lambda: AbstractValue.Make(field),

@@ -67,58 +67,69 @@ class _Evaluated:
 
 
 class ContextKinematics:
-    """On ``system``: the ``plant_state`` input and a cache entry with (p, J, v) at it, each
-    Context computing on its own scratch plant Context. With ``shared_input``, also an
-    abstract ``kinematics`` input: connected to an :class:`EndEffectorState`'s ``kinematics``
-    output, the robot's adapters share its one evaluation per step instead. ``read_state``
-    (context → [q; v]) replaces reading the input as it is (a monitor books float values)."""
+    """On ``system``: the ``plant_state`` input and (p, J, v) at it, each Context computing on
+    its own scratch plant Context, held where Drake caches per Context:
 
-    def __init__(
-        self, system, kinematics: FrameKinematics, shared_input: bool, read_state=None
-    ) -> None:
-        self.kinematics = kinematics
+    - ``"entry"``: a cache entry of the system;
+    - ``"output"``: the system's abstract ``kinematics`` output (an :class:`EndEffectorState`
+      offers its evaluation to the robot's other adapters);
+    - ``"shared"``: not computed here but read from an abstract ``kinematics`` input, to be
+      connected to such an output (the robot's adapters then share one evaluation per step).
+
+    ``read_state`` (context → [q; v]) replaces reading the input as it is (a monitor books
+    float values).
+    """
+
+    def __init__(self, system, kinematics: FrameKinematics, mode: str, read_state=None) -> None:
+        if mode not in ("entry", "output", "shared"):
+            raise ValueError(f"mode must be 'entry', 'output' or 'shared', got {mode!r}")
+        self.kinematics, self.mode = kinematics, mode
         plant = kinematics.plant
         self.plant_state_port = system.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
-        self.shared_port = (
-            system.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
-            if shared_input
-            else None
-        )
-
         read = read_state or self.plant_state_port.Eval
+
+        def allocate():
+            return AbstractValue.Make(_Evaluated(plant.CreateDefaultContext()))
 
         def calc(context, abstract_value) -> None:
             evaluated = abstract_value.get_mutable_value()
             evaluated.result = kinematics.evaluate(evaluated.plant_context, read(context))
 
-        self._entry = system.DeclareCacheEntry(
-            "end-effector kinematics",
-            ValueProducer(
-                allocate=lambda: AbstractValue.Make(_Evaluated(plant.CreateDefaultContext())),
-                calc=calc,
-            ),
-            {self.plant_state_port.ticket()},
-        )
+        needs = {self.plant_state_port.ticket()}
+        if mode == "shared":
+            self.port = system.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
+            self._holder = self.port
+        elif mode == "output":
+            self.port = system.DeclareAbstractOutputPort(
+                "kinematics", allocate, calc, prerequisites_of_calc=needs
+            )
+            self._holder = self.port
+        else:
+            self.port = None
+            self._holder = system.DeclareCacheEntry(
+                "end-effector kinematics", ValueProducer(allocate=allocate, calc=calc), needs
+            )
 
     def tickets(self) -> set:
-        shared = {self.shared_port.ticket()} if self.shared_port is not None else set()
-        return {self.plant_state_port.ticket(), *shared}
+        """What (p, J, v) depend on, for the prerequisites of an output computed from them."""
+        if self.mode == "shared":
+            return {self.port.ticket()}
+        if self.mode == "output":
+            return {self.port.cache_entry().ticket()}
+        return {self._holder.ticket()}
 
     def at(self, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        if self.shared_port is not None and self.shared_port.HasValue(context):
-            return self.shared_port.Eval(context)
-        return self._entry.Eval(context).result
+        return self._holder.Eval(context).result
 
     def scratch(self, context):
-        """This Context's scratch plant Context, holding the plant state ``at`` computed at."""
-        return self._entry.Eval(context).plant_context
+        """The scratch plant Context holding the plant state ``at`` computed at (not in
+        ``"shared"`` mode)."""
+        return self._holder.Eval(context).plant_context
 
 
-def _plant_kinematics(
-    system, plant, frame, axes, kinematics, converted_from=None, shared_input=True
-):
+def _plant_kinematics(system, plant, frame, axes, kinematics, converted_from, mode):
     """Shared set-up: the plant-state input and the frame's kinematics at it. A converted
     copy (``converted_from``) gets its own kinematics on a converted copy of the plant."""
     if converted_from is not None:
@@ -134,10 +145,10 @@ def _plant_kinematics(
         raise ValueError("kinematics must be of the same plant, frame and axes")
     system._plant, system._frame, system._axes = plant, kinematics.frame, tuple(axes)
     system.kinematics = kinematics  # which frame and axes (it holds no values)
-    system._kinematics = ContextKinematics(system, kinematics, shared_input)
+    system._kinematics = ContextKinematics(system, kinematics, mode)
     system.plant_state_port = system._kinematics.plant_state_port
-    if shared_input:
-        system.kinematics_port = system._kinematics.shared_port
+    if mode != "entry":
+        system.kinematics_port = system._kinematics.port
 
 
 @TemplateSystem.define("EndEffectorState_", T_list=SCALARS)
@@ -156,19 +167,13 @@ def EndEffectorState_(T):
             _converted_from=None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            _plant_kinematics(
-                self, plant, frame, axes, kinematics, _converted_from, shared_input=False
-            )
-            needs = {self.plant_state_port.ticket()}
+            # (p, J, v) as the abstract output ``kinematics``, for the robot's other adapters.
+            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from, "output")
             self.state_port = self.DeclareVectorOutputPort(
-                "state", 2 * len(axes), self._calc_state, prerequisites_of_calc=needs
-            )
-            # (p, J, v) for the robot's other adapters, so that they share this evaluation.
-            self.kinematics_port = self.DeclareAbstractOutputPort(
-                "kinematics",
-                lambda: AbstractValue.Make(None),
-                lambda context, output: output.set_value(self._kinematics.at(context)),
-                prerequisites_of_calc=needs,
+                "state",
+                2 * len(axes),
+                self._calc_state,
+                prerequisites_of_calc=self._kinematics.tickets(),
             )
 
         def _construct_copy(self, other, converter=None):
@@ -193,8 +198,9 @@ def CartesianForceToJointTorque_(T):
         only those of ``model_instance`` (for that instance's actuation port). With a
         ``limit`` (on by default) it is a command path: the force norm is clamped and a
         non-finite force gives zero torque and ``fault`` = 1. With ``limit=None`` it maps a
-        physical force (a human's). Its ``kinematics`` input, when connected to the robot's
-        :class:`EndEffectorState` output of that name, saves evaluating them again.
+        physical force (a human's). With ``shared_kinematics``, J comes from its
+        ``kinematics`` input, to be connected to the robot's :class:`EndEffectorState` output
+        of that name (one evaluation per step for the robot); otherwise from ``plant_state``.
         """
 
         def _construct(
@@ -207,9 +213,13 @@ def CartesianForceToJointTorque_(T):
             kinematics: FrameKinematics | None = None,
             converter=None,
             _converted_from=None,
+            *,
+            shared_kinematics: bool = False,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from)
+            mode = "shared" if shared_kinematics else "entry"
+            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from, mode)
+            self._shared = shared_kinematics
             self._limit = limit
             self._model_instance = model_instance
             plant = self._plant
@@ -240,6 +250,7 @@ def CartesianForceToJointTorque_(T):
                 None,
                 converter,
                 other,
+                shared_kinematics=other._shared,
             )
 
         def _calc_torque(self, context, output) -> None:

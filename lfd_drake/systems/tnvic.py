@@ -49,11 +49,7 @@ def Tnvic_(T):
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
-            # k_max, F_P,max, τ in the Context; a = exp(−Δt k/c) of each step's exact solution,
-            # with k/c = 1/τ (4.12) on both axes, derived from them.
-            self._tuned = ContextParameters(
-                self, parameters, lambda p: math.exp(-period / p.time_constant)
-            )
+            self._tuned = ContextParameters(self, parameters)  # k_max, F_P,max, τ
             self.workspace = workspace
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
@@ -128,14 +124,14 @@ def Tnvic_(T):
                 state[10] = 1.0
                 discrete_state.set_value(self._state, state)
                 return
-            sigma, stiffness, _ = one_schedule_values(
-                covariance, [cos, sin, -sin, cos], self._tuned.get(context)
-            )
+            parameters = self._tuned.get(context)
+            sigma, stiffness, _ = one_schedule_values(covariance, [cos, sin, -sin, cos], parameters)
             force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
             if state[12] != 0.0:
                 d0, d1 = state[2] - target[0], state[3] - target[1]
                 state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
-            decay = self._tuned.derived(context)  # a
+            # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
+            decay = math.exp(-self.period / parameters.time_constant)
             deviation = [
                 decay * previous + (1.0 - decay) * force / k
                 for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
