@@ -1,5 +1,7 @@
-"""Robots in a MultibodyPlant: the thesis's two (``package://lfd_drake/…``) and any planar
-robot an experiment names (:class:`RobotDescription`, :class:`EndEffectorRobot`)."""
+"""Robots in a MultibodyPlant: the thesis's two (``package://lfd_drake/…``) and any robot an
+experiment names (:class:`RobotDescription`, :class:`EndEffectorRobot`). Every length, base
+and limit comes from the robot's model file through the plant; start poses from Drake's
+InverseKinematics."""
 
 from __future__ import annotations
 
@@ -18,11 +20,13 @@ from lfd_drake.resources import model_url, parser
 
 @dataclass(frozen=True)
 class RobotDescription:
-    """A robot for an experiment: its model (URDF or SDFormat file, or a ``package://`` URL)
-    and the name of its end-effector frame."""
+    """A robot for an experiment: its model (URDF or SDFormat file, or a ``package://`` URL),
+    the name of its end-effector frame and, optionally, the joint positions inverse
+    kinematics starts from (which picks the branch: elbow up or down; default mid-range)."""
 
     model: str
     end_effector_frame: str
+    ik_start: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         if "://" not in self.model and not Path(self.model).is_file():
@@ -37,6 +41,7 @@ class EndEffectorRobot:
     plant: MultibodyPlant
     model: ModelInstanceIndex
     end_effector: Frame
+    ik_start: tuple[float, ...] | None = None
 
     @classmethod
     def add_to(cls, plant: MultibodyPlant, robot: RobotDescription) -> EndEffectorRobot:
@@ -57,12 +62,13 @@ class EndEffectorRobot:
                 f"robot.end_effector_frame: {len(found)} frames named "
                 f"{robot.end_effector_frame!r} in {robot.model} (its frames: {', '.join(names)})"
             )
-        return cls(plant, found[0], plant.GetFrameByName(robot.end_effector_frame, found[0]))
+        frame = plant.GetFrameByName(robot.end_effector_frame, found[0])
+        return cls(plant, found[0], frame, robot.ik_start)
 
     def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Joint positions, within their limits, that put the end-effector at ``position``
-        (world x–y; z free): Drake's InverseKinematics from mid-range joint angles, then
-        Newton steps on the plant's Jacobian."""
+        (world x–y; z free): Drake's InverseKinematics from ``ik_start`` (default mid-range
+        joint angles), then Newton steps on the plant's Jacobian."""
         position = np.asarray(position, dtype=float)
         ik = InverseKinematics(self.plant)
         lower, upper = np.full(3, -np.inf), np.full(3, np.inf)
@@ -71,6 +77,13 @@ class EndEffectorRobot:
         ik.AddPositionConstraint(self.end_effector, np.zeros(3), world, lower, upper)
         low, high = self.plant.GetPositionLowerLimits(), self.plant.GetPositionUpperLimits()
         guess = np.where(np.isfinite(low) & np.isfinite(high), 0.5 * (low + high), 0.0)
+        if self.ik_start is not None:
+            if len(self.ik_start) != self.plant.num_positions(self.model):
+                raise ValueError(
+                    f"robot.ik_start: {len(self.ik_start)} values for "
+                    f"{self.plant.num_positions(self.model)} joint positions"
+                )
+            self.plant.SetPositionsInArray(self.model, np.asarray(self.ik_start, float), guess)
         result = Solve(ik.prog(), guess)
         if not result.is_success():
             raise ValueError(f"position {list(np.round(position, 4))} is outside the robot's reach")
@@ -86,68 +99,25 @@ class EndEffectorRobot:
         return self.plant.GetPositionsFromArray(self.model, q)
 
 
-@dataclass(frozen=True)
+QUANSER = RobotDescription(model_url("quanser_rehab.urdf"), end_effector_frame="handle")
+PHANTOM = RobotDescription(  # elbow up, as the Phantom is held
+    model_url("phantom_premium.urdf"), end_effector_frame="stylus", ik_start=(0.0, -0.5, 1.5)
+)
+
+
 class QuanserRehabRobot:
-    """The Quanser rehabilitation robot in a plant: its model instance and handle frame."""
+    """The Quanser rehabilitation robot: data (:data:`QUANSER`), nothing written again here."""
 
-    model: ModelInstanceIndex
-    end_effector: Frame
-    base_xy: NDArray[np.float64]
-    link_lengths: tuple[float, float]
-
-    @classmethod
-    def add_to(cls, plant: MultibodyPlant) -> QuanserRehabRobot:
+    @staticmethod
+    def add_to(plant: MultibodyPlant) -> EndEffectorRobot:
         """Parse ``package://lfd_drake/quanser_rehab.urdf`` into ``plant`` (before Finalize)."""
-        (model,) = parser(plant).AddModels(url=model_url("quanser_rehab.urdf"))
-        return cls(
-            model=model,
-            end_effector=plant.GetFrameByName("handle", model),
-            base_xy=np.array([0.0, -0.45]),
-            link_lengths=(0.35, 0.35),
-        )
-
-    def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Shoulder and elbow angles that put the handle at ``position`` (2,), elbow positive."""
-        x, y = np.asarray(position, dtype=float) - self.base_xy
-        return _two_link_inverse_kinematics(
-            x, y, *self.link_lengths, elbow_sign=1.0, where=position
-        )
+        return EndEffectorRobot.add_to(plant, QUANSER)
 
 
-@dataclass(frozen=True)
 class PhantomPremium:
-    """The Phantom Premium in a plant: model instance, stylus frame, shoulder position."""
+    """The Phantom Premium: data (:data:`PHANTOM`), nothing written again here."""
 
-    model: ModelInstanceIndex
-    end_effector: Frame
-    shoulder: NDArray[np.float64]
-    link_lengths: tuple[float, float]
-
-    @classmethod
-    def add_to(cls, plant: MultibodyPlant) -> PhantomPremium:
+    @staticmethod
+    def add_to(plant: MultibodyPlant) -> EndEffectorRobot:
         """Parse ``package://lfd_drake/phantom_premium.urdf`` into ``plant`` (before Finalize)."""
-        (model,) = parser(plant).AddModels(url=model_url("phantom_premium.urdf"))
-        return cls(
-            model=model,
-            end_effector=plant.GetFrameByName("stylus", model),
-            shoulder=np.array([1.0, -0.25, 0.0]),
-            link_lengths=(0.21, 0.21),
-        )
-
-    def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Yaw, shoulder and elbow angles that put the stylus at ``position`` (3,), elbow up."""
-        x, y, z = np.asarray(position, dtype=float) - self.shoulder
-        # After the yaw, the arm is planar in (horizontal reach, −z); positive pitch lowers it.
-        pitch = _two_link_inverse_kinematics(
-            np.hypot(x, y), -z, *self.link_lengths, elbow_sign=1.0, where=position
-        )
-        return np.array([np.arctan2(y, x), *pitch])
-
-
-def _two_link_inverse_kinematics(x, y, upper, fore, elbow_sign, where):
-    cos_elbow = (x * x + y * y - upper**2 - fore**2) / (2.0 * upper * fore)
-    if not -1.0 < cos_elbow < 1.0:
-        raise ValueError(f"position {list(np.round(where, 4))} is outside the robot's reach")
-    elbow = elbow_sign * np.arccos(cos_elbow)
-    shoulder = np.arctan2(y, x) - np.arctan2(fore * np.sin(elbow), upper + fore * np.cos(elbow))
-    return np.array([shoulder, elbow])
+        return EndEffectorRobot.add_to(plant, PHANTOM)

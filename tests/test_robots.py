@@ -59,3 +59,24 @@ def test_a_robot_by_url_gets_its_start_pose_from_drake_inverse_kinematics(plant_
         np.testing.assert_allclose(q, quanser.joint_positions_for(np.array(point)), atol=1e-12)
     with pytest.raises(ValueError, match="outside the robot's reach"):
         robot.joint_positions_for(np.array([0.0, 0.5]))
+
+
+def test_the_thesis_robots_are_data_their_lengths_read_from_the_model_files():
+    """No length or base is written in Python: the Quanser's handle at zero joint angles is
+    where its URDF puts it (base 0.45 m behind the origin, links 0.35 m, stretched along x)."""
+    plant = MultibodyPlant(time_step=1e-3)
+    quanser = QuanserRehabRobot.add_to(plant)
+    plant.Finalize()
+    assert isinstance(quanser, EndEffectorRobot)
+    np.testing.assert_allclose(
+        handle(plant, plant.CreateDefaultContext(), quanser.end_effector), [0.7, -0.45, 0.0]
+    )
+
+
+def test_a_wrong_length_of_ik_start_is_named(plant_and_robots):
+    plant = MultibodyPlant(time_step=1e-3)
+    url = model_url("quanser_rehab.urdf")
+    robot = EndEffectorRobot.add_to(plant, RobotDescription(url, "handle", ik_start=(0.1,)))
+    plant.Finalize()
+    with pytest.raises(ValueError, match="robot.ik_start: 1 values for 2 joint positions"):
+        robot.joint_positions_for(np.array([0.0, 0.0]))

@@ -29,6 +29,7 @@ from pydrake.systems.primitives import Adder, LogVectorOutput
 from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field_model
 from lfd_drake.learning.arc_length import Demonstration
 from lfd_drake.learning.potential_field import PotentialFieldParameters
+from lfd_drake.robots import RobotDescription
 from lfd_drake.scenarios.ch5_figures import write_figures
 from lfd_drake.scenarios.common import (
     RunOptions,
@@ -151,6 +152,7 @@ class Ch5Config:
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in every assisted trial
     friction: FrictionParameters | None = None  # the robot's joint friction (assumed values)
     compare_without_friction: tuple[str, ...] = ()  # these trials again, friction off
+    robot: RobotDescription | None = None  # the Quanser robot when absent
 
     def __post_init__(self) -> None:
         if self.experiment not in EXPERIMENTS:
@@ -227,7 +229,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
     times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
     reference = SampledReference(times, path.at(s, np.zeros_like(s)))
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step, friction=config.friction)
+    rig = QuanserRig.add_to(builder, sim.time_step, friction=config.friction, robot=config.robot)
     patient_ports = _patient(config, builder, rig, rng)
     therapist = builder.AddNamedSystem(
         "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
@@ -330,7 +332,11 @@ def simulate_assistance(
     tank = trial_tank(tank or config.tank, trial)
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(
-        builder, sim.time_step, sampled_output_ports=False, friction=config.friction
+        builder,
+        sim.time_step,
+        sampled_output_ports=False,
+        friction=config.friction,
+        robot=config.robot,
     )
     if patient_forces is None:
         patient_ports = _patient(config, builder, rig, rng)

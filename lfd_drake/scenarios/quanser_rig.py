@@ -53,7 +53,7 @@ class ImpedanceAssistance:
 class QuanserRig:
     plant: object
     scene_graph: object
-    robot: QuanserRehabRobot | EndEffectorRobot
+    robot: EndEffectorRobot
     end_effector: EndEffectorState
     human_torque: CartesianForceToJointTorque
     time_step: float

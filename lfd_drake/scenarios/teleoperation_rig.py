@@ -10,7 +10,7 @@ import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
-from lfd_drake.robots import PhantomPremium, QuanserRehabRobot
+from lfd_drake.robots import EndEffectorRobot, PhantomPremium, QuanserRehabRobot
 from lfd_drake.scenarios.quanser_rig import configured_simulator
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
@@ -24,8 +24,8 @@ SLAVE_AXES = (0, 1, 2)
 class TeleoperationRig:
     plant: object
     scene_graph: object
-    master: QuanserRehabRobot
-    slave: PhantomPremium
+    master: EndEffectorRobot  # the Quanser
+    slave: EndEffectorRobot  # the Phantom
     master_state: EndEffectorState  # [x; ẋ] of the master handle (4)
     slave_state: EndEffectorState  # [x; ẋ] of the slave stylus in its play plane (4)
     link: MasterToSlave

@@ -14,6 +14,7 @@ from lfd_drake.resources import DIAGRAMS
 from lfd_drake.robots import RobotDescription
 from lfd_drake.scenarios import ConfigError, load_experiment
 from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+from lfd_drake.scenarios import ch5_fields as ch5
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 
 ARM = Path(__file__).resolve().parents[1] / "table_arm.urdf"  # not a shipped robot
@@ -72,3 +73,25 @@ def test_a_wrong_frame_or_file_names_what_is_wrong(tmp_path):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match=r"robot: model: .*robots/absent.urdf: no such file"):
         load_experiment(path)
+
+
+def test_chapter_5_runs_on_the_arm(tmp_path):
+    """Experiment 1's demonstration, learning and one assisted trial on the arm (its own
+    lengths, base and joint names, with the files' joint friction): the trial starts at its
+    release point and reaches B, passive."""
+    (tmp_path / "robots").mkdir()
+    shutil.copy(ARM, tmp_path / "robots")
+    data = yaml.safe_load((DIAGRAMS / "ch5_exp1_reaching.yaml").read_text())
+    data["robot"] = {"model": "robots/table_arm.urdf", "end_effector_frame": "tool"}
+    data["trials"] = data["trials"][:1]
+    data["compare_without_friction"] = []
+    data["simulation"]["trial_duration"] = 12.0
+    path = tmp_path / "ch5_on_my_arm.yaml"
+    path.write_text(yaml.safe_dump(data))
+    config, _ = load_experiment(path)
+    result = ch5.run(config)
+    (trial,) = result.summary["trials"]
+    log = result.logs[trial["name"]]
+    np.testing.assert_allclose(log.position[0], config.trials[0].start, atol=1e-9)
+    assert trial["reached_goal"] and trial["passivity_margin_J"] >= -1e-4
+    assert result.summary["passed"], result.summary["criteria"]
