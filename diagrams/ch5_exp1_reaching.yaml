@@ -1,7 +1,8 @@
 # Chapter 5, experiment 1 (thesis §5.4.1, figs. 5.7-5.9): point-to-point reaching with a
 # spring-array patient whose equilibrium is near A. One demonstration (the therapist drags the
-# robot to B); assistance from five release points, with heavy environment damping that was
-# absent in the demonstration. Units: SI. Table 5.1 parameters.
+# robot to B); assistance from five release points, with environment damping that was
+# absent in the demonstration (the thesis's "high damping"; its value is chosen below).
+# Units: SI. Table 5.1 parameters.
 experiment: ch5_exp1_reaching
 seed: 0
 goal_radius: 0.01
@@ -49,8 +50,8 @@ tank:                        # Table 5.1: c_T = c_N = 20 N s/m, S-bar = 20 J; st
 
 # The environment damping b (absent in the demonstration) is not given by the thesis. With
 # F_pot supplying the demonstrated force, the speed settles near (c_T + b_arm)/(c_T + b_arm + b)
-# of the demonstrated one: 3 N s/m, as large as the demonstrated tangential force at 50 mm/s
-# over much of the path, lets c_T = 20 bring it within 20 % (the thesis: it converges to the
+# of the demonstrated one: 3 N s/m (0.15 N at 50 mm/s, 16-75 % of the demonstrated tangential
+# force of 0.2-0.95 N) lets c_T = 20 bring it within 20 % (the thesis: it converges to the
 # demonstrated velocity, fig. 5.9a); 40 N s/m would hold it near a third.
 trials:                      # five release points
   - {name: release_A, start: [-0.12, -0.04], environment_damping: 3.0}

@@ -233,6 +233,8 @@ def _ch5(config, model, storages) -> list[LoopModes]:
             ch5.trial_tank(config.tank, trial),
             _rng(config),
             f"fields and tank, {trial.name}",
+            robot=config.robot,
+            friction=config.friction,
         )
         linearise_trial(
             found,

@@ -87,7 +87,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
     "ch5_exp1_reaching": (
         Finding(
             "all_reach_goal",
-            "From each of five release points, with heavy damping absent in the demonstration, "
+            "From each of five release points, with damping absent in the demonstration, "
             "the robot brings the spring array to B (fig. 5.8).",
             "5 of 5 reach B",
         ),
@@ -256,10 +256,14 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "on the robot",
     "velocity_tracking_error_mps": "RMS of ‖ẋ − ẋ_d(x)‖ where the velocity field is non-zero",
     "speed_ratio_third_1": "speed against the demonstration's over the first third of the "
-    "reach (from A to Lim before B): the demonstration's time over it / the trial's; < 1 slower",
+    "reach (from A to Lim before B; from the release point when that is further on): the "
+    "demonstration's time over it / the trial's; < 1 slower",
+    "speed_ratio_third_2": "the same over the middle third of the reach",
     "speed_ratio_third_3": "the same over the last third of the reach",
     "velocity_force_along_third_1_N": "mean F_vel along the motion over the first third "
     "(ẋᵀF_vel/‖ẋ‖): > 0 assists, < 0 resists",
+    "velocity_force_along_third_2_N": "the same over the middle third",
+    "velocity_force_along_third_3_N": "the same over the last third",
     "tank_min_J": "lowest energy-tank level S",
     "tank_max_J": "highest energy-tank level S",
     "tank_rise_section_1_J": "the tank's rise in section 1 (tremor on): its peak there − S(0)",

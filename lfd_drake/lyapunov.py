@@ -135,9 +135,21 @@ def tnvic_runs(gmr, time_range, parameters, rng, label: str = "TNVIC", h: float 
     return runs
 
 
-def field_runs(potential, velocity, tank, rng, label: str, duration: float = 1.5, h: float = 1e-3):
+def field_runs(
+    potential,
+    velocity,
+    tank,
+    rng,
+    label: str,
+    duration: float = 1.5,
+    h: float = 1e-3,
+    robot=None,
+    friction=None,
+):
     """The chapter 5 loop with no human, from ``STARTS`` seeded starts near the first half of
-    the path and seeded tank levels; V is the passivity monitor's storage."""
+    the path and seeded tank levels, on the experiment's ``robot`` with its joint
+    ``friction`` (the Quanser and none when not given); V is the passivity monitor's
+    storage."""
     from dataclasses import replace
 
     from pydrake.systems.framework import DiagramBuilder
@@ -149,7 +161,9 @@ def field_runs(potential, velocity, tank, rng, label: str, duration: float = 1.5
     runs = []
     for i in range(STARTS):
         builder = DiagramBuilder()
-        rig = QuanserRig.add_to(builder, h, sampled_output_ports=False)
+        rig = QuanserRig.add_to(
+            builder, h, sampled_output_ports=False, friction=friction, robot=robot
+        )
         nobody = builder.AddSystem(ConstantVectorSource([0.0, 0.0]))
         port = rig.connect_human_forces(builder, nobody.get_output_port())
         level = replace(tank, initial_level=rng.uniform(0.0, tank.capacity))

@@ -67,8 +67,8 @@ class EndEffectorRobot:
 
     def joint_positions_for(self, position: NDArray[np.float64]) -> NDArray[np.float64]:
         """Joint positions, within their limits, that put the end-effector at ``position``
-        (world x–y; z free): Drake's InverseKinematics from ``ik_start`` (default mid-range
-        joint angles), then Newton steps on the plant's Jacobian."""
+        (world x–y, z free; or x–y–z): Drake's InverseKinematics from ``ik_start`` (default
+        mid-range joint angles), then Newton steps on the plant's Jacobian."""
         position = np.asarray(position, dtype=float)
         ik = InverseKinematics(self.plant)
         lower, upper = np.full(3, -np.inf), np.full(3, np.inf)

@@ -54,7 +54,13 @@ def test_own_reach_passes_against_its_own_goal(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "lfd-drake: warning:" in err and "is not the file's" in err
     result = json.loads((out / "result.json").read_text())
-    assert code == 0 and result["passed"]
+    # Every criterion holds but the speed's: the reach's recorded push (4 N at its peak) is
+    # several times what this patient and robot need, so the robot outruns the reach over
+    # every third (F_vel resisting), and the run says so.
+    failed = [name for name, held in result["criteria"].items() if not held]
+    assert code == 1 and failed == ["velocity_approaches_demonstration"]
+    for trial in result["trials"]:
+        assert trial["speed_ratio_third_3"] > 1.2 and trial["velocity_force_along_third_2_N"] < 0
     np.testing.assert_allclose(result["config"]["path_waypoints"][-1], GOAL, atol=1e-3)
     file_goal = np.array([0.10, 0.04])
     for trial in result["trials"]:

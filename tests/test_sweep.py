@@ -45,6 +45,7 @@ def small_experiment(tmp_path_factory):
     """Experiment 2 cut to one 4 s trial, so that a task takes a few seconds."""
     data = yaml.safe_load(EXP2.read_text())
     data["trials"] = data["trials"][:1]
+    data["compare_without_friction"] = []  # its trial (c_T_20) is cut
     data["simulation"]["trial_duration"] = 4.0
     data["criteria"] = {"passivity_tolerance_J": 0.001}
     path = tmp_path_factory.mktemp("sweep") / "small.yaml"

@@ -6,8 +6,9 @@ learned as a potential field and a velocity field; then each trial runs the assi
 its own start, with its own environment damping, tangential damping c_T or stiffness scale.
 The same module runs the three experiments; ``diagrams/ch5_exp*.yaml`` say which:
 
-- ``ch5_exp1_reaching``: spring-array patient, heavy environment damping absent in
-  demonstration, five start points; all must converge to B.
+- ``ch5_exp1_reaching``: spring-array patient, environment damping absent in the
+  demonstration, five start points; all must converge to B, at close to the demonstrated
+  speed by the last third of the reach.
 - ``ch5_exp2_wire_loop``: the wire-in-the-loop game, four values of c_T; the velocity
   tracking error falls as c_T rises.
 - ``ch5_exp3_tens``: tremor in section 1 only; K 200/600 touches the wire, 3× does not; the

@@ -144,10 +144,16 @@ class TeleoperationRig:
         controller = builder.AddNamedSystem(
             "master_controller",
             TaskSpacePositionController(
-                self.plant, self.master.end_effector, gains, limit, model_instance=self.master.model
+                self.plant,
+                self.master.end_effector,
+                gains,
+                limit,
+                model_instance=self.master.model,
+                end_effector_inputs=True,
             ),
         )
-        builder.Connect(self.plant.get_state_output_port(), controller.GetInputPort("plant_state"))
+        builder.Connect(self.master_state.state_port, controller.GetInputPort("end_effector_state"))
+        builder.Connect(self.master_state.kinematics_port, controller.GetInputPort("kinematics"))
         builder.Connect(desired_state_port, controller.GetInputPort("desired_state"))
         builder.Connect(
             controller.GetOutputPort("actuation"),

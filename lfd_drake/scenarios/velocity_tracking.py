@@ -9,7 +9,9 @@ length. For each stretch::
     F_vel,T       = mean of the velocity-field force along the trial's motion, ẋᵀF_vel/‖ẋ‖
 
 A ratio below 1 is slower than demonstrated; F_vel,T > 0 assists the motion, < 0 resists
-it. A stretch the trial never finishes has no ratio (``None``).
+it. A trial released part-way along a stretch is compared over the part it covers (both
+times from its release point's arc length on); a stretch the trial never finishes, or
+starts beyond, has no ratio (``None``).
 """
 
 from __future__ import annotations
@@ -57,8 +59,13 @@ def stretch_tracking(
     along = np.einsum("ni,ni->n", np.asarray(velocity_force, dtype=float), velocities)
     along = np.where(speed > 1e-6, along / np.maximum(speed, 1e-6), 0.0)
     rows = []
+    released = float(arc[0])
     for k in range(stretches):
-        start, end = reach * k / stretches, reach * (k + 1) / stretches
+        start = max(reach * k / stretches, released)
+        end = reach * (k + 1) / stretches
+        if start >= end:
+            rows.append({"speed_ratio": None, "tangential_velocity_force_N": None})
+            continue
         enter, leave = _first_time_past(times, arc, start), _first_time_past(times, arc, end)
         demo_enter = _first_time_past(demo_times, demo_arc, start)
         demo_leave = _first_time_past(demo_times, demo_arc, end)

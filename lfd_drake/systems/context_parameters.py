@@ -2,10 +2,10 @@
 
 The values (one immutable object: a frozen dataclass of gains, or a learned field) are an
 abstract parameter of the system, so every Context has its own: two Contexts of one Diagram,
-or a Monte Carlo run, never see each other's tuning. Values derived from them (a
-discretisation, a decay factor) are a cache entry that Drake recomputes when the parameter
-changes, and so are the outputs that read them: live tuning writes the parameter and
-nothing else.
+or a Monte Carlo run, never see each other's tuning. A value derived from them (a
+discretisation) can be a cache entry that Drake recomputes when the parameter changes, and
+outputs that read them list the parameters among their prerequisites: live tuning writes
+the parameter and nothing else.
 """
 
 from __future__ import annotations

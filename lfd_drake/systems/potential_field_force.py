@@ -23,7 +23,10 @@ from lfd_drake.systems.safety import ForceLimit, is_finite
 def PotentialFieldForce_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs
-        ``force`` F_pot (n), ``potential`` U(x) (1) and ``fault`` (1).
+        ``force`` F_pot (n), ``potential`` U(x) (1), ``fault`` (1), ``potential_and_force``
+        [U; −∇U] before the limit and fault (1 + n), ``potential_at`` [x; U(x)] (n + 1) and
+        ``field`` (abstract: the field in use, a Context parameter), the last two for the
+        passivity monitor.
 
         ``field`` is anything with ``potential_and_force(x)`` and ``dimension`` (a learned
         :class:`~lfd_drake.learning.potential_field.PotentialField` or its bounded form).

@@ -48,10 +48,6 @@ class FrameKinematics:
         )[axes]
         return position[axes, 0], jacobian, plant.GetVelocities(plant_context)
 
-    def at(self, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """:meth:`evaluate` on a fresh scratch Context (for offline use, outside Diagrams)."""
-        return self.evaluate(self.plant.CreateDefaultContext(), state)
-
 
 class _Evaluated:
     """A Context's scratch plant Context and the kinematics last computed on it."""
@@ -74,7 +70,9 @@ class ContextKinematics:
     - ``"output"``: the system's abstract ``kinematics`` output (an :class:`EndEffectorState`
       offers its evaluation to the robot's other adapters);
     - ``"shared"``: not computed here but read from an abstract ``kinematics`` input, to be
-      connected to such an output (the robot's adapters then share one evaluation per step).
+      connected to such an output (the robot's adapters then share one evaluation per step);
+      the ``plant_state`` input is then not read, and the output connected must be of the
+      same plant, frame and axes (not checked).
 
     ``read_state`` (context → [q; v]) replaces reading the input as it is (a monitor books
     float values).
@@ -124,8 +122,8 @@ class ContextKinematics:
         return self._holder.Eval(context).result
 
     def scratch(self, context):
-        """The scratch plant Context holding the plant state ``at`` computed at (not in
-        ``"shared"`` mode)."""
+        """The scratch plant Context holding the plant state ``at`` computed at (in
+        ``"shared"`` mode, the connected output's: a Context of that output's plant)."""
         return self._holder.Eval(context).plant_context
 
 
@@ -200,7 +198,8 @@ def CartesianForceToJointTorque_(T):
         non-finite force gives zero torque and ``fault`` = 1. With ``limit=None`` it maps a
         physical force (a human's). With ``shared_kinematics``, J comes from its
         ``kinematics`` input, to be connected to the robot's :class:`EndEffectorState` output
-        of that name (one evaluation per step for the robot); otherwise from ``plant_state``.
+        of that name (one evaluation per step for the robot; ``plant_state`` is then not
+        read); otherwise from ``plant_state``.
         """
 
         def _construct(

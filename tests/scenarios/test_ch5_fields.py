@@ -69,7 +69,7 @@ def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
         t["wall_contacts"] == 0 and t["max_wire_distance_m"] < 0.015 for t in result["trials"]
     )
     # Not the thesis's slower-then-faster: the robot leaves A faster than demonstrated, F_vel
-    # resisting, then runs within 5 % of the demonstration (README, chapter 5).
+    # resisting, then runs close to the demonstration (README, chapter 5: within 3 %).
     assert not result["observations"]["slower_then_faster"]
     for trial in result["trials"][1:]:  # c_T > 0
         assert trial["speed_ratio_third_1"] > 1.1 and trial["velocity_force_along_third_1_N"] < 0
@@ -97,3 +97,29 @@ def test_tank_rise_and_drop_when_a_trial_never_leaves_or_never_enters_section_1(
     assert tank_rise_and_drop(rising, [True, True, True, True]) == (1.0, 0.0)
     assert tank_rise_and_drop(rising, [False] * 4) == (0.0, 0.0)
     assert tank_rise_and_drop([20.0, 20.0, 19.0], [True, False, False]) == (0.0, 1.0)
+
+
+def test_the_learned_field_gives_the_demonstrated_tangential_force():
+    """README, chapter 5: on exp. 1's demonstration (with the robot's friction) the learned
+    field's tangential force at the samples is within 8.5 % (mean) of the demonstrated one
+    where that exceeds 0.5 N, 15 % over the whole path (but its first sample, at rest); the
+    residual force at B is < 0.1 N."""
+    import numpy as np
+
+    from lfd_drake.learning.frames import tangent_normal_bases
+    from lfd_drake.scenarios import ch5_fields as ch5
+    from lfd_drake.scenarios import load_experiment
+
+    config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
+    fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
+    samples = fields.resampled
+    tangents = tangent_normal_bases(np.gradient(samples.positions, axis=0))[:, :, 0]
+    shown = np.einsum("mi,mi->m", tangents, samples.forces)
+    learned = np.einsum(
+        "mi,mi->m", tangents, np.array([fields.potential.force(x) for x in samples.positions])
+    )
+    assisted = shown > 0.1  # all but the first sample, taken at rest
+    assert assisted.sum() == len(shown) - 1
+    error = np.abs(learned - shown)[assisted] / shown[assisted]
+    assert error[shown[assisted] > 0.5].mean() < 0.09 and error.mean() < 0.16
+    assert fields.potential.residual_force < 0.1

@@ -95,3 +95,19 @@ def test_chapter_5_runs_on_the_arm(tmp_path):
     np.testing.assert_allclose(log.position[0], config.trials[0].start, atol=1e-9)
     assert trial["reached_goal"] and trial["passivity_margin_J"] >= -1e-4
     assert result.summary["passed"], result.summary["criteria"]
+    # The Lyapunov check of `lfd-drake check` runs the fields on the same robot, with friction.
+    from lfd_drake import lyapunov
+    from lfd_drake.scenarios.field_assistance import bounded_field
+
+    fields = next(iter(result.fields.values()))
+    potential = bounded_field(fields.potential, config.safety)
+
+    def storages(**robot):
+        runs = lyapunov.field_runs(
+            potential, fields.velocity, config.tank, np.random.default_rng(0), "x", 0.3, **robot
+        )
+        assert all(run.non_increasing for run in runs)
+        return np.concatenate([run.storage for run in runs])
+
+    on_arm = storages(robot=config.robot, friction=config.friction)
+    assert not np.allclose(on_arm, storages())  # not the Quanser's

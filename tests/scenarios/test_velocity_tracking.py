@@ -51,6 +51,19 @@ def test_a_stretch_never_finished_has_no_ratio():
     assert keys["velocity_force_along_third_3_N"] is None
 
 
+def test_a_trial_released_part_way_is_compared_over_what_it_covers():
+    demo_t, demo_x, _ = walk(lambda x: 0.05)
+    t, x, v = walk(lambda x: 0.05)
+    later = slice(np.searchsorted(x[:, 0], 0.04), None)  # released 4 cm along, as fast
+    rows = stretch_tracking(
+        PATH, LIM, demo_t, demo_x, t[later] - t[later][0], x[later], v[later], v[later]
+    )
+    assert [r["speed_ratio"] for r in rows] == pytest.approx([1.0, 1.0, 1.0], abs=0.02)
+    beyond = slice(np.searchsorted(x[:, 0], 0.15), None)  # released in the middle third
+    rows = stretch_tracking(PATH, LIM, demo_t, demo_x, t[beyond], x[beyond], v[beyond], v[beyond])
+    assert rows[0]["speed_ratio"] is None and rows[1]["speed_ratio"] == pytest.approx(1.0, abs=0.02)
+
+
 def test_within_is_a_band_on_both_sides():
     assert within(0.81, 0.2) and within(1.19, 0.2)
     assert not within(0.79, 0.2) and not within(1.21, 0.2)
