@@ -54,6 +54,28 @@ def _field_trial(probe):
     return ch5.simulate_assistance(config, trial, fields, rng, potential=potential, probe=probe)
 
 
+def _run_alone(diagram, context):
+    simulator = Simulator(diagram, context.Clone())
+    simulator.Initialize()
+    simulator.AdvanceTo(STEPS * 1e-3)
+    return get_state(simulator.get_context())
+
+
+def _alternately_as_alone(diagram, contexts):
+    """Step a Simulator per Context in turn, 1 ms at a time; assert each ends as its own run
+    alone would; return the runs' end states."""
+    alone = [_run_alone(diagram, context) for context in contexts]
+    together = [Simulator(diagram, context.Clone()) for context in contexts]
+    for simulator in together:
+        simulator.Initialize()
+    for k in range(1, STEPS + 1):
+        for simulator in together:
+            simulator.AdvanceTo(k * 1e-3)
+    for simulator, reference in zip(together, alone, strict=True):
+        np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
+    return alone
+
+
 @pytest.mark.parametrize("simulate", [_tnvic_trial, _field_trial], ids=["tnvic", "fields"])
 def test_two_contexts_stepped_alternately_match_separate_runs(simulate):
     diagram, start = _diagram_and_start(simulate)
@@ -62,22 +84,7 @@ def test_two_contexts_stepped_alternately_match_separate_runs(simulate):
     plant_context = plant.GetMyMutableContextFromRoot(other)
     # The second run starts elsewhere: the plant's first joint turned by 0.05 rad.
     plant.SetPositions(plant_context, plant.GetPositions(plant_context) + [0.05, 0.0])
-
-    def run_alone(context):
-        simulator = Simulator(diagram, context.Clone())
-        simulator.Initialize()
-        simulator.AdvanceTo(STEPS * 1e-3)
-        return get_state(simulator.get_context())
-
-    alone = [run_alone(start), run_alone(other)]
-    together = [Simulator(diagram, start.Clone()), Simulator(diagram, other.Clone())]
-    for simulator in together:
-        simulator.Initialize()
-    for k in range(1, STEPS + 1):
-        for simulator in together:
-            simulator.AdvanceTo(k * 1e-3)
-    for simulator, reference in zip(together, alone, strict=True):
-        np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
+    alone = _alternately_as_alone(diagram, [start, other])
     assert np.abs(alone[0] - alone[1]).max() > 1e-3  # two different runs
 
 
@@ -105,21 +112,6 @@ def test_parameters_tuned_in_one_context_stay_in_it(simulate, tune):
     diagram, start = _diagram_and_start(simulate)
     tuned = start.Clone()
     tune(diagram, tuned)
-
-    def run_alone(context):
-        simulator = Simulator(diagram, context.Clone())
-        simulator.Initialize()
-        simulator.AdvanceTo(STEPS * 1e-3)
-        return get_state(simulator.get_context())
-
-    alone = [run_alone(start), run_alone(tuned)]
-    together = [Simulator(diagram, start.Clone()), Simulator(diagram, tuned.Clone())]
-    for simulator in together:
-        simulator.Initialize()
-    for k in range(1, STEPS + 1):
-        for simulator in together:
-            simulator.AdvanceTo(k * 1e-3)
-    for simulator, reference in zip(together, alone, strict=True):
-        np.testing.assert_array_equal(get_state(simulator.get_context()), reference)
+    alone = _alternately_as_alone(diagram, [start, tuned])
     assert np.abs(alone[0] - alone[1]).max() > 1e-6  # the tuning changed the run
-    assert np.array_equal(run_alone(start), alone[0])  # the tuning did not reach the systems
+    assert np.array_equal(_run_alone(diagram, start), alone[0])  # the systems kept defaults

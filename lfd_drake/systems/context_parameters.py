@@ -52,3 +52,22 @@ class ContextParameters:
     def derived(self, context) -> Any:
         """``derive(parameters)`` for the parameters in ``context`` (cached)."""
         return self._derived.Eval(context)
+
+
+class TunedSystem:
+    """Mixin for a system whose tunables are one :class:`ContextParameters` at ``_tuned``:
+    ``parameters`` (the default), ``get_parameters(context)``, ``set_parameters(context, p)``
+    (from the next step or evaluation on, in that Context only)."""
+
+    _tuned: ContextParameters
+
+    @property
+    def parameters(self):
+        """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
+        return self._tuned.default
+
+    def get_parameters(self, context):
+        return self._tuned.get(context)
+
+    def set_parameters(self, context, parameters) -> None:
+        self._tuned.set(context, parameters)

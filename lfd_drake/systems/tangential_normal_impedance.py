@@ -15,7 +15,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
 from lfd_drake.scalar import SCALARS, value
-from lfd_drake.systems.context_parameters import ContextParameters
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
@@ -68,7 +68,7 @@ def _zero_order_hold(mass: float, damping: float, stiffness: float, period: floa
 
 @TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS)
 def TangentialNormalImpedance_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ];
         outputs ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4),
         ``deviation`` x̃_TN (2) and ``fault`` (1).
@@ -118,18 +118,6 @@ def TangentialNormalImpedance_(T):
                     parameters.mass, parameters.damping, parameters.stiffness, strict=True
                 )
             ]
-
-        @property
-        def parameters(self) -> ImpedanceParameters:
-            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
-            return self._tuned.default
-
-        def get_parameters(self, context) -> ImpedanceParameters:
-            return self._tuned.get(context)
-
-        def set_parameters(self, context, parameters: ImpedanceParameters) -> None:
-            """Use ``parameters`` in ``context`` from the next step on (live tuning)."""
-            self._tuned.set(context, parameters)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(

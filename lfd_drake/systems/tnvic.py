@@ -17,14 +17,14 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.context_parameters import ContextParameters
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 
 
 @TemplateSystem.define("Tnvic_", T_list=SCALARS)
 def Tnvic_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
         ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
         [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
@@ -70,11 +70,6 @@ def Tnvic_(T):
                 port = declare_state_slice_output(self, name, self._state, indices)
                 setattr(self, f"{name}_port", port)
 
-        @property
-        def parameters(self) -> TnvicParameters:
-            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
-            return self._tuned.default
-
         def _construct_copy(self, other, converter=None):
             Impl._construct(
                 self,
@@ -85,14 +80,6 @@ def Tnvic_(T):
                 other.hold_time,
                 converter,
             )
-
-        def get_parameters(self, context) -> TnvicParameters:
-            return self._tuned.get(context)
-
-        def set_parameters(self, context, parameters: TnvicParameters) -> None:
-            """Use ``parameters`` (k_max, F_P,max, τ) in ``context`` from the next step on
-            (live tuning)."""
-            self._tuned.set(context, parameters)
 
         def set_initial_position(self, context, position) -> None:
             """Start with the desired position at ``position``: the first step sets the

@@ -32,7 +32,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
-from lfd_drake.systems.context_parameters import ContextParameters
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.safety import ForceLimit, is_finite
 
 
@@ -95,7 +95,7 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
 
 @TemplateSystem.define("VelocityFieldController_", T_list=scalar.SCALARS)
 def VelocityFieldController_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
         ``potential`` U(x) (1) and ``potential_force`` F_pot (n, as delivered); continuous state
         S (the tank).
@@ -186,19 +186,6 @@ def VelocityFieldController_(T):
             Impl._construct(
                 self, other.field, other.parameters, other.limit, other.period, converter
             )
-
-        @property
-        def parameters(self) -> TankParameters:
-            """The default parameters (each Context holds its own: :meth:`get_parameters`)."""
-            return self._tuned.default
-
-        def get_parameters(self, context) -> TankParameters:
-            return self._tuned.get(context)
-
-        def set_parameters(self, context, parameters: TankParameters) -> None:
-            """Use ``parameters`` in ``context`` from the next evaluation on (live tuning of
-            c_T, c_N …; the tank's level is state and stays as it is)."""
-            self._tuned.set(context, parameters)
 
         def set_initial_level(self, context, level: float) -> None:
             context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
