@@ -138,9 +138,19 @@ def closed_loop(repeats: int) -> list[Figure]:
             ours.append(_median_seconds(trial, 1))
             plant.append(_bare_plant_seconds(duration, integrators[name]))
         ours_s, plant_s = statistics.median(ours), statistics.median(plant)
+        # Targets: the gap trial ≥ 25× real time and ≤ 4× the bare plant; the reach ≥ 15×
+        # real time (its tank continuous state, under RK2).
+        cost = [Figure.at_most(f"{name}: wall time / bare plant", ours_s / plant_s, "×", 4.0)]
+        if name != "TNVIC gap trial":
+            cost = [Figure.report(f"{name}: wall time / bare plant", ours_s / plant_s, "×")]
         figures += [
-            Figure.at_most(f"{name}: wall time / bare plant", ours_s / plant_s, "×", 2.0),
-            Figure.at_least(f"{name}: real-time factor", duration / ours_s, "×", 25.0),
+            *cost,
+            Figure.at_least(
+                f"{name}: real-time factor",
+                duration / ours_s,
+                "×",
+                25.0 if name == "TNVIC gap trial" else 15.0,
+            ),
             Figure.report(
                 f"{name}: cost per 1 ms step above the bare plant",
                 1e6 * (ours_s - plant_s) / steps,

@@ -39,6 +39,11 @@ class BoundedPotential:
     ``force_bound`` (N) over the box [``lower``, ``upper``]; the interface of
     :class:`PotentialField` (``potential_and_force``, ``potential``, ``force``)."""
 
+    def __deepcopy__(self, memo):
+        # Immutable once built: the Contexts that hold it as a parameter share it (a new
+        # field is set by replacing it, never by changing this one).
+        return self
+
     def __init__(
         self,
         field: PotentialField,

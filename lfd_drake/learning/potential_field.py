@@ -80,6 +80,11 @@ def normal_stiffness(normal_force: ArrayLike, k_min: float, k_max: float) -> NDA
 class PotentialField:
     """A learned field: ``samples (M, n)``, ``stiffness (M, n, n)``, ``u0 (M,)``, σ."""
 
+    def __deepcopy__(self, memo):
+        # Immutable once built: the Contexts that hold it as a parameter share it (a new
+        # field is set by replacing it, never by changing this one).
+        return self
+
     def __init__(self, samples, stiffness, u0, sigma: float, target) -> None:
         self.samples = np.asarray(samples, dtype=float)
         self.stiffness = np.asarray(stiffness, dtype=float)
