@@ -21,6 +21,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from lfd_drake.files.atomic import write_atomically
 from lfd_drake.learned_models import GmrModel
 from lfd_drake.learning import Gmr
+from lfd_drake.robots import RobotDescription
 from lfd_drake.scenarios.ch3_figures import write_figures
 from lfd_drake.scenarios.common import (
     LearningConfig,
@@ -141,6 +142,7 @@ class Ch3Config:
     transparency: TransparencyConfig = field(default_factory=TransparencyConfig)
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
+    robot: RobotDescription | None = None  # the master (the child's robot); the Quanser when absent
 
     def __post_init__(self) -> None:
         check_signals(self.faults, ("patient_force",), self.experiment)
@@ -177,7 +179,13 @@ def simulate_trial(
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
     rig = TeleoperationRig.add_to(
-        builder, teleop.slave_offset, teleop.plane_height, teleop.slave_pid, limit, sim.time_step
+        builder,
+        teleop.slave_offset,
+        teleop.plane_height,
+        teleop.slave_pid,
+        limit,
+        sim.time_step,
+        master=config.robot,
     )
     child = builder.AddNamedSystem(
         "child", SpringArrayPatient(config.child.springs, config.child.arm_damping)
@@ -330,7 +338,13 @@ def transparency(config: Ch3Config) -> dict:
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
     rig = TeleoperationRig.add_to(
-        builder, teleop.slave_offset, teleop.plane_height, teleop.slave_pid, limit, sim.time_step
+        builder,
+        teleop.slave_offset,
+        teleop.plane_height,
+        teleop.slave_pid,
+        limit,
+        sim.time_step,
+        master=config.robot,
     )
     push = builder.AddNamedSystem("push", ConstantVectorSource([test.push_force, 0.0]))
     rig.child_acts_on_master(builder, push.get_output_port())

@@ -10,7 +10,7 @@ import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
-from lfd_drake.robots import EndEffectorRobot, PhantomPremium, QuanserRehabRobot
+from lfd_drake.robots import QUANSER, EndEffectorRobot, PhantomPremium, RobotDescription
 from lfd_drake.scenarios.quanser_rig import configured_simulator
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
@@ -24,7 +24,7 @@ SLAVE_AXES = (0, 1, 2)
 class TeleoperationRig:
     plant: object
     scene_graph: object
-    master: EndEffectorRobot  # the Quanser
+    master: EndEffectorRobot  # the Quanser, or the experiment's robot
     slave: EndEffectorRobot  # the Phantom
     master_state: EndEffectorState  # [x; ẋ] of the master handle (4)
     slave_state: EndEffectorState  # [x; ẋ] of the slave stylus in its play plane (4)
@@ -41,10 +41,13 @@ class TeleoperationRig:
         slave_gains: PidGains,
         force_limit: ForceLimit = ForceLimit(),
         time_step: float = 1e-3,
+        master: RobotDescription | None = None,
     ) -> TeleoperationRig:
-        """Both robots, and the slave tracking the master in its play plane (3.30)."""
+        """Both robots in one plant, and the slave tracking the master in its play plane
+        (3.30). ``master``: the child's robot (the Quanser when not given), welded, one
+        actuator per joint, its end-effector moving in the world x–y plane."""
         plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
-        master = QuanserRehabRobot.add_to(plant)
+        master = EndEffectorRobot.add_to(plant, master or QUANSER)
         slave = PhantomPremium.add_to(plant)
         plant.Finalize()
         master_state = builder.AddNamedSystem(

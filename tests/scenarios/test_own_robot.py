@@ -2,6 +2,7 @@
 ``robot:`` key (its model path relative to that file)."""
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -111,3 +112,27 @@ def test_chapter_5_runs_on_the_arm(tmp_path):
 
     on_arm = storages(robot=config.robot, friction=config.friction)
     assert not np.allclose(on_arm, storages())  # not the Quanser's
+
+
+def test_chapter_3_teleoperates_the_phantom_from_the_arm(tmp_path):
+    """Chapter 3 with the arm as the master (the child's robot) and the Phantom as the slave,
+    both in one plant: the direct-force-reflection contact test is as transparent as on the
+    Quanser, and a child-alone trial starts where the game does."""
+    from lfd_drake.scenarios import ch3_pick_and_place as ch3
+
+    (tmp_path / "robots").mkdir()
+    shutil.copy(ARM, tmp_path / "robots")
+    data = yaml.safe_load((DIAGRAMS / "ch3_pick_and_place.yaml").read_text())
+    data["robot"] = {"model": "robots/table_arm.urdf", "end_effector_frame": "tool"}
+    path = tmp_path / "ch3_on_my_arm.yaml"
+    path.write_text(yaml.safe_dump(data))
+    config, _ = load_experiment(path)
+    result = ch3.transparency(config)
+    assert result["steady_position_error_m"] < 1e-6
+    assert result["max_reflected_minus_slave_force_N"] < 1e-9
+    assert result["steady_reflected_force_N"] == pytest.approx(
+        config.transparency.push_force, abs=1e-3
+    )
+    short = replace(config, simulation=replace(config.simulation, trial_duration=0.5))
+    log = ch3.simulate_trial(short, "child alone", "child_alone")
+    np.testing.assert_allclose(log.position[0], config.master_point(config.game.box_a), atol=1e-9)
