@@ -160,6 +160,20 @@ Config = Ch3Config
 # ----------------------------------------------------------------------------- trials
 
 
+def _teleoperation_rig(builder, config: Ch3Config, limit: ForceLimit) -> TeleoperationRig:
+    """The master (the experiment's robot, or the Quanser) and the Phantom in one plant."""
+    teleop = config.teleoperation
+    return TeleoperationRig.add_to(
+        builder,
+        teleop.slave_offset,
+        teleop.plane_height,
+        teleop.slave_pid,
+        limit,
+        config.simulation.time_step,
+        master=config.robot,
+    )
+
+
 def simulate_trial(
     config: Ch3Config,
     name: str,
@@ -178,15 +192,7 @@ def simulate_trial(
     sim, teleop = config.simulation, config.teleoperation
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
-    rig = TeleoperationRig.add_to(
-        builder,
-        teleop.slave_offset,
-        teleop.plane_height,
-        teleop.slave_pid,
-        limit,
-        sim.time_step,
-        master=config.robot,
-    )
+    rig = _teleoperation_rig(builder, config, limit)
     child = builder.AddNamedSystem(
         "child", SpringArrayPatient(config.child.springs, config.child.arm_damping)
     )
@@ -337,15 +343,7 @@ def transparency(config: Ch3Config) -> dict:
     sim, teleop, test = config.simulation, config.teleoperation, config.transparency
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
-    rig = TeleoperationRig.add_to(
-        builder,
-        teleop.slave_offset,
-        teleop.plane_height,
-        teleop.slave_pid,
-        limit,
-        sim.time_step,
-        master=config.robot,
-    )
+    rig = _teleoperation_rig(builder, config, limit)
     push = builder.AddNamedSystem("push", ConstantVectorSource([test.push_force, 0.0]))
     rig.child_acts_on_master(builder, push.get_output_port())
     wall = builder.AddNamedSystem(
