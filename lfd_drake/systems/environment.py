@@ -8,6 +8,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, value
+from lfd_drake.systems.ports import declare_state_to_force
 
 
 @TemplateSystem.define("StiffWall_", T_list=SCALARS)
@@ -35,13 +36,7 @@ def StiffWall_(T):
             self.offset = float(offset)
             self.stiffness = stiffness
             self.damping = damping
-            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-            self.force_port = self.DeclareVectorOutputPort(
-                "force",
-                2,
-                self._calc_force,
-                prerequisites_of_calc={self.end_effector_state_port.ticket()},
-            )
+            declare_state_to_force(self, self._calc_force)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -78,16 +73,12 @@ def ViscousEnvironment_(T):
             if damping < 0.0 or (section_2 is not None and section_2[1] < 0.0):
                 raise ValueError(f"damping must be ≥ 0, got {damping}, section 2: {section_2}")
             self.damping, self._n, self.section_2 = damping, dimension, section_2
-            self.end_effector_state_port = self.DeclareVectorInputPort(
-                "end_effector_state", 2 * dimension
-            )
-            self.force_port = self.DeclareVectorOutputPort(
-                "force",
-                dimension,
+            declare_state_to_force(
+                self,
                 lambda context, output: output.SetFromVector(
                     self._force(self.end_effector_state_port.Eval(context))
                 ),
-                prerequisites_of_calc={self.end_effector_state_port.ticket()},
+                dimension,
             )
 
         def _force(self, state):

@@ -83,8 +83,11 @@ def JointFriction_(T):
             self.torque_port = self.DeclareVectorOutputPort(
                 "torque", num_velocities, self._calc_torque, prerequisites_of_calc=needs
             )
-            self.power_port = self.DeclareVectorOutputPort(
-                "power", 1, self._calc_power, prerequisites_of_calc=needs
+            self.power_port = self.DeclareVectorOutputPort(  # q̇ᵀτ from the torque computed
+                "power",
+                1,
+                self._calc_power,
+                prerequisites_of_calc={self.torque_port.cache_entry().ticket()},
             )
 
         def _construct_copy(self, other, converter=None):
@@ -101,8 +104,7 @@ def JointFriction_(T):
             output.SetFromVector(self.parameters.torque(self._speeds(context)))
 
         def _calc_power(self, context, output) -> None:
-            speeds = self._speeds(context)
-            output.SetAtIndex(0, speeds @ self.parameters.torque(speeds))
+            output.SetAtIndex(0, self._speeds(context) @ self.torque_port.Eval(context))
 
     return Impl
 

@@ -19,6 +19,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import fsolve
 
 from lfd_drake import scalar
+from lfd_drake.systems.ports import declare_state_to_force
 from lfd_drake.systems.tangential_normal import to_world
 
 
@@ -43,16 +44,7 @@ def _human(name: str, law: type):
                 LeafSystem_[T].__init__(self, converter)
                 law.__init__(self, *args, **kwargs)
                 self._arguments = (args, kwargs)
-                self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-                self.force_port = self.DeclareVectorOutputPort(
-                    "force",
-                    2,
-                    self._calc_force,
-                    prerequisites_of_calc={
-                        self.end_effector_state_port.ticket(),
-                        self.time_ticket(),
-                    },
-                )
+                declare_state_to_force(self, self._calc_force, time_dependent=True)
 
             def _construct_copy(self, other, converter=None):
                 args, kwargs = other._arguments
@@ -251,13 +243,7 @@ def SpringArrayPatient_(T):
                     self.anchors.tolist(), self.stiffness, self.rest_length, strict=True
                 )
             ]
-            self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 4)
-            self.force_port = self.DeclareVectorOutputPort(
-                "force",
-                2,
-                self._calc_force,
-                prerequisites_of_calc={self.end_effector_state_port.ticket()},
-            )
+            declare_state_to_force(self, self._calc_force)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.springs, other.arm_damping, converter)

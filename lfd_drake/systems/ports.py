@@ -14,3 +14,19 @@ def declare_state_slice_output(system, name: str, state_index, indices: slice):
         ),
         prerequisites_of_calc={system.xd_ticket()},
     )
+
+
+def declare_state_to_force(system, calc, dimension: int = 2, time_dependent: bool = False):
+    """Declare on ``system`` the input ``end_effector_state`` [x; ẋ] (2·dimension) and the
+    output ``force`` (dimension) computed by ``calc(context, output)`` from that input (and
+    from time, when ``time_dependent``); set them as its ``end_effector_state_port`` and
+    ``force_port``."""
+    system.end_effector_state_port = system.DeclareVectorInputPort(
+        "end_effector_state", 2 * dimension
+    )
+    needs = {system.end_effector_state_port.ticket()}
+    if time_dependent:
+        needs.add(system.time_ticket())
+    system.force_port = system.DeclareVectorOutputPort(
+        "force", dimension, calc, prerequisites_of_calc=needs
+    )
