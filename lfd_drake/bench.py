@@ -290,30 +290,42 @@ def learning(repeats: int) -> list[Figure]:
 
 
 def memory() -> list[Figure]:
-    """RSS growth over 100 rebuilds of an assisted Diagram, then a 60 s assisted trial."""
+    """RSS growth over 100 assisted trials (of seeds 0–99, on the Diagram kept for their
+    kind), beside 100 rebuilds of that Diagram; then a 60 s assisted trial."""
     from lfd_drake.scenarios import DIAGRAMS, load_experiment
     from lfd_drake.scenarios import ch5_fields as ch5
+    from lfd_drake.scenarios.field_trial_diagram import AssistanceDiagram
 
-    config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
+    config, _ = load_experiment(DIAGRAMS / "ch5_exp3_tens.yaml")  # tremor: the seed matters
     fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
     trial = config.trials[0]
+    potential = ch5.bounded_field(fields.potential, config.safety)
 
-    def rebuild():
-        ch5.simulate_assistance(config, trial, fields, np.random.default_rng(0), duration=1e-3)
+    def trial_run(seed: int) -> None:
+        rng = np.random.default_rng(seed)
+        ch5.simulate_assistance(config, trial, fields, rng, potential=potential, duration=1e-2)
 
-    for _ in range(5):
-        rebuild()
-    gc.collect()
-    before = _rss_bytes()
-    for _ in range(100):
-        rebuild()
-    gc.collect()
-    growth = (_rss_bytes() - before) / 2**20
+    def rebuild(seed: int) -> None:
+        AssistanceDiagram.build(config, trial, fields, potential, config.tank)
+
+    growth = {}
+    for name, step in (("trials", trial_run), ("rebuilds", rebuild)):
+        for seed in range(5):
+            step(seed)
+        gc.collect()
+        before = _rss_bytes()
+        for seed in range(100):
+            step(seed)
+        gc.collect()
+        growth[name] = (_rss_bytes() - before) / 2**20
     ch5.simulate_assistance(config, trial, fields, np.random.default_rng(0), duration=60.0)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return [
         Figure.report("peak RSS of the bench process after a 60 s assisted trial", peak, "MiB"),
-        Figure.report("RSS growth over 100 assisted-Diagram rebuilds", growth, "MiB"),
+        Figure.at_most(
+            "RSS growth over 100 assisted trials (one Diagram)", growth["trials"], "MiB", 10
+        ),
+        Figure.report("RSS growth over 100 rebuilds of that Diagram", growth["rebuilds"], "MiB"),
     ]
 
 

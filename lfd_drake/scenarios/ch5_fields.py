@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.learned_models import FieldModel, TimedDemonstration, learn_field_model
 from lfd_drake.learning.arc_length import Demonstration
@@ -43,28 +43,31 @@ from lfd_drake.scenarios.common import (
     no_chatter,
     run_and_write_experiment,
 )
-from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_field
+from lfd_drake.scenarios.field_assistance import bounded_field
+from lfd_drake.scenarios.field_trial_diagram import (
+    AssistanceDiagram,
+    add_environment,
+    assistance_diagram,
+    draw_tremor,
+    patient_ports,
+)
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.velocity_tracking import STRETCHES, stretch_tracking, within
 from lfd_drake.scenarios.velocity_tracking import metrics as tracking_metrics
 from lfd_drake.scenarios.visualization import TrialVisualizer, advance
-from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.environment import EnvironmentDamping
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.friction import FrictionParameters
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
-    SpringArrayPatient,
-    TensPatient,
     Therapist,
-    Tremor,
-    recorded_patient,
 )
 from lfd_drake.systems.safety import ForceLimit, SafetyLimits
 from lfd_drake.systems.velocity_field_controller import TankParameters
-from lfd_drake.systems.wire_loop import WireLoopMonitor, distance_to_polyline
+from lfd_drake.systems.wire_loop import distance_to_polyline
 
 EXPERIMENTS = ("ch5_exp1_reaching", "ch5_exp2_wire_loop", "ch5_exp3_tens")
 STATE_SIGNALS = ("end_effector_position", "end_effector_velocity")  # what the fields read
@@ -189,37 +192,10 @@ Config = Ch5Config
 
 
 def _patient(config: Ch5Config, builder, rig, rng):
-    """The spring array and, with an amplitude, the tremor; returns their force ports."""
-    p = config.patient
-    springs = builder.AddNamedSystem("patient", SpringArrayPatient(p.springs, p.arm_damping))
-    builder.Connect(rig.end_effector.state_port, springs.end_effector_state_port)
-    ports = [springs.force_port]
-    if p.tremor.amplitude > 0.0:
-        tremor = builder.AddNamedSystem(
-            "tremor",
-            TensPatient(
-                goal=(0.0, 0.0),
-                intent_gain=0.0,
-                arm_damping=0.0,
-                tremor=Tremor(
-                    p.tremor.amplitude,
-                    p.tremor.frequency,
-                    rng.uniform(0.0, 2.0 * np.pi),
-                    p.tremor.direction,
-                    p.tremor.active_below_x1,
-                ),
-                max_force=np.inf,
-            ),
-        )
-        builder.Connect(rig.end_effector.state_port, tremor.end_effector_state_port)
-        ports.append(tremor.force_port)
-    return ports
-
-
-def _environment(builder, rig, damping: float, section_2: tuple[float, float] | None = None):
-    environment = builder.AddNamedSystem("environment", ViscousEnvironment(damping, 2, section_2))
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
-    return environment.force_port
+    """The spring array and, with an amplitude, the tremor (its phase drawn from ``rng``);
+    returns their force ports."""
+    drawn = draw_tremor(config, rng)
+    return patient_ports(config, builder, rig, 0.0 if drawn is None else drawn.phase)[0]
 
 
 def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> TrialLog:
@@ -236,8 +212,10 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
         "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
     )
     builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
-    environment = _environment(builder, rig, config.demonstration_environment_damping)
-    rig.connect_human_forces(builder, *patient_ports, therapist.force_port, environment)
+    environment = add_environment(
+        builder, rig, EnvironmentDamping(config.demonstration_environment_damping)
+    )
+    rig.connect_human_forces(builder, *patient_ports, therapist.force_port, environment.force_port)
     rig.make_passive(builder)
     state = LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step)
     force = LogVectorOutput(therapist.force_port, builder, sim.time_step)
@@ -328,76 +306,21 @@ def simulate_assistance(
     """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it
     (the patient's force replaced by a recorded profile when ``patient_forces`` is given);
     ``potential`` is the field's bounded form when already computed; ``probe(diagram,
-    simulator)`` runs first when given (see ``lfd_drake.check``)."""
+    simulator)`` runs first when given (see ``lfd_drake.check``). The Diagram is built once
+    per trial kind and kept (:mod:`~lfd_drake.scenarios.field_trial_diagram`); with a
+    ``visualizer`` or recorded ``patient_forces`` it is built for this trial alone."""
     sim = config.simulation
     tank = trial_tank(tank or config.tank, trial)
-    builder = DiagramBuilder()
-    rig = QuanserRig.add_to(
-        builder,
-        sim.time_step,
-        sampled_output_ports=False,
-        friction=config.friction,
-        robot=config.robot,
-    )
-    if patient_forces is None:
-        patient_ports = _patient(config, builder, rig, rng)
+    if potential is None:
+        potential = bounded_field(fields.potential, config.safety)
+    if visualizer is None and patient_forces is None:
+        built = assistance_diagram(config, trial, fields, potential, tank)
     else:
-        recorded = builder.AddNamedSystem("recorded_patient", recorded_patient(*patient_forces))
-        patient_ports = [recorded.get_output_port()]
-    patient_total = _sum(builder, "patient_forces", patient_ports)
-    section_2 = None
-    if trial.section_2_environment_damping is not None:
-        split = config.patient.tremor.active_below_x1
-        if split is None:
-            raise ValueError(
-                f"trial {trial.name}: section_2_environment_damping needs "
-                "patient.tremor.active_below_x1 (where section 2 begins)"
-            )
-        section_2 = (split, trial.section_2_environment_damping)
-    environment = _environment(builder, rig, trial.environment_damping, section_2)
-    port_force = rig.connect_human_forces(builder, patient_total, environment)
-    assistance = add_field_assistance(
-        builder,
-        rig,
-        potential if potential is not None else bounded_field(fields.potential, config.safety),
-        fields.velocity,
-        tank,
-        port_force,
-        ForceLimit(),
-        config.safety,
-        config.faults,
-    )
-    logged = {
-        "state": rig.end_effector.state_port,
-        "patient_force": patient_total,
-        "environment_force": environment,
-        "energy": assistance.monitor.energy_port,
-        "storage_terms": assistance.monitor.storage_terms_port,
-        "tank": assistance.velocity.tank_level_port,
-        "tank_flows": assistance.velocity.tank_flows_port,
-        "desired_velocity": assistance.velocity.desired_velocity_port,
-        "potential_force": assistance.potential.force_port,
-        "velocity_force": assistance.velocity.force_port,
-        "implausible_reading": assistance.reading.implausible_port,
-        "fault_reading": assistance.reading.fault_port,
-        "fault_potential": assistance.potential.fault_port,
-        "fault_velocity": assistance.velocity.fault_port,
-        "fault_command": assistance.command.fault_port,
-    }
-    if rig.friction is not None:
-        logged["friction_power"] = rig.friction.power_port
-    loggers = {key: LogVectorOutput(port, builder, sim.time_step) for key, port in logged.items()}
-    wire = None
-    if config.wire_loop_radius is not None:
-        wire = builder.AddNamedSystem(
-            "wire_loop",
-            WireLoopMonitor(fields.resampled.positions, config.wire_loop_radius, sim.time_step),
+        built = AssistanceDiagram.build(
+            config, trial, fields, potential, tank, visualizer, patient_forces
         )
-        builder.Connect(rig.end_effector.state_port, wire.end_effector_state_port)
-    if visualizer is not None:
-        visualizer.add_to(builder, rig.scene_graph)
-    diagram = builder.Build()
-    simulator = rig.simulator(diagram, trial.start, sim.integrator)
+    diagram, assistance, loggers, wire = built.diagram, built.assistance, built.loggers, built.wire
+    simulator = built.simulator(config, trial, fields, potential, tank, rng)
     context = simulator.get_mutable_context()
     if visualizer is not None:
         visualizer.tune(
@@ -443,16 +366,6 @@ def simulate_assistance(
         replay_html=visualizer.finish(trial.name) if visualizer is not None else None,
         tuning=visualizer.tuning_changes if visualizer is not None else [],
     )
-
-
-def _sum(builder, name: str, ports):
-    """One port carrying the sum of ``ports``."""
-    if len(ports) == 1:
-        return ports[0]
-    total = builder.AddNamedSystem(name, Adder(len(ports), ports[0].size()))
-    for i, port in enumerate(ports):
-        builder.Connect(port, total.get_input_port(i))
-    return total.get_output_port()
 
 
 def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: TrialLog) -> dict:

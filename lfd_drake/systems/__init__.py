@@ -5,6 +5,7 @@ plain name (``Tnvic``) is the ``float`` one.
 """
 
 from lfd_drake.systems.environment import (
+    EnvironmentDamping,
     StiffWall,
     StiffWall_,
     ViscousEnvironment,
@@ -22,6 +23,8 @@ from lfd_drake.systems.humans import (
     Therapist,
     Therapist_,
     Tremor,
+    TremorForce,
+    TremorForce_,
     WorstCasePatient,
     WorstCasePatient_,
     recorded_patient,
@@ -66,6 +69,7 @@ __all__ = [
     "DirectForceReflection_",
     "EndEffectorState",
     "EndEffectorState_",
+    "EnvironmentDamping",
     "FaultInjection",
     "FaultInjection_",
     "ForceLimit",
@@ -108,6 +112,8 @@ __all__ = [
     "Tnvic",
     "Tnvic_",
     "Tremor",
+    "TremorForce",
+    "TremorForce_",
     "VelocityFieldController",
     "VelocityFieldController_",
     "ViscousEnvironment",

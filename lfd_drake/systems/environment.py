@@ -3,11 +3,14 @@ float and AutoDiffXd)."""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, value
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_to_force
 
 
@@ -57,11 +60,27 @@ def StiffWall_(T):
 StiffWall = StiffWall_[None]
 
 
+@dataclass(frozen=True)
+class EnvironmentDamping:
+    """b (N·s/m) and, for experiment 3's section 2, ``section_2 = (split, b₂)``: b₂ where
+    x₁ ≥ split."""
+
+    damping: float
+    section_2: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if not self.damping >= 0.0 or (self.section_2 is not None and not self.section_2[1] >= 0.0):
+            raise ValueError(
+                f"damping must be ≥ 0, got {self.damping}, section 2: {self.section_2}"
+            )
+
+
 @TemplateSystem.define("ViscousEnvironment_", T_list=SCALARS)
 def ViscousEnvironment_(T):
-    class Impl(LeafSystem_[T]):
+    class Impl(TunedSystem, LeafSystem_[T]):
         """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1);
         with ``section_2 = (split, b₂)``, b = b₂ where x₁ ≥ split (experiment 3's section 2).
+        b and section 2 are an :class:`EnvironmentDamping` parameter in the Context.
 
         Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
         """
@@ -70,25 +89,32 @@ def ViscousEnvironment_(T):
             self, damping: float, dimension: int = 2, section_2=None, converter=None
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            if damping < 0.0 or (section_2 is not None and section_2[1] < 0.0):
-                raise ValueError(f"damping must be ≥ 0, got {damping}, section 2: {section_2}")
-            self.damping, self._n, self.section_2 = damping, dimension, section_2
+            self._n = dimension
+            self._tuned = ContextParameters(
+                self,
+                EnvironmentDamping(
+                    damping, None if section_2 is None else tuple(map(float, section_2))
+                ),
+            )
             declare_state_to_force(
                 self,
                 lambda context, output: output.SetFromVector(
-                    self._force(self.end_effector_state_port.Eval(context))
+                    self._force(
+                        self.end_effector_state_port.Eval(context), self._tuned.get(context)
+                    )
                 ),
                 dimension,
             )
 
-        def _force(self, state):
-            damping = self.damping
-            if self.section_2 is not None and value(state[0]) >= self.section_2[0]:
-                damping = self.section_2[1]
+        def _force(self, state, p: EnvironmentDamping):
+            damping = p.damping
+            if p.section_2 is not None and value(state[0]) >= p.section_2[0]:
+                damping = p.section_2[1]
             return -damping * state[self._n :]
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.damping, other._n, other.section_2, converter)
+            p = other.parameters
+            Impl._construct(self, p.damping, other._n, p.section_2, converter)
 
     return Impl
 

@@ -19,6 +19,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from scipy.optimize import fsolve
 
 from lfd_drake import scalar
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_to_force
 from lfd_drake.systems.tangential_normal import to_world
 
@@ -84,6 +85,33 @@ class Tremor:
                 return np.zeros_like(direction)
         phase = 2.0 * np.pi * self.frequency * scalar.value(t) + self.phase
         return self.amplitude * np.sin(phase) * direction
+
+
+@TemplateSystem.define("TremorForce_", T_list=scalar.SCALARS)
+def TremorForce_(T):
+    class Impl(TunedSystem, LeafSystem_[T]):
+        """A tremor alone (thesis §5.4.2: TENS in section 1 of experiment 3): the
+        :class:`Tremor`'s force, a parameter in the Context (its phase is drawn per trial).
+
+        Input ``end_effector_state`` [x; ẋ] (4); output ``force`` (2). Scalar-convertible.
+        """
+
+        def _construct(self, tremor: Tremor, converter=None) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            self._tuned = ContextParameters(self, tremor)
+            declare_state_to_force(self, self._calc_force, time_dependent=True)
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.parameters, converter)
+
+        def _calc_force(self, context, output) -> None:
+            position = self.end_effector_state_port.Eval(context)[:2]
+            output.SetFromVector(self._tuned.get(context).force(context.get_time(), position))
+
+    return Impl
+
+
+TremorForce = TremorForce_[None]
 
 
 class _TensPatientLaw:

@@ -119,8 +119,9 @@ def VelocityFieldController_(T):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(period) and period > 0.0):
                 raise ValueError(f"period must be a finite time > 0 s, got {period}")
-            self.field, self.limit, self.period = field, limit, period
+            self.field, self.limit, self.period = field, limit, period  # field: the default
             self._tuned = ContextParameters(self, parameters)  # c_T, c_N, S̄ … in the Context
+            self._field = ContextParameters(self, field)  # ẋ_d(x), in the Context
             n = field.dimension
             self._n = n
             self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
@@ -187,6 +188,17 @@ def VelocityFieldController_(T):
                 self, other.field, other.parameters, other.limit, other.period, converter
             )
 
+        def get_field(self, context) -> VelocityField:
+            return self._field.get(context)
+
+        def set_field(self, context, field: VelocityField) -> None:
+            """Use ``field`` (ẋ_d(x), 5.18) in ``context`` from the next evaluation on."""
+            if field.dimension != self._n:
+                raise ValueError(
+                    f"the new field is {field.dimension}-D, this system is {self._n}-D"
+                )
+            self._field.set(context, field)
+
         def set_initial_level(self, context, level: float) -> None:
             context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
 
@@ -206,7 +218,9 @@ def VelocityFieldController_(T):
                 damping *= self._budget_scale(damping, context)
                 output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
                 return
-            damped, tracking, desired = self._nominal(state, self._level(context), p)
+            damped, tracking, desired = self._nominal(
+                state, self._level(context), p, self._field.get(context)
+            )
             scale = self._budget_scale(damped + tracking, context)
             damped, tracking = scale * damped, scale * tracking
             output.SetFromVector(
@@ -221,11 +235,11 @@ def VelocityFieldController_(T):
             norm = scalar.sqrt(force @ force)
             return budget / norm if norm > budget else 1.0
 
-        def _nominal(self, state, level: float, p: TankParameters):
+        def _nominal(self, state, level: float, p: TankParameters, field: VelocityField):
             """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
             # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
             n = self._n
-            desired = self.field.desired_velocity(state[:n])
+            desired = field.desired_velocity(state[:n])
             velocity, wanted = state[n:].tolist(), desired.tolist()
             speed = scalar.sqrt(sum(d * d for d in wanted))
             # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
