@@ -290,26 +290,41 @@ def learning(repeats: int) -> list[Figure]:
 
 
 def memory() -> list[Figure]:
-    """RSS growth over 100 assisted trials (of seeds 0–99, on the Diagram kept for their
-    kind), beside 100 rebuilds of that Diagram; then a 60 s assisted trial."""
+    """RSS growth over 100 trials (seeds 0–99) on the Diagram kept for their kind — chapter 5
+    assisted (experiment 3: the seed sets the tremor) and chapter 4 TNVIC assisted — beside
+    100 rebuilds of the chapter 5 Diagram; then a 60 s assisted trial."""
     from lfd_drake.scenarios import DIAGRAMS, load_experiment
+    from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
     from lfd_drake.scenarios import ch5_fields as ch5
+    from lfd_drake.scenarios.common import learn
     from lfd_drake.scenarios.field_trial_diagram import AssistanceDiagram
 
-    config, _ = load_experiment(DIAGRAMS / "ch5_exp3_tens.yaml")  # tremor: the seed matters
+    config, _ = load_experiment(DIAGRAMS / "ch5_exp3_tens.yaml")
     fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
     trial = config.trials[0]
     potential = ch5.bounded_field(fields.potential, config.safety)
+    config4, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
+    demos = ch4.run(replace(config4, demonstrations=2, assisted_trials=0, worst_case_force=0.0))
+    model = learn(
+        [log for log in demos.logs.values() if log.kind == "demonstration"], config4.learning, 0
+    )
+    config4 = replace(config4, simulation=replace(config4.simulation, trial_duration=1e-2))
 
-    def trial_run(seed: int) -> None:
+    def field_trial(seed: int) -> None:
         rng = np.random.default_rng(seed)
         ch5.simulate_assistance(config, trial, fields, rng, potential=potential, duration=1e-2)
+
+    def gap_trial(seed: int) -> None:
+        source = (model.gmr, model.time_range)
+        ch4.simulate_trial(
+            config4, "bench", "assisted", np.random.default_rng(seed), gmr_source=source
+        )
 
     def rebuild(seed: int) -> None:
         AssistanceDiagram.build(config, trial, fields, potential, config.tank)
 
     growth = {}
-    for name, step in (("trials", trial_run), ("rebuilds", rebuild)):
+    for name, step in (("field", field_trial), ("gap", gap_trial), ("rebuilds", rebuild)):
         for seed in range(5):
             step(seed)
         gc.collect()
@@ -322,10 +337,11 @@ def memory() -> list[Figure]:
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return [
         Figure.report("peak RSS of the bench process after a 60 s assisted trial", peak, "MiB"),
-        Figure.at_most(
-            "RSS growth over 100 assisted trials (one Diagram)", growth["trials"], "MiB", 10
+        Figure.at_most("RSS growth over 100 chapter 5 assisted trials", growth["field"], "MiB", 10),
+        Figure.at_most("RSS growth over 100 chapter 4 TNVIC trials", growth["gap"], "MiB", 10),
+        Figure.report(
+            "RSS growth over 100 rebuilds of the chapter 5 Diagram", growth["rebuilds"], "MiB"
         ),
-        Figure.report("RSS growth over 100 rebuilds of that Diagram", growth["rebuilds"], "MiB"),
     ]
 
 

@@ -12,8 +12,6 @@ from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.learned_models import GmrModel
 from lfd_drake.learning import Gmr, TnvicParameters
@@ -34,22 +32,16 @@ from lfd_drake.scenarios.common import (
     run_and_write_experiment,
     therapist_reference,
 )
+from lfd_drake.scenarios.gap_trial_diagram import GapTrialDiagram, gap_trial_diagram
 from lfd_drake.scenarios.live_tuning import tnvic_tunables
-from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_gap_game
-from lfd_drake.systems.fault_injection import SignalFault, check_signals, faulted_reading
+from lfd_drake.scenarios.visualization import TrialVisualizer, advance
+from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.gap_game import Gap, GapGame
 from lfd_drake.systems.humans import (
     SampledReference,
-    TensPatient,
-    Therapist,
-    Tremor,
-    WorstCasePatient,
-    recorded_patient,
 )
 from lfd_drake.systems.position_controller import PidGains
-from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
 
 # ----------------------------------------------------------------------------- configuration
 
@@ -148,25 +140,6 @@ class Ch4Config:
 # ----------------------------------------------------------------------------- trials
 
 
-def _tens_patient(config: Ch4Config, rng: np.random.Generator) -> TensPatient:
-    p, tremor = config.patient, config.patient.tremor
-    return TensPatient(
-        goal=p.wrong_goal,
-        intent_gain=p.intent_gain,
-        max_intent_force=p.max_intent_force,
-        arm_damping=p.arm_damping,
-        muscle_stiffness=p.muscle_stiffness,
-        rest_position=config.game.start,
-        tremor=Tremor(
-            amplitude=tremor.amplitude,
-            frequency=tremor.frequency * (1.0 + tremor.frequency_spread * rng.uniform(-1, 1)),
-            phase=rng.uniform(0.0, 2.0 * np.pi),
-            direction=tremor.direction,
-        ),
-        max_force=p.max_force,
-    )
-
-
 def simulate_trial(
     config: Ch4Config,
     name: str,
@@ -180,92 +153,30 @@ def simulate_trial(
     probe=None,
     patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
 ) -> TrialLog:
-    """Build the trial's Diagram, simulate it for ``simulation.trial_duration`` and log it
-    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.check``). In an
-    assisted trial, ``patient_forces`` (times (N,), forces (N, 2)) replaces the TENS patient
-    by that recorded profile.
+    """Simulate the trial for ``simulation.trial_duration`` on its kind's Diagram (built once
+    and kept: :mod:`~lfd_drake.scenarios.gap_trial_diagram`) and log it (``probe(diagram,
+    simulator)`` first, when given: see ``lfd_drake.check``). In an assisted trial,
+    ``patient_forces`` (times (N,), forces (N, 2)) replaces the TENS patient by that recorded
+    profile; with it, or a ``visualizer``, the Diagram is built for this trial alone.
 
     ``kind``: "patient_alone" (passive robot), "demonstration" (patient and therapist on a
     passive robot), "assisted" (TENS patient, TNVIC) or "worst_case" (constant T–N force, TNVIC).
     """
     sim = config.simulation
-    builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step, robot=config.robot)
     game = config.game.game()
-
-    assistance = None
-    if kind == "worst_case":
-        patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
-        patient_force = patient.force_port
-    elif kind == "assisted" and patient_forces is not None:
-        patient = builder.AddNamedSystem("patient", recorded_patient(*patient_forces))
-        patient_force = patient.get_output_port()
-    else:
-        patient = builder.AddNamedSystem("patient", _tens_patient(config, rng))
-        builder.Connect(rig.end_effector.state_port, patient.end_effector_state_port)
-        patient_force = patient.force_port
-    loggers = {
-        "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
-        "patient_force": LogVectorOutput(patient_force, builder, sim.time_step),
+    trial = {
+        "reference": reference,
+        "gmr_source": gmr_source,
+        "worst_case_force_tn": worst_case_force_tn,
     }
-
-    if kind == "demonstration":
-        therapist = builder.AddNamedSystem(
-            "therapist",
-            Therapist(
-                reference,
-                config.therapist.stiffness,
-                config.therapist.damping,
-                config.therapist.max_force,
-            ),
-        )
-        builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
-        rig.connect_human_forces(builder, patient_force, therapist.force_port)
-        loggers["therapist_force"] = LogVectorOutput(therapist.force_port, builder, sim.time_step)
+    if visualizer is None and patient_forces is None:
+        built = gap_trial_diagram(config, kind, **trial)
     else:
-        rig.connect_human_forces(builder, patient_force)
-
-    if kind in ("assisted", "worst_case"):
-        gmr, time_range = gmr_source
-        c = config.controller
-        measured_force = faulted_reading(
-            builder, patient_force, config.faults, {"patient_force": slice(0, 2)}, "faults"
+        built = GapTrialDiagram.build(
+            config, kind, **trial, visualizer=visualizer, patient_forces=patient_forces
         )
-        assistance = rig.add_tnvic_assistance(
-            builder,
-            gmr,
-            time_range,
-            measured_force,
-            config.tnvic,
-            config.learning.covariance,
-            c.pid,
-            ForceLimit(c.max_force),
-            WorkspaceBox(c.workspace_lower, c.workspace_upper),
-        )
-        if kind == "worst_case":
-            builder.Connect(assistance.source.GetOutputPort("frame"), patient.frame_port)
-        tnvic = assistance.tnvic
-        loggers["desired"] = LogVectorOutput(tnvic.desired_position_port, builder, sim.time_step)
-        loggers["stiffness"] = LogVectorOutput(tnvic.stiffness_port, builder, sim.time_step)
-        loggers["tnvic_fault"] = LogVectorOutput(tnvic.fault_port, builder, sim.time_step)
-        loggers["controller_fault"] = LogVectorOutput(
-            assistance.controller.GetOutputPort("fault"), builder, sim.time_step
-        )
-        loggers["commanded_force"] = LogVectorOutput(
-            assistance.controller.GetOutputPort("force"), builder, sim.time_step
-        )
-    else:
-        rig.make_passive(builder)
-
-    if visualizer is not None:
-        visualizer.add_to(
-            builder,
-            rig.scene_graph,
-            lambda meshcat: draw_gap_game(meshcat, game, config.patient.wrong_goal),
-        )
-    diagram = builder.Build()
-
-    simulator = rig.simulator(diagram, game.start, sim.integrator, assistance)
+    diagram, assistance, loggers = built.diagram, built.assistance, built.loggers
+    simulator = built.simulator(config, rng, **trial)
     context = simulator.get_mutable_context()
     if visualizer is not None:
         if assistance is not None:

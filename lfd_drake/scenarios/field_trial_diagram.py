@@ -1,15 +1,12 @@
 """The chapter 5 assisted trial's Diagram, built once per trial kind and run per trial by its
-Context.
+Context (:mod:`~lfd_drake.scenarios.kept_diagrams`).
 
 What differs from trial to trial of an experiment, and from seed to seed — the learned fields
-and the wire along them, c_T and the tank, the environment damping, the tremor's phase, the
-start — is written into a fresh Context of one Diagram (Context parameters: see
+and the wire along them, c_T and the tank, the environment damping, the tremor, the start —
+is written into a fresh Context of one Diagram (Context parameters: see
 :mod:`lfd_drake.systems.context_parameters`). What shapes the Diagram — the robot and its
-friction, the patient, whether there is a tremor, a wire or a second section, the safety
-limits, the injected faults, the step and integrator — is the *kind*, and a Diagram is built
-once per kind and process (:func:`assistance_diagram`). pydrake does not free the Python
-systems of a discarded Diagram (about 0.5 MiB per rebuild here), so building once is also
-what bounds a sweep's memory.
+friction, the patient's springs, whether there is a tremor, a wire or a second section, the
+safety limits, the injected faults, the step — is the kind (:func:`kind_of`).
 """
 
 from __future__ import annotations
@@ -21,13 +18,14 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
 from lfd_drake.scenarios.field_assistance import FieldAssistance, add_field_assistance
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.systems.environment import EnvironmentDamping, ViscousEnvironment
 from lfd_drake.systems.humans import SpringArrayPatient, Tremor, TremorForce, recorded_patient
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.wire_loop import WireLoopMonitor
 
-KINDS_KEPT = 8  # Diagrams kept per process, the most recently used
+KEPT = KeptDiagrams()  # per process
 
 
 def patient_ports(config, builder, rig, phase: float = 0.0) -> tuple[list, TremorForce | None]:
@@ -190,9 +188,6 @@ class AssistanceDiagram:
         return simulator
 
 
-_BUILT: dict[str, AssistanceDiagram] = {}
-
-
 def kind_of(config, trial) -> str:
     """What shapes an assisted trial's Diagram (everything else is in its Context)."""
     sim = config.simulation
@@ -214,13 +209,8 @@ def kind_of(config, trial) -> str:
 
 
 def assistance_diagram(config, trial, fields, potential, tank) -> AssistanceDiagram:
-    """The assisted-trial Diagram of this trial's kind, built on first use and kept
-    (:data:`KINDS_KEPT` kinds, the most recently used)."""
-    key = kind_of(config, trial)
-    built = _BUILT.pop(key, None)
-    if built is None:
-        built = AssistanceDiagram.build(config, trial, fields, potential, tank)
-        while len(_BUILT) >= KINDS_KEPT:
-            _BUILT.pop(next(iter(_BUILT)))
-    _BUILT[key] = built  # most recent last
-    return built
+    """The assisted-trial Diagram of this trial's kind, built on first use and kept."""
+    return KEPT.get(
+        kind_of(config, trial),
+        lambda: AssistanceDiagram.build(config, trial, fields, potential, tank),
+    )

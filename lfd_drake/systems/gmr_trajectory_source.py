@@ -13,6 +13,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake import scalar
 from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
+from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.ports import declare_state_slice_output
 
 _GRID_POINTS = 2001
@@ -42,6 +43,71 @@ def held_tangent_angles(
     return tangent_angles(seeded, rest_speed)[1:]
 
 
+class GmrTarget:
+    """What a :class:`GmrTrajectorySource` follows: a 2-D GMR over ``time_range``, and what is
+    computed once from it — the rest speed, the first frame angle and μ̂, dμ̂/dt, Σ̂ at every
+    update time k·``period`` up to the end of the range (past it they hold). Immutable."""
+
+    def __init__(
+        self,
+        gmr: Gmr,
+        time_range: tuple[float, float],
+        period: float = 1e-3,
+        covariance_method: CovarianceMethod = "exact",
+        rest_fraction: float = 0.05,
+    ) -> None:
+        if gmr.n_outputs != 2:
+            raise ValueError(f"GmrTrajectorySource needs a 2-D GMR, got {gmr.n_outputs} outputs")
+        start, end = (float(t) for t in time_range)
+        if not (np.isfinite(start) and np.isfinite(end) and start < end):
+            raise ValueError(f"time_range must be finite with start < end, got {time_range}")
+        if not 0.0 <= rest_fraction < 1.0:
+            raise ValueError(f"rest_fraction must be in [0, 1), got {rest_fraction}")
+        self.gmr, self.time_range, self.period = gmr, (start, end), period
+        self.covariance_method, self.rest_fraction = covariance_method, rest_fraction
+        self.rest_speed, self.initial_angle = rest_speed_and_first_angle(
+            gmr, self.time_range, rest_fraction
+        )
+        rows = int(np.ceil(end / period)) + 1 if end > 0.0 else 0
+        self._table = None
+        if 0 < rows <= _MAX_TABLE_ROWS:
+            grid = np.arange(rows) * period
+            mean, derivative, covariance = gmr.evaluate(
+                np.clip(grid, start, end), covariance_method
+            )
+            derivative[(grid <= start) | (grid >= end)] = 0.0
+            self._table = np.column_stack([mean, derivative, covariance.reshape(rows, 4)])
+            self._table.flags.writeable = False
+
+    def __deepcopy__(self, memo):
+        return self  # immutable: Contexts that hold it share it
+
+    def target(self, t: float) -> list[float]:
+        """[μ̂ (2), dμ̂/dt (2), Σ̂ (4)] at ``t``: from the table at the update times."""
+        if self._table is not None and t >= 0.0:
+            k = int(round(t / self.period))
+            if k >= len(self._table):
+                return self._table[-1].tolist()
+            if abs(t - k * self.period) <= 1e-9:
+                return self._table[k].tolist()
+        start, end = self.time_range
+        mean, derivative, covariance = self.gmr.evaluate(
+            min(max(t, start), end), self.covariance_method
+        )
+        if not start < t < end:
+            derivative = np.zeros(2)
+        return [*mean.tolist(), *derivative.tolist(), *covariance.ravel().tolist()]
+
+    def values(self, t: float, previous_angle) -> list:
+        """The source's state at ``t``: [μ̂, dμ̂/dt, Σ̂, θ, cos θ, sin θ] (θ held at rest)."""
+        target = self.target(t)
+        angle = hold_tangent_angle(previous_angle, target[2:4], self.rest_speed)
+        return [*target, angle, scalar.cos(angle), scalar.sin(angle)]
+
+    def initial_values(self) -> list:
+        return self.values(self.time_range[0], self.initial_angle)
+
+
 @TemplateSystem.define("GmrTrajectorySource_", T_list=scalar.SCALARS)
 def GmrTrajectorySource_(T):
     class Impl(LeafSystem_[T]):
@@ -49,9 +115,10 @@ def GmrTrajectorySource_(T):
         and ``frame`` = [cos θ, sin θ], refreshed by a periodic update (1 kHz by default).
 
         ``rest_fraction`` sets the rest speed below which the frame is held, as a fraction
-        of the mean path's peak speed over ``time_range``. Scalar-convertible: μ̂, dμ̂/dt
-        and Σ̂ depend on time alone (constants to a state derivative); a held frame carries
-        its derivative on.
+        of the mean path's peak speed over ``time_range``. The :class:`GmrTarget` is a
+        parameter in the Context (:meth:`set_target`). Scalar-convertible: μ̂, dμ̂/dt and Σ̂
+        depend on time alone (constants to a state derivative); a held frame carries its
+        derivative on.
         """
 
         def _construct(
@@ -62,27 +129,14 @@ def GmrTrajectorySource_(T):
             covariance_method: CovarianceMethod = "exact",
             rest_fraction: float = 0.05,
             converter=None,
-            _tabulated=None,
+            _target: GmrTarget | None = None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            if gmr.n_outputs != 2:
-                raise ValueError(
-                    f"GmrTrajectorySource needs a 2-D GMR, got {gmr.n_outputs} outputs"
-                )
-            start, end = (float(t) for t in time_range)
-            if not (np.isfinite(start) and np.isfinite(end) and start < end):
-                raise ValueError(f"time_range must be finite with start < end, got {time_range}")
-            if not 0.0 <= rest_fraction < 1.0:
-                raise ValueError(f"rest_fraction must be in [0, 1), got {rest_fraction}")
-            self._gmr = gmr
-            self._time_range = (start, end)
-            self._covariance_method = covariance_method
-            self._rest_fraction = rest_fraction
-            self._period = period
-            self._tabulated = _tabulated or self._tabulate()
-            self._rest_speed, initial_angle, self._table = self._tabulated
+            target = _target or GmrTarget(gmr, time_range, period, covariance_method, rest_fraction)
+            self._default = target
+            self._tuned = ContextParameters(self, target)
             # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
-            self._state = self.DeclareDiscreteState(self._values(start, initial_angle))
+            self._state = self.DeclareDiscreteState(target.initial_values())
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
             for name, indices in (
                 ("target", slice(0, 2)),
@@ -93,63 +147,38 @@ def GmrTrajectorySource_(T):
                 declare_state_slice_output(self, name, self._state, indices)
 
         def _construct_copy(self, other, converter=None):
+            d = other._default
             Impl._construct(
                 self,
-                other._gmr,
-                other._time_range,
-                other._period,
-                other._covariance_method,
-                other._rest_fraction,
+                d.gmr,
+                d.time_range,
+                d.period,
+                d.covariance_method,
+                d.rest_fraction,
                 converter,
-                other._tabulated,
+                d,
             )
-
-        def _tabulate(self):
-            """The rest speed, the first angle and μ̂, dμ̂/dt, Σ̂ at every update time
-            k·period up to the end of the range (past it they hold)."""
-            gmr, (start, end), period = self._gmr, self._time_range, self._period
-            rest_speed, initial_angle = rest_speed_and_first_angle(
-                gmr, self._time_range, self._rest_fraction
-            )
-            rows = int(np.ceil(end / period)) + 1 if end > 0.0 else 0
-            table = None
-            if 0 < rows <= _MAX_TABLE_ROWS:
-                grid = np.arange(rows) * period
-                mean, derivative, covariance = gmr.evaluate(
-                    np.clip(grid, start, end), self._covariance_method
-                )
-                derivative[(grid <= start) | (grid >= end)] = 0.0
-                table = np.column_stack([mean, derivative, covariance.reshape(rows, 4)])
-            return rest_speed, initial_angle, table
 
         @property
         def time_range(self) -> tuple[float, float]:
-            return self._time_range
+            return self._default.time_range
 
-        def _target(self, t: float) -> list[float]:
-            """[μ̂ (2), dμ̂/dt (2), Σ̂ (4)] at ``t``: from the table at the update times."""
-            if self._table is not None and t >= 0.0:
-                k = int(round(t / self._period))
-                if k >= len(self._table):
-                    return self._table[-1].tolist()
-                if abs(t - k * self._period) <= 1e-9:
-                    return self._table[k].tolist()
-            start, end = self._time_range
-            mean, derivative, covariance = self._gmr.evaluate(
-                min(max(t, start), end), self._covariance_method
-            )
-            if not start < t < end:
-                derivative = np.zeros(2)
-            return [*mean.tolist(), *derivative.tolist(), *covariance.ravel().tolist()]
+        def get_target(self, context) -> GmrTarget:
+            return self._tuned.get(context)
 
-        def _values(self, t: float, previous_angle) -> list:
-            target = self._target(t)
-            angle = hold_tangent_angle(previous_angle, target[2:4], self._rest_speed)
-            return [*target, angle, scalar.cos(angle), scalar.sin(angle)]
+        def set_target(self, context, gmr: Gmr, time_range: tuple[float, float]) -> None:
+            """Follow ``gmr`` over ``time_range`` in ``context`` (the period, covariance method
+            and rest fraction kept), from its start: for a Context at the trial's start."""
+            d = self._default
+            target = GmrTarget(gmr, time_range, d.period, d.covariance_method, d.rest_fraction)
+            self._tuned.set(context, target)
+            context.SetDiscreteState(self._state, scalar.as_vector(T, target.initial_values()))
 
         def _update(self, context, discrete_state) -> None:
             previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)
-            values = self._values(scalar.value(context.get_time()), previous_angle)
+            values = self._tuned.get(context).values(
+                scalar.value(context.get_time()), previous_angle
+            )
             discrete_state.set_value(self._state, scalar.as_vector(T, values))
 
     return Impl

@@ -12,7 +12,7 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial
@@ -36,24 +36,34 @@ def _human(name: str, law: type):
     """A scalar-convertible human ``name_`` (float, AutoDiffXd) from ``law``: a class whose
     ``__init__`` takes the human's parameters and whose ``force(t, position, velocity)``
     gives the force it applies. Input ``end_effector_state`` [x; ẋ] (4); output ``force``
-    (2), a function of that state and of time (so the integrator's stages reuse it)."""
+    (2), a function of that state and of time (so the integrator's stages reuse it). The
+    law, built from the constructor's arguments, is a parameter in the Context:
+    ``set_human(context, *args, **kwargs)`` gives one Context another human of the kind; the
+    system's own attributes are the defaults."""
 
     @TemplateSystem.define(name + "_", T_list=scalar.SCALARS)
     def template(T):
-        class Impl(law, LeafSystem_[T]):
+        class Impl(TunedSystem, law, LeafSystem_[T]):
             def _construct(self, *args, converter=None, **kwargs):
                 LeafSystem_[T].__init__(self, converter)
                 law.__init__(self, *args, **kwargs)
                 self._arguments = (args, kwargs)
+                self._tuned = ContextParameters(self, law(*args, **kwargs))
                 declare_state_to_force(self, self._calc_force, time_dependent=True)
 
             def _construct_copy(self, other, converter=None):
                 args, kwargs = other._arguments
                 Impl._construct(self, *args, converter=converter, **kwargs)
 
+            def set_human(self, context, *args, **kwargs) -> None:
+                """This human's law with other arguments, in ``context`` only."""
+                self._tuned.set(context, law(*args, **kwargs))
+
             def _calc_force(self, context, output) -> None:
                 state = self.end_effector_state_port.Eval(context)
-                output.SetFromVector(self.force(context.get_time(), state[:2], state[2:]))
+                output.SetFromVector(
+                    self._tuned.get(context).force(context.get_time(), state[:2], state[2:])
+                )
 
         Impl.__doc__ = law.__doc__
         return Impl
@@ -190,26 +200,45 @@ Therapist_ = _human("Therapist", _TherapistLaw)
 Therapist = Therapist_[None]
 
 
+def _finite_pair(force) -> NDArray[np.float64]:
+    force = np.asarray(force, dtype=float)
+    if force.shape != (2,) or not np.isfinite(force).all():
+        raise ValueError(f"the T–N force must be two finite numbers (N), got {force.tolist()}")
+    return force
+
+
 @TemplateSystem.define("WorstCasePatient_", T_list=scalar.SCALARS)
 def WorstCasePatient_(T):
     class Impl(LeafSystem_[T]):
         """A constant force fixed in the moving T–N frame (thesis fig. 4.10).
 
-        Input ``frame`` [cos θ, sin θ]; output ``force`` = Rᵀ F_TN. Scalar-convertible.
+        Input ``frame`` [cos θ, sin θ]; output ``force`` = Rᵀ F_TN. F_TN is a numeric
+        parameter in the Context (:meth:`set_force`). Scalar-convertible.
         """
 
         def _construct(self, force_tangential_normal, converter=None) -> None:
             LeafSystem_[T].__init__(self, converter)
-            self.force_tangential_normal = np.asarray(force_tangential_normal, dtype=float)
+            self.force_tangential_normal = _finite_pair(force_tangential_normal)
+            self._force = self.DeclareNumericParameter(
+                BasicVector_[T](scalar.as_vector(T, self.force_tangential_normal.tolist()))
+            )
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.force_tangential_normal, converter)
 
+        def set_force(self, context, force_tangential_normal) -> None:
+            """F_TN (N) in ``context`` only."""
+            force = _finite_pair(force_tangential_normal).tolist()
+            context.get_mutable_numeric_parameter(self._force).SetFromVector(
+                scalar.as_vector(T, force)
+            )
+
         def _calc_force(self, context, output) -> None:
             cos, sin = self.frame_port.Eval(context)
-            output.SetFromVector(to_world(self.force_tangential_normal, cos, sin))
+            force = context.get_numeric_parameter(self._force).CopyToVector()
+            output.SetFromVector(to_world(force, cos, sin))
 
     return Impl
 

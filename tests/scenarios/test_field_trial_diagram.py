@@ -60,18 +60,18 @@ def _assert_same(log, other):
 def test_a_trial_on_the_kept_diagram_equals_it_on_its_own(exp3):
     config, (first, second), fields = exp3
     tank = replace(config.tank, initial_level=3.0)  # J, and c_T = 40 from the trial
-    field_trial_diagram._BUILT.clear()
+    field_trial_diagram.KEPT.clear()
     _, _, kept = _run(config, first, fields[0], seed=0)
     log, wire_distance, diagram = _run(config, second, fields[1], seed=1, tank=tank)
     assert diagram is kept  # the second trial ran on the first one's Diagram
     assert log.series["tank"][0, 0] == 3.0
-    field_trial_diagram._BUILT.clear()
+    field_trial_diagram.KEPT.clear()
     alone, alone_wire_distance, own = _run(config, second, fields[1], seed=1, tank=tank)
     assert own is not kept
     _assert_same(log, alone)
     assert wire_distance == alone_wire_distance
     # What the Context carried mattered: the first trial's values give another run.
-    field_trial_diagram._BUILT.clear()
+    field_trial_diagram.KEPT.clear()
     other, other_wire_distance, _ = _run(config, replace(second, start=first.start), fields[0], 1)
     assert np.abs(other.position - log.position).max() > 1e-3
     assert other_wire_distance != wire_distance
@@ -99,13 +99,13 @@ def test_the_kind_is_what_shapes_the_diagram(exp3):
 
 def test_the_kept_diagrams_are_bounded(exp3, monkeypatch):
     config, (first, _), fields = exp3
-    monkeypatch.setattr(field_trial_diagram, "KINDS_KEPT", 2)
-    field_trial_diagram._BUILT.clear()
+    monkeypatch.setattr(field_trial_diagram.KEPT, "size", 2)
+    field_trial_diagram.KEPT.clear()
     potential = ch5.bounded_field(fields[0].potential, config.safety)
     for step in (0.001, 0.002, 0.0005):
         other = replace(config, simulation=replace(config.simulation, time_step=step))
         field_trial_diagram.assistance_diagram(other, first, fields[0], potential, config.tank)
-    assert len(field_trial_diagram._BUILT) == 2
+    assert len(field_trial_diagram.KEPT) == 2
 
 
 def test_environment_damping_is_checked():

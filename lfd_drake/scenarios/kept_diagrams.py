@@ -1,0 +1,37 @@
+"""Diagrams built once per trial kind and kept, so that trials run by Context.
+
+pydrake does not free the Python systems of a discarded Diagram (about 0.5 MiB per rebuild of
+an experiment's Diagram here), so an experiment builds one Diagram per trial *kind* — what
+shapes it — and each trial writes what is its own (learned models, human, damping, start,
+random draws) into a fresh Context. The kind is a string naming every value that shapes
+the Diagram; a kind not seen before is built on first use.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+
+class KeptDiagrams:
+    """The most recently used ``size`` Diagrams (any built object), by kind."""
+
+    def __init__(self, size: int = 8) -> None:
+        self.size = size
+        self._built: dict[str, Any] = {}
+
+    def get(self, kind: str, build: Callable[[], Any]) -> Any:
+        """The object kept for ``kind``, or ``build()`` kept for it."""
+        built = self._built.pop(kind, None)
+        if built is None:
+            built = build()
+            while len(self._built) >= self.size:
+                self._built.pop(next(iter(self._built)))  # the least recently used
+        self._built[kind] = built
+        return built
+
+    def clear(self) -> None:
+        self._built.clear()
+
+    def __len__(self) -> int:
+        return len(self._built)
