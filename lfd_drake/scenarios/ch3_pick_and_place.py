@@ -39,19 +39,21 @@ from lfd_drake.scenarios.common import (
     therapist_reference,
 )
 from lfd_drake.scenarios.live_tuning import table_3_1_scale_tunable
+from lfd_drake.scenarios.pick_and_place_diagram import (
+    PickAndPlaceDiagram,
+    pick_and_place_diagram,
+    teleoperation_rig,
+)
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
-from lfd_drake.scenarios.visualization import TrialVisualizer, advance, draw_pick_and_place
+from lfd_drake.scenarios.visualization import TrialVisualizer, advance
 from lfd_drake.systems.environment import StiffWall
-from lfd_drake.systems.fault_injection import SignalFault, check_signals, faulted_reading
-from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
-from lfd_drake.systems.humans import Spring, SpringArrayPatient, Therapist
-from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.fault_injection import SignalFault, check_signals
+from lfd_drake.systems.humans import Spring
+from lfd_drake.systems.pick_and_place import Box
 from lfd_drake.systems.position_controller import PidGains
-from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
+from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.tangential_normal_impedance import (
     ImpedanceParameters,
-    TangentialNormalImpedance,
 )
 
 # ----------------------------------------------------------------------------- configuration
@@ -160,20 +162,6 @@ Config = Ch3Config
 # ----------------------------------------------------------------------------- trials
 
 
-def _teleoperation_rig(builder, config: Ch3Config, limit: ForceLimit) -> TeleoperationRig:
-    """The master (the experiment's robot, or the Quanser) and the Phantom in one plant."""
-    teleop = config.teleoperation
-    return TeleoperationRig.add_to(
-        builder,
-        teleop.slave_offset,
-        teleop.plane_height,
-        teleop.slave_pid,
-        limit,
-        config.simulation.time_step,
-        master=config.robot,
-    )
-
-
 def simulate_trial(
     config: Ch3Config,
     name: str,
@@ -186,110 +174,21 @@ def simulate_trial(
     probe=None,
 ) -> TrialLog:
     """``kind``: "child_alone" (unilateral, passive master), "demonstration" (therapist on the
-    slave, DFR) or "assisted" (T–N impedance on the master, unilateral). ``probe(diagram,
-    simulator)``, when given, runs before the trial is advanced to its end (``lfd-drake
-    check`` linearises the loop at points along the trial with it)."""
-    sim, teleop = config.simulation, config.teleoperation
-    limit = ForceLimit(teleop.max_force)
-    builder = DiagramBuilder()
-    rig = _teleoperation_rig(builder, config, limit)
-    child = builder.AddNamedSystem(
-        "child", SpringArrayPatient(config.child.springs, config.child.arm_damping)
-    )
-    builder.Connect(rig.master_state.state_port, child.end_effector_state_port)
-    rig.child_acts_on_master(builder, child.force_port)
-    loggers = {
-        "master": LogVectorOutput(rig.master_state.state_port, builder, sim.time_step),
-        "slave": LogVectorOutput(rig.slave_state.state_port, builder, sim.time_step),
-        "child_force": LogVectorOutput(child.force_port, builder, sim.time_step),
-    }
-    impedance_system = None
-    if kind == "demonstration":
-        t = config.therapist
-        therapist = builder.AddNamedSystem(
-            "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
-        )
-        builder.Connect(rig.slave_state.state_port, therapist.end_effector_state_port)
-        rig.acts_on_slave(builder, therapist.force_port)
-        reflection = rig.reflect_to_master(builder, therapist.force_port, limit)
-        loggers["therapist_force"] = LogVectorOutput(therapist.force_port, builder, sim.time_step)
-        loggers["commanded_force"] = LogVectorOutput(
-            reflection.master_force_port, builder, sim.time_step
-        )
-        loggers["fault"] = LogVectorOutput(reflection.fault_port, builder, sim.time_step)
-    elif kind == "assisted":
-        gmr, time_range = gmr_source
-        source = builder.AddNamedSystem(
-            "gmr_source",
-            GmrTrajectorySource(
-                gmr,
-                time_range,
-                sim.time_step,
-                config.learning.covariance,
-                rest_fraction=config.table_3_1.frame_rest_fraction,
-            ),
-        )
-        impedance_system = builder.AddNamedSystem(
-            "tangential_normal_impedance",
-            TangentialNormalImpedance(
-                impedance,
-                sim.time_step,
-                WorkspaceBox(teleop.workspace_lower, teleop.workspace_upper),
-            ),
-        )
-        measured_force = faulted_reading(
-            builder, child.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
-        )
-        builder.Connect(measured_force, impedance_system.patient_force_port)
-        builder.Connect(source.GetOutputPort("target"), impedance_system.target_port)
-        builder.Connect(source.GetOutputPort("frame"), impedance_system.frame_port)
-        controller = rig.master_position_control(
-            builder, impedance_system.desired_state_port, teleop.master_pid, limit
-        )
-        loggers["deviation"] = LogVectorOutput(
-            impedance_system.deviation_port, builder, sim.time_step
-        )
-        loggers["fault"] = LogVectorOutput(impedance_system.fault_port, builder, sim.time_step)
-        loggers["controller_fault"] = LogVectorOutput(
-            controller.GetOutputPort("fault"), builder, sim.time_step
-        )
-        loggers["commanded_force"] = LogVectorOutput(
-            controller.GetOutputPort("force"), builder, sim.time_step
-        )
+    slave, DFR) or "assisted" (T–N impedance on the master, unilateral), on the kind's
+    Diagram (built once and kept: :mod:`~lfd_drake.scenarios.pick_and_place_diagram`; with a
+    ``visualizer``, built for this trial alone). ``probe(diagram, simulator)``, when given,
+    runs before the trial is advanced to its end (``lfd-drake check`` linearises the loop at
+    points along the trial with it)."""
+    sim = config.simulation
+    trial = {"reference": reference, "gmr_source": gmr_source, "impedance": impedance}
+    if visualizer is None:
+        built = pick_and_place_diagram(config, kind, **trial)
     else:
-        rig.master_passive(builder)
-    rig.finish_human_forces(builder)
-
-    game = config.game
-    monitor = builder.AddNamedSystem(
-        "pick_and_place",
-        PickAndPlaceMonitor(
-            Box(game.box_a, game.box_half_size), Box(game.box_b, game.box_half_size), sim.time_step
-        ),
-    )
-    builder.Connect(rig.slave_state.state_port, monitor.slave_state_port)
-    if visualizer is not None:
-        visualizer.add_to(
-            builder,
-            rig.scene_graph,
-            lambda meshcat: draw_pick_and_place(
-                meshcat, (game.box_a, game.box_b), game.box_half_size, teleop.plane_height
-            ),
-        )
-    diagram = builder.Build()
-
-    # Assisted trials start where the learned target starts (inside box A).
-    master_start = (
-        gmr_source[0].mean(gmr_source[1][0])
-        if kind == "assisted"
-        else config.master_point(game.box_a)
-    )
-    simulator = rig.simulator(diagram, master_start, sim.integrator)
+        built = PickAndPlaceDiagram.build(config, kind, **trial, visualizer=visualizer)
+    diagram, loggers, monitor = built.diagram, built.loggers, built.monitor
+    impedance_system = built.impedance
+    simulator = built.simulator(config, **trial)
     context = simulator.get_mutable_context()
-    if impedance_system is not None:
-        impedance_system.set_initial_position(
-            impedance_system.GetMyMutableContextFromRoot(context), master_start
-        )
     if visualizer is not None:
         if impedance_system is not None:
             visualizer.tune(name, table_3_1_scale_tunable(impedance_system))
@@ -343,7 +242,7 @@ def transparency(config: Ch3Config) -> dict:
     sim, teleop, test = config.simulation, config.teleoperation, config.transparency
     limit = ForceLimit(teleop.max_force)
     builder = DiagramBuilder()
-    rig = _teleoperation_rig(builder, config, limit)
+    rig = teleoperation_rig(builder, config, limit)
     push = builder.AddNamedSystem("push", ConstantVectorSource([test.push_force, 0.0]))
     rig.child_acts_on_master(builder, push.get_output_port())
     wall = builder.AddNamedSystem(

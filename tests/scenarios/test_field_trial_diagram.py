@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scenarios.kept_diagrams import assert_same_log
 
 from lfd_drake.scenarios import ch5_fields as ch5
 from lfd_drake.scenarios import field_trial_diagram, load_experiment
@@ -48,15 +49,6 @@ def _run(config, trial, fields, seed, tank=None):
     return log, float(wire.max_wire_distance_port.Eval(context)[0]), found["diagram"]
 
 
-def _assert_same(log, other):
-    np.testing.assert_array_equal(log.position, other.position)
-    np.testing.assert_array_equal(log.velocity, other.velocity)
-    assert log.series.keys() == other.series.keys()
-    for key in log.series:
-        np.testing.assert_array_equal(log.series[key], other.series[key], err_msg=key)
-    assert log.outcome["wire_touches"] == other.outcome["wire_touches"]
-
-
 def test_a_trial_on_the_kept_diagram_equals_it_on_its_own(exp3):
     config, (first, second), fields = exp3
     tank = replace(config.tank, initial_level=3.0)  # J, and c_T = 40 from the trial
@@ -68,8 +60,9 @@ def test_a_trial_on_the_kept_diagram_equals_it_on_its_own(exp3):
     field_trial_diagram.KEPT.clear()
     alone, alone_wire_distance, own = _run(config, second, fields[1], seed=1, tank=tank)
     assert own is not kept
-    _assert_same(log, alone)
+    assert_same_log(log, alone)
     assert wire_distance == alone_wire_distance
+    assert log.outcome["wire_touches"] == alone.outcome["wire_touches"]
     # What the Context carried mattered: the first trial's values give another run.
     field_trial_diagram.KEPT.clear()
     other, other_wire_distance, _ = _run(config, replace(second, start=first.start), fields[0], 1)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scenarios.kept_diagrams import kept_then_alone
 from systems.synthetic import straight_reach_gmr
 
 from lfd_drake import check
@@ -46,27 +47,12 @@ def _run(config, kind, seed, **trial):
     return log, found["diagram"]
 
 
-def _assert_same(log, other):
-    np.testing.assert_array_equal(log.position, other.position)
-    np.testing.assert_array_equal(log.velocity, other.velocity)
-    np.testing.assert_array_equal(log.patient_force, other.patient_force)
-    assert log.series.keys() == other.series.keys()
-    for key in log.series:
-        np.testing.assert_array_equal(log.series[key], other.series[key], err_msg=key)
-
-
 def _kept_then_alone(first, second):
-    """``second`` (config, kind, seed, trial keywords) run after ``first`` on the kept
-    Diagram, asserted equal to it run alone on its own Diagram; returns its log."""
-    gap_trial_diagram.KEPT.clear()
-    _, kept = _run(first[0], first[1], first[2], **first[3])
-    log, diagram = _run(second[0], second[1], second[2], **second[3])
-    assert diagram is kept
-    gap_trial_diagram.KEPT.clear()
-    alone, own = _run(second[0], second[1], second[2], **second[3])
-    assert own is not kept
-    _assert_same(log, alone)
-    return log
+    """``second`` (config, kind, seed, trial keywords) after ``first`` on the kept Diagram,
+    equal to it alone on its own (:func:`scenarios.kept_diagrams.kept_then_alone`)."""
+    return kept_then_alone(
+        gap_trial_diagram.KEPT, lambda c, k, seed, trial: _run(c, k, seed, **trial), first, second
+    )
 
 
 def test_assisted_trials_share_a_diagram(config):
