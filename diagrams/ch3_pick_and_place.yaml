@@ -7,9 +7,12 @@ seed: 0
 demonstrations: 5
 
 simulation:
-  time_step: 0.001
-  integrator: explicit_euler
   trial_duration: 16.0
+  plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+  simulator_config:          # Drake's SimulatorConfig: the continuous states (PID integrals)
+    integration_scheme: explicit_euler
+    max_step_size: 0.001
+    publish_every_time_step: false
 
 game:                      # in the slave's play plane
   box_a: [0.88, -0.04]

@@ -11,9 +11,12 @@ patient_alone_trials: 3  # the patient alone, no robot force (thesis: 3)
 worst_case_force: 10.0   # N, along the four T-N diagonals (fig. 4.10)
 
 simulation:
-  time_step: 0.001       # s: discrete plant and every controller at 1 kHz
-  integrator: explicit_euler
   trial_duration: 14.0   # s
+  plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+  simulator_config:          # Drake's SimulatorConfig: the continuous states (PID integrals)
+    integration_scheme: explicit_euler
+    max_step_size: 0.001
+    publish_every_time_step: false
 
 game:
   start: [-0.16, -0.06]  # A

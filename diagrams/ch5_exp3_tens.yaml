@@ -9,9 +9,12 @@ demonstration_environment_damping: 2.0
 wire_loop_radius: 0.015     # the loop around the wire (the demonstrated path)
 
 simulation:
-  time_step: 0.001           # discrete plant and controllers at 1 kHz
-  integrator: runge_kutta2   # for the tank S and the monitor's port work
   trial_duration: 20.0
+  plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+  simulator_config:          # Drake's SimulatorConfig: the tank S and the monitor's port work
+    integration_scheme: runge_kutta2
+    max_step_size: 0.001
+    publish_every_time_step: false
 
 path_waypoints: [[-0.12, -0.04], [-0.05, 0.02], [0.03, 0.03], [0.10, 0.04]]
 

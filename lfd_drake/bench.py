@@ -55,7 +55,7 @@ def _rss_bytes() -> int:
         return int(stream.read().split()[1]) * resource.getpagesize()
 
 
-def _bare_plant_seconds(duration: float, integrator: str, python_actuation: bool = False) -> float:
+def _bare_plant_seconds(duration: float, integrator, python_actuation: bool = False) -> float:
     """Wall time for ``duration`` of the Quanser plant at 1 kHz with a constant zero input
     (Drake's C++ source) under ``integrator``; or with that zero computed by one Python output
     port from the plant state, the least a Python LeafSystem adds to each step."""
@@ -128,8 +128,8 @@ def closed_loop(repeats: int) -> list[Figure]:
         ),
     }
     integrators = {
-        "TNVIC gap trial": config4.simulation.integrator,
-        "chapter 5 reaching trial": config5.simulation.integrator,
+        "TNVIC gap trial": config4.simulation.simulator_config,
+        "chapter 5 reaching trial": config5.simulation.simulator_config,
     }
     steps = duration / 1e-3
     for name, trial in trials.items():

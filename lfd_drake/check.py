@@ -65,7 +65,16 @@ def linearise_trial(found, loop, duration, sim, parameters, simulate, points=POI
     of ``duration``); only the ``judged`` ones decide the verdict."""
     try:
         simulate(
-            _probe(loop, duration, sim.time_step, sim.integrator, parameters, found, points, judged)
+            _probe(
+                loop,
+                duration,
+                sim.time_step,
+                sim.simulator_config,
+                parameters,
+                found,
+                points,
+                judged,
+            )
         )
     except _Enough:
         pass

@@ -131,7 +131,7 @@ class StepMap:
 
     method = "finite differences"
 
-    def __init__(self, diagram, time_step: float, integrator: str = "explicit_euler") -> None:
+    def __init__(self, diagram, time_step: float, integrator="explicit_euler") -> None:
         from lfd_drake.scenarios.quanser_rig import configured_simulator
 
         self.diagram = diagram
@@ -169,7 +169,7 @@ class AutoDiffStepMap:
 
     method = "AutoDiffXd"
 
-    def __init__(self, diagram, time_step: float, integrator: str = "explicit_euler") -> None:
+    def __init__(self, diagram, time_step: float, integrator="explicit_euler") -> None:
         from lfd_drake.scenarios.quanser_rig import configured_simulator
 
         self.time_step = time_step
@@ -188,7 +188,7 @@ class AutoDiffStepMap:
         return np.where(np.isfinite(a), a, 0.0)
 
 
-def step_map(diagram, time_step: float, integrator: str = "explicit_euler"):
+def step_map(diagram, time_step: float, integrator="explicit_euler"):
     """Drake's AutoDiffXd step map where every system of ``diagram`` converts, else the
     finite-difference one."""
     try:

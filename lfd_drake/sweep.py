@@ -4,8 +4,8 @@ distributed, one row per task in ``sweep.csv``.
 Each task's seed comes from ``SeedSequence([sweep seed, combination, seed index])``, so the
 results do not depend on scheduling or on the number of workers. A task that fails is a row
 with its error, not the end of the sweep. Workers are separate processes that the nanny
-restarts past a memory limit (trials run on kept Diagrams, so a worker's memory stays
-flat: see :mod:`lfd_drake.scenarios.kept_diagrams`).
+restarts past a memory limit (trials run on kept Diagrams, so a worker's memory grows only
+with the trial kinds it meets: see :mod:`lfd_drake.scenarios.kept_diagrams`).
 """
 
 from __future__ import annotations

@@ -17,18 +17,9 @@ import math
 import re
 from fnmatch import fnmatchcase
 
-INTEGRATORS = (
-    "bogacki_shampine3",
-    "explicit_euler",
-    "implicit_euler",
-    "radau1",
-    "radau3",
-    "runge_kutta2",
-    "runge_kutta3",
-    "runge_kutta5",
-    "semi_explicit_euler",
-    "velocity_implicit_euler",
-)
+from pydrake.systems.analysis import GetIntegrationSchemes
+
+INTEGRATORS = tuple(GetIntegrationSchemes())  # Drake's names for SimulatorConfig
 WORKSPACE = 2.0  # m: |coordinate| of any point of a rehabilitation workspace
 MIN_TIME_STEP, MAX_TIME_STEP = 1e-4, 1e-2  # s: the discrete plant and controllers' step
 MAX_DURATION = 600.0  # s: ten minutes per trial
@@ -77,7 +68,12 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("safety.hold_time", non_negative(10.0, "s")),
     ("safety.field_force_bound", positive(1e3, "N")),
     ("seed", Range(0, 2**32 - 1)),
-    ("simulation.time_step", Range(MIN_TIME_STEP, MAX_TIME_STEP, "s")),
+    ("simulation.plant_config.time_step", Range(MIN_TIME_STEP, MAX_TIME_STEP, "s")),
+    ("simulation.plant_config.*", ANY),  # Drake checks the contact parameters it uses
+    ("simulation.simulator_config.max_step_size", Range(1e-6, 1.0, "s")),
+    ("simulation.simulator_config.accuracy", positive(1.0)),
+    ("simulation.simulator_config.start_time", Range(0.0, 0.0, "s")),  # trials start at 0
+    ("simulation.simulator_config.target_realtime_rate", non_negative(1e3)),
     ("simulation.trial_duration", positive(MAX_DURATION, "s")),
     ("transparency.duration", positive(MAX_DURATION, "s")),
     ("demonstrations", Range(1, 50)),
@@ -143,6 +139,9 @@ def _values(value, path: str):
     if dataclasses.is_dataclass(value):
         for f in dataclasses.fields(value):
             yield from _values(getattr(value, f.name), f"{path}.{f.name}" if path else f.name)
+    elif hasattr(type(value), "__fields__") and type(value).__module__.startswith("pydrake"):
+        for f in type(value).__fields__:  # a Drake config struct
+            yield from _values(getattr(value, f.name), f"{path}.{f.name}")
     elif isinstance(value, tuple | list):
         for i, item in enumerate(value):
             yield from _values(item, f"{path}[{i}]")
@@ -157,7 +156,7 @@ def check_bounds(config) -> None:
     """Raise ValueError naming the first value of ``config`` outside its physical range, a
     name used twice in one list (trials), or an inconsistent pair (k_min > k_max …)."""
     for path, value in _values(config, ""):
-        if path.endswith("integrator") and value not in INTEGRATORS:
+        if path.endswith("integration_scheme") and value not in INTEGRATORS:
             raise ValueError(
                 f"{path}: unknown integrator {value!r} (one of {', '.join(INTEGRATORS)})"
             )

@@ -260,7 +260,7 @@ def transparency(config: Ch3Config) -> dict:
     }
     diagram = builder.Build()
     start = config.master_point((test.wall_x - 0.03, 0.0))
-    simulator = rig.simulator(diagram, start, sim.integrator)
+    simulator = rig.simulator(diagram, start, sim.simulator_config)
     simulator.AdvanceTo(test.duration)
     context = simulator.get_context()
     data = {key: logger.FindLog(context).data().T for key, logger in logs.items()}

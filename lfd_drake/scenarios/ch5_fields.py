@@ -206,7 +206,13 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
     times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
     reference = SampledReference(times, path.at(s, np.zeros_like(s)))
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, sim.time_step, friction=config.friction, robot=config.robot)
+    rig = QuanserRig.add_to(
+        builder,
+        sim.time_step,
+        friction=config.friction,
+        robot=config.robot,
+        plant_config=sim.plant_config,
+    )
     patient_ports = _patient(config, builder, rig, rng)
     therapist = builder.AddNamedSystem(
         "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
@@ -220,7 +226,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
     state = LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step)
     force = LogVectorOutput(therapist.force_port, builder, sim.time_step)
     diagram = builder.Build()
-    simulator = rig.simulator(diagram, config.start, sim.integrator)
+    simulator = rig.simulator(diagram, config.start, sim.simulator_config)
     if probe is not None:
         probe(diagram, simulator)
     simulator.AdvanceTo(times[-1] + 1.0)

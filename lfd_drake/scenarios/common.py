@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import io
 import re
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
 
 from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, write_json
 from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
@@ -20,18 +22,74 @@ from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
 
 
-@dataclass(frozen=True)
-class SimulationConfig:
-    """The simulator: the discrete plant and controllers' step (1 kHz, as on the hardware),
-    the integrator for continuous states (PID integrals, the energy tank), trial length."""
+def drake_config_fields(config) -> dict:
+    """A Drake config struct (``SimulatorConfig``, ``MultibodyPlantConfig``) as a mapping of its
+    fields, as its YAML block spells it."""
+    return {f.name: getattr(config, f.name) for f in type(config).__fields__}
 
-    time_step: float = 1e-3
-    integrator: str = "explicit_euler"
+
+def _default_simulator_config() -> SimulatorConfig:
+    return SimulatorConfig(
+        integration_scheme="explicit_euler", max_step_size=1e-3, publish_every_time_step=False
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class SimulationConfig:
+    """The simulator, in Drake's own config structs as a Drake user writes them:
+    ``plant_config`` (``MultibodyPlantConfig``: its ``time_step`` is the step of the discrete
+    plant and of every controller, 1 kHz as on the hardware) and ``simulator_config``
+    (``SimulatorConfig``: the ``integration_scheme`` and ``max_step_size`` for the continuous
+    states — PID integrals, the energy tank), with the trial's length. Fields a block leaves
+    out keep this project's defaults (explicit Euler at 1 ms, no publish every step)."""
+
     trial_duration: float = 14.0
+    plant_config: MultibodyPlantConfig = field(
+        default_factory=lambda: MultibodyPlantConfig(time_step=1e-3)
+    )
+    simulator_config: SimulatorConfig = field(default_factory=_default_simulator_config)
+
+    MOVED_KEYS = {  # earlier spellings, for the error that names the new key
+        "time_step": "plant_config.time_step",
+        "integrator": "simulator_config.integration_scheme",
+    }
 
     def __post_init__(self) -> None:
         if not (self.time_step > 0.0 and self.trial_duration > 0.0):
-            raise ValueError("simulation.time_step and trial_duration must be > 0")
+            raise ValueError("simulation.plant_config.time_step and trial_duration must be > 0")
+
+    @property
+    def time_step(self) -> float:
+        return self.plant_config.time_step
+
+    @property
+    def integrator(self) -> str:
+        return self.simulator_config.integration_scheme
+
+    def with_time_step(self, time_step: float) -> SimulationConfig:
+        """This configuration with the plant (and controllers) stepping at ``time_step``."""
+        plant = MultibodyPlantConfig(**drake_config_fields(self.plant_config))
+        plant.time_step = time_step
+        return replace(self, plant_config=plant)
+
+    def _key(self) -> tuple:
+        return (
+            self.trial_duration,
+            tuple(drake_config_fields(self.plant_config).items()),
+            tuple(drake_config_fields(self.simulator_config).items()),
+        )
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, SimulationConfig) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __repr__(self) -> str:
+        return (
+            f"SimulationConfig(trial_duration={self.trial_duration!r}, "
+            f"plant_config={self.plant_config!r}, simulator_config={self.simulator_config!r})"
+        )
 
 
 @dataclass(frozen=True)
@@ -307,6 +365,8 @@ def write_logs(folder: Path, logs: dict[str, TrialLog]) -> None:
 def _yaml_spelling(value):
     """``value`` with each non-finite number as the experiment file spells it (``.nan``,
     ``.inf``, ``-.inf``): a fault campaign's values, kept in strict JSON."""
+    if isinstance(value, MultibodyPlantConfig | SimulatorConfig):
+        return _yaml_spelling(drake_config_fields(value))
     if isinstance(value, dict):
         return {key: _yaml_spelling(item) for key, item in value.items()}
     if isinstance(value, list | tuple):

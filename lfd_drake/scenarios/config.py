@@ -10,6 +10,7 @@ small file into a huge one. Values are then checked against their physical bound
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import types
 import typing
 from pathlib import Path
@@ -130,6 +131,11 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(data) - set(fields))
     if unknown:
+        moved = getattr(cls, "MOVED_KEYS", {}).get(unknown[0])
+        if moved is not None:
+            raise ConfigError(
+                f"{_join(where, unknown[0])}: now {_join(where, moved)} (Drake's config blocks)"
+            )
         raise ConfigError(
             f"{_join(where, unknown[0])}: unknown key (expected one of {sorted(fields)})"
         )
@@ -143,7 +149,11 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
             ):
                 raise ConfigError(f"{key}: missing")
             continue
-        values[name] = _convert(hints[name], data[name], key)
+        if _is_drake_struct(hints[name]):
+            default = field.default_factory() if callable(field.default_factory) else None
+            values[name] = _drake_struct(hints[name], data[name], key, default)
+        else:
+            values[name] = _convert(hints[name], data[name], key)
     try:
         built = cls(**values)
     except (ValueError, TypeError, ZeroDivisionError) as error:
@@ -155,6 +165,37 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
             check_bounds(built)
         except ValueError as error:
             raise ConfigError(str(error)) from None
+    return built
+
+
+def _is_drake_struct(hint: Any) -> bool:
+    """A Drake config struct (``SimulatorConfig``, ``MultibodyPlantConfig``): its bound schema
+    lists its fields."""
+    return (
+        isinstance(hint, type)
+        and hint.__module__.startswith("pydrake")
+        and hasattr(hint, "__fields__")
+    )
+
+
+def _drake_struct(schema: type, data: Any, where: str, default=None):
+    """A Drake config struct from its YAML block, checked field by field against Drake's
+    schema; fields the block leaves out keep ``default``'s values (Drake's without one)."""
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{where}: expected a mapping (Drake's {schema.__name__}), got {short(data)}"
+        )
+    types_ = {f.name: f.type for f in schema.__fields__}
+    unknown = sorted(set(data) - set(types_))
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], types_, n=1)
+        hint = f"did you mean {close[0]!r}?" if close else f"its keys: {', '.join(sorted(types_))}"
+        raise ConfigError(
+            f"{_join(where, unknown[0])}: not a key of Drake's {schema.__name__} ({hint})"
+        )
+    built = schema() if default is None else schema(**{k: getattr(default, k) for k in types_})
+    for name, value in data.items():
+        setattr(built, name, _convert(types_[name], value, _join(where, name)))
     return built
 
 

@@ -17,6 +17,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
+from lfd_drake.scenarios.common import drake_config_fields
 from lfd_drake.scenarios.field_assistance import FieldAssistance, add_field_assistance
 from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
 from lfd_drake.scenarios.quanser_rig import QuanserRig
@@ -112,6 +113,7 @@ class AssistanceDiagram:
             sampled_output_ports=False,
             friction=config.friction,
             robot=config.robot,
+            plant_config=sim.plant_config,
         )
         tremor_system = None
         if patient_forces is None:
@@ -168,7 +170,9 @@ class AssistanceDiagram:
         """A Simulator on a fresh Context of this Diagram, at rest at the trial's start, with
         the trial's fields, wire, tank, environment damping and tremor (its phase from
         ``rng``) written into the Context."""
-        simulator = self.rig.simulator(self.diagram, trial.start, config.simulation.integrator)
+        simulator = self.rig.simulator(
+            self.diagram, trial.start, config.simulation.simulator_config
+        )
         root = simulator.get_mutable_context()
 
         def own(system):
@@ -194,7 +198,7 @@ def kind_of(config, trial) -> str:
     return repr(
         (
             config.experiment,
-            sim.time_step,
+            drake_config_fields(sim.plant_config),  # the step and the plant's solver
             config.friction,
             config.robot,
             config.patient.springs,

@@ -18,6 +18,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from lfd_drake.scenarios.common import drake_config_fields
 from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
 from lfd_drake.scenarios.quanser_rig import QuanserRig, TnvicAssistance
 from lfd_drake.scenarios.visualization import draw_gap_game
@@ -95,7 +96,9 @@ class GapTrialDiagram:
             raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
         sim = config.simulation
         builder = DiagramBuilder()
-        rig = QuanserRig.add_to(builder, sim.time_step, robot=config.robot)
+        rig = QuanserRig.add_to(
+            builder, sim.time_step, robot=config.robot, plant_config=sim.plant_config
+        )
         if kind == "worst_case":
             patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
             patient_force = patient.force_port
@@ -145,7 +148,7 @@ class GapTrialDiagram:
         patient (drawn from ``rng``), therapist reference, worst-case force, GMR target and
         TNVIC parameters written into the Context."""
         simulator = self.rig.simulator(
-            self.diagram, config.game.start, config.simulation.integrator, self.assistance
+            self.diagram, config.game.start, config.simulation.simulator_config, self.assistance
         )
         root = simulator.get_mutable_context()
 
@@ -202,7 +205,7 @@ def kind_of(config, kind: str) -> str:
         (
             config.experiment,
             kind,
-            config.simulation.time_step,
+            drake_config_fields(config.simulation.plant_config),
             config.robot,
             config.controller,
             config.learning.covariance,

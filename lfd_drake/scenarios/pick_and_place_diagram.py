@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from lfd_drake.scenarios.common import drake_config_fields
 from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import draw_pick_and_place
@@ -41,6 +42,7 @@ def teleoperation_rig(builder, config, limit: ForceLimit) -> TeleoperationRig:
         limit,
         config.simulation.time_step,
         master=config.robot,
+        plant_config=config.simulation.plant_config,
     )
 
 
@@ -168,7 +170,9 @@ class PickAndPlaceDiagram:
             if self.kind == "assisted"
             else config.master_point(config.game.box_a)
         )
-        simulator = self.rig.simulator(self.diagram, master_start, config.simulation.integrator)
+        simulator = self.rig.simulator(
+            self.diagram, master_start, config.simulation.simulator_config
+        )
         root = simulator.get_mutable_context()
 
         def own(system):
@@ -189,7 +193,7 @@ def kind_of(config, kind: str) -> str:
         (
             config.experiment,
             kind,
-            config.simulation.time_step,
+            drake_config_fields(config.simulation.plant_config),
             config.robot,
             config.teleoperation,
             config.child,

@@ -67,6 +67,7 @@ class QuanserRig:
         sampled_output_ports: bool = True,
         friction: FrictionParameters | None = None,
         robot: RobotDescription | None = None,
+        plant_config: MultibodyPlantConfig | None = None,
     ) -> QuanserRig:
         """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
 
@@ -77,13 +78,13 @@ class QuanserRig:
         system's torque is added to the humans' (the f(ẋ) of (5.1)); its ``power`` port is
         the rig's ``friction`` system's. With ``robot``, that robot replaces the Quanser: a
         welded planar robot moving its end-effector in the world x–y plane, one actuator per
-        joint."""
+        joint. With ``plant_config`` (Drake's ``MultibodyPlantConfig``, as an experiment's
+        ``simulation.plant_config`` gives it) the plant is configured by it, its ``time_step``
+        in place of ``time_step``, its ``use_sampled_output_ports`` set as above."""
         plant, scene_graph = AddMultibodyPlant(
-            MultibodyPlantConfig(
-                time_step=time_step, use_sampled_output_ports=sampled_output_ports
-            ),
-            builder,
+            plant_configured(plant_config, time_step, sampled_output_ports), builder
         )
+        time_step = plant.time_step()
         if robot is None:
             robot = QuanserRehabRobot.add_to(plant)
         else:
@@ -242,10 +243,9 @@ class QuanserRig:
         )
         return controller
 
-    def simulator(
-        self, diagram, start, integrator: str = "explicit_euler", assistance=None
-    ) -> Simulator:
-        """A Simulator at rest with the handle at ``start`` (and the TNVIC starting there)."""
+    def simulator(self, diagram, start, integrator="explicit_euler", assistance=None) -> Simulator:
+        """A Simulator at rest with the handle at ``start`` (and the TNVIC starting there);
+        ``integrator``: a ``SimulatorConfig`` or a scheme's name (:func:`configured_simulator`)."""
         simulator = configured_simulator(diagram, self.time_step, integrator)
         context = simulator.get_mutable_context()
         self.plant.SetPositions(
@@ -258,9 +258,24 @@ class QuanserRig:
         return simulator
 
 
-def configured_simulator(diagram, time_step: float, integrator: str) -> Simulator:
-    """A Simulator whose continuous states (the PIDs' integrals) are integrated with
-    ``integrator`` at ``time_step``, the step of the discrete plant and controllers; a
+def plant_configured(
+    plant_config: MultibodyPlantConfig | None, time_step: float, sampled_output_ports: bool = True
+) -> MultibodyPlantConfig:
+    """A copy of ``plant_config`` (a default one at ``time_step`` without it) with
+    ``use_sampled_output_ports`` as given."""
+    if plant_config is None:
+        configured = MultibodyPlantConfig(time_step=time_step)
+    else:
+        fields = {f.name: getattr(plant_config, f.name) for f in MultibodyPlantConfig.__fields__}
+        configured = MultibodyPlantConfig(**fields)
+    configured.use_sampled_output_ports = sampled_output_ports
+    return configured
+
+
+def configured_simulator(diagram, time_step: float, integrator="explicit_euler") -> Simulator:
+    """A Simulator whose continuous states (the PIDs' integrals, the tank) are integrated as
+    ``integrator`` says: Drake's ``SimulatorConfig`` applied as it is, or an integration
+    scheme's name at ``time_step``, the step of the discrete plant and controllers; a
     ``Simulator_[AutoDiffXd]`` for a scalar-converted ``diagram``."""
     from pydrake.autodiffutils import AutoDiffXd
     from pydrake.systems.analysis import Simulator_
@@ -268,10 +283,9 @@ def configured_simulator(diagram, time_step: float, integrator: str) -> Simulato
 
     scalar = AutoDiffXd if isinstance(diagram, System_[AutoDiffXd]) else float
     simulator = Simulator_[scalar](diagram)
-    ApplySimulatorConfig(
-        SimulatorConfig(
+    if not isinstance(integrator, SimulatorConfig):
+        integrator = SimulatorConfig(
             integration_scheme=integrator, max_step_size=time_step, publish_every_time_step=False
-        ),
-        simulator,
-    )
+        )
+    ApplySimulatorConfig(integrator, simulator)
     return simulator

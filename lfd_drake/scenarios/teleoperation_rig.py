@@ -7,11 +7,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
 from lfd_drake.robots import QUANSER, EndEffectorRobot, PhantomPremium, RobotDescription
-from lfd_drake.scenarios.quanser_rig import configured_simulator
+from lfd_drake.scenarios.quanser_rig import configured_simulator, plant_configured
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
@@ -42,11 +42,15 @@ class TeleoperationRig:
         force_limit: ForceLimit = ForceLimit(),
         time_step: float = 1e-3,
         master: RobotDescription | None = None,
+        plant_config: MultibodyPlantConfig | None = None,
     ) -> TeleoperationRig:
         """Both robots in one plant, and the slave tracking the master in its play plane
         (3.30). ``master``: the child's robot (the Quanser when not given), welded, one
-        actuator per joint, its end-effector moving in the world x–y plane."""
-        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, time_step=time_step)
+        actuator per joint, its end-effector moving in the world x–y plane. ``plant_config``:
+        Drake's ``MultibodyPlantConfig`` for the plant (its ``time_step`` in place of
+        ``time_step``)."""
+        plant, scene_graph = AddMultibodyPlant(plant_configured(plant_config, time_step), builder)
+        time_step = plant.time_step()
         master = EndEffectorRobot.add_to(plant, master or QUANSER)
         slave = PhantomPremium.add_to(plant)
         plant.Finalize()
@@ -164,7 +168,7 @@ class TeleoperationRig:
         )
         return controller
 
-    def simulator(self, diagram, master_start, integrator: str = "explicit_euler"):
+    def simulator(self, diagram, master_start, integrator="explicit_euler"):
         """At rest, the master at ``master_start`` and the slave at its image in the plane."""
         simulator = configured_simulator(diagram, self.time_step, integrator)
         plant_context = self.plant.GetMyMutableContextFromRoot(simulator.get_mutable_context())

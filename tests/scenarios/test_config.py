@@ -77,3 +77,38 @@ def test_a_bad_table_3_1_ordering_is_named(tmp_path):
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match="ordering must be 'T<N' or 'N<T'"):
         load_experiment(path)
+
+
+def test_drake_config_blocks_are_applied_as_written(tmp_path):
+    """A Drake user's SimulatorConfig and MultibodyPlantConfig blocks reach the Simulator and
+    the plant of a trial; the fields a block leaves out keep the project's defaults."""
+    import numpy as np
+
+    from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+    from lfd_drake.scenarios import gap_trial_diagram
+
+    path = Path(__file__).resolve().parents[2] / "diagrams" / "ch4_tnvic_gaps.yaml"
+    data = yaml.safe_load(path.read_text())
+    data["simulation"] = {
+        "trial_duration": 0.05,
+        "plant_config": {"time_step": 0.002, "discrete_contact_approximation": "sap"},
+        "simulator_config": {"integration_scheme": "runge_kutta3", "max_step_size": 0.0005},
+    }
+    written = tmp_path / "drake_blocks.yaml"
+    written.write_text(yaml.safe_dump(data))
+    config, _ = load_experiment(written)
+    assert config.simulation.time_step == 0.002 and config.simulation.integrator == "runge_kutta3"
+    assert config.simulation.simulator_config.publish_every_time_step is False  # our default
+    found = {}
+
+    def probe(diagram, simulator):
+        found["plant"] = diagram.GetSubsystemByName("plant")
+        found["integrator"] = simulator.get_integrator()
+
+    gap_trial_diagram.KEPT.clear()
+    log = ch4.simulate_trial(config, "x", "patient_alone", np.random.default_rng(0), probe=probe)
+    assert found["plant"].time_step() == 0.002
+    assert found["plant"].get_discrete_contact_approximation().name == "kSap"
+    assert type(found["integrator"]).__name__.startswith("RungeKutta3Integrator")
+    assert found["integrator"].get_maximum_step_size() == 0.0005
+    assert np.allclose(np.diff(log.times), 0.002)  # logged at the plant's step

@@ -96,7 +96,7 @@ def test_the_kept_diagrams_are_bounded(exp3, monkeypatch):
     field_trial_diagram.KEPT.clear()
     potential = ch5.bounded_field(fields[0].potential, config.safety)
     for step in (0.001, 0.002, 0.0005):
-        other = replace(config, simulation=replace(config.simulation, time_step=step))
+        other = replace(config, simulation=config.simulation.with_time_step(step))
         field_trial_diagram.assistance_diagram(other, first, fields[0], potential, config.tank)
     assert len(field_trial_diagram.KEPT) == 2
 
