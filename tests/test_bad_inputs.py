@@ -34,6 +34,7 @@ def _set(data, dotted: str, value) -> None:
         data[last] = value
 
 
+SCHEME = "simulation.simulator_config.integration_scheme"
 # (experiment file, dotted key, value, what the message must say)
 EXPERIMENT_VALUES = [
     ("ch5_exp1_reaching", "simulation.plant_config.time_step", INF, "time_step: inf is not a"),
@@ -50,12 +51,7 @@ EXPERIMENT_VALUES = [
     ),
     ("ch5_exp1_reaching", "simulation.plant_config", 0.001, "plant_config: expected a mapping"),
     ("ch5_exp1_reaching", "simulation.time_step", 0.001, "now simulation.plant_config.time_step"),
-    (
-        "ch5_exp1_reaching",
-        "simulation.integrator",
-        "runge_kutta2",
-        "now simulation.simulator_config",
-    ),
+    ("ch5_exp1_reaching", "simulation.integrator", "euler", "now simulation.simulator_config"),
     ("ch5_exp1_reaching", "simulation.simulator_config.start_time", 1.0, "start_time: 1 is out"),
     ("ch5_exp1_reaching", "simulation.simulator_config.max_step_size", 0.0, "max_step_size: 0"),
     ("ch5_exp1_reaching", "simulation.simulator_config.use_error_control", 1, "true or false"),
@@ -63,18 +59,8 @@ EXPERIMENT_VALUES = [
     ("ch5_exp1_reaching", "simulation.trial_duration", INF, "trial_duration"),
     ("ch5_exp1_reaching", "simulation.trial_duration", NAN, "trial_duration"),
     ("ch5_exp1_reaching", "simulation.trial_duration", 0.0, "trial_duration"),
-    (
-        "ch5_exp1_reaching",
-        "simulation.simulator_config.integration_scheme",
-        "rk45",
-        "unknown integrator 'rk45'",
-    ),
-    (
-        "ch5_exp1_reaching",
-        "simulation.simulator_config.integration_scheme",
-        3,
-        "integration_scheme: expected a string",
-    ),
+    ("ch5_exp1_reaching", SCHEME, "rk45", "unknown integrator 'rk45'"),
+    ("ch5_exp1_reaching", SCHEME, 3, "integration_scheme: expected a string"),
     ("ch5_exp1_reaching", "tank.capacity", 1e12, "tank.capacity: 1e+12 is outside"),
     ("ch5_exp1_reaching", "tank.capacity", 0.0, "capacity"),
     ("ch5_exp1_reaching", "tank.initial_level", 30.0, "initial_level"),

@@ -42,6 +42,7 @@ from lfd_drake.scenarios.common import (
     finite_or_null,
     no_chatter,
     run_and_write_experiment,
+    therapist_arguments,
 )
 from lfd_drake.scenarios.field_assistance import bounded_field
 from lfd_drake.scenarios.field_trial_diagram import (
@@ -214,9 +215,7 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
         plant_config=sim.plant_config,
     )
     patient_ports = _patient(config, builder, rig, rng)
-    therapist = builder.AddNamedSystem(
-        "therapist", Therapist(reference, t.stiffness, t.damping, t.max_force)
-    )
+    therapist = builder.AddNamedSystem("therapist", Therapist(*therapist_arguments(t, reference)))
     builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
     environment = add_environment(
         builder, rig, EnvironmentDamping(config.demonstration_environment_damping)

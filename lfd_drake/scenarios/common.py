@@ -222,6 +222,12 @@ def no_chatter(trials: list[dict], max_fraction: float) -> bool:
     )
 
 
+def therapist_arguments(therapist, reference) -> tuple:
+    """A :class:`~lfd_drake.systems.humans.Therapist`'s arguments: ``reference`` and the
+    stiffness, damping and force limit of ``therapist`` (an experiment's therapist block)."""
+    return (reference, therapist.stiffness, therapist.damping, therapist.max_force)
+
+
 def therapist_reference(
     therapist: TherapistConfig,
     path: SmoothPath,

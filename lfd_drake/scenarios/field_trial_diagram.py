@@ -17,9 +17,8 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, LogVectorOutput
 
-from lfd_drake.scenarios.common import drake_config_fields
 from lfd_drake.scenarios.field_assistance import FieldAssistance, add_field_assistance
-from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.systems.environment import EnvironmentDamping, ViscousEnvironment
 from lfd_drake.systems.humans import SpringArrayPatient, Tremor, TremorForce, recorded_patient
@@ -194,21 +193,16 @@ class AssistanceDiagram:
 
 def kind_of(config, trial) -> str:
     """What shapes an assisted trial's Diagram (everything else is in its Context)."""
-    sim = config.simulation
-    return repr(
-        (
-            config.experiment,
-            drake_config_fields(sim.plant_config),  # the step and the plant's solver
-            config.friction,
-            config.robot,
-            config.patient.springs,
-            config.patient.arm_damping,
-            config.patient.tremor.amplitude > 0.0,  # the tremor's values are in the Context
-            config.wire_loop_radius,
-            config.safety,
-            config.faults,
-            trial.section_2_environment_damping is not None,
-        )
+    return kind_key(
+        config,
+        config.friction,
+        config.patient.springs,
+        config.patient.arm_damping,
+        config.patient.tremor.amplitude > 0.0,  # the tremor's values are in the Context
+        config.wire_loop_radius,
+        config.safety,
+        config.faults,
+        trial.section_2_environment_damping is not None,
     )
 
 

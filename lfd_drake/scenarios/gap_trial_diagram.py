@@ -18,8 +18,8 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from lfd_drake.scenarios.common import drake_config_fields
-from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
+from lfd_drake.scenarios.common import therapist_arguments
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key
 from lfd_drake.scenarios.quanser_rig import QuanserRig, TnvicAssistance
 from lfd_drake.scenarios.visualization import draw_gap_game
 from lfd_drake.systems.fault_injection import faulted_reading
@@ -60,11 +60,6 @@ def tens_patient_arguments(config, rng: np.random.Generator | None) -> dict:
         ),
         "max_force": p.max_force,
     }
-
-
-def therapist_arguments(config, reference) -> tuple:
-    t = config.therapist
-    return (reference, t.stiffness, t.damping, t.max_force)
 
 
 @dataclass
@@ -118,7 +113,7 @@ class GapTrialDiagram:
         therapist = None
         if kind == "demonstration":
             therapist = builder.AddNamedSystem(
-                "therapist", Therapist(*therapist_arguments(config, reference))
+                "therapist", Therapist(*therapist_arguments(config.therapist, reference))
             )
             builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
             rig.connect_human_forces(builder, patient_force, therapist.force_port)
@@ -160,7 +155,9 @@ class GapTrialDiagram:
         elif isinstance(self.patient, TensPatient):
             self.patient.set_human(own(self.patient), **tens_patient_arguments(config, rng))
         if self.therapist is not None:
-            self.therapist.set_human(own(self.therapist), *therapist_arguments(config, reference))
+            self.therapist.set_human(
+                own(self.therapist), *therapist_arguments(config.therapist, reference)
+            )
         if self.assistance is not None:
             source, tnvic = self.assistance.source, self.assistance.tnvic
             source.set_target(own(source), *gmr_source)
@@ -201,17 +198,8 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
 
 def kind_of(config, kind: str) -> str:
     """What shapes a chapter 4 trial's Diagram (everything else is in its Context)."""
-    return repr(
-        (
-            config.experiment,
-            kind,
-            drake_config_fields(config.simulation.plant_config),
-            config.robot,
-            config.controller,
-            config.learning.covariance,
-            config.faults if kind in ("assisted", "worst_case") else (),
-        )
-    )
+    faults = config.faults if kind in ("assisted", "worst_case") else ()
+    return kind_key(config, kind, config.controller, config.learning.covariance, faults)
 
 
 def gap_trial_diagram(config, kind: str, **defaults) -> GapTrialDiagram:

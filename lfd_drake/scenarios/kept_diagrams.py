@@ -12,6 +12,15 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
+from lfd_drake.scenarios.common import drake_config_fields
+
+
+def kind_key(config, *shaping) -> str:
+    """A trial kind: the experiment, its plant configuration and robot, and ``shaping`` (the
+    other values that shape the trial's Diagram)."""
+    plant = drake_config_fields(config.simulation.plant_config)
+    return repr((config.experiment, plant, config.robot, *shaping))
+
 
 class KeptDiagrams:
     """The most recently used ``size`` Diagrams (any built object), by kind."""

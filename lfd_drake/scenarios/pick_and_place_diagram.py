@@ -16,8 +16,8 @@ from dataclasses import dataclass
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from lfd_drake.scenarios.common import drake_config_fields
-from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
+from lfd_drake.scenarios.common import therapist_arguments
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import draw_pick_and_place
 from lfd_drake.systems.fault_injection import faulted_reading
@@ -44,11 +44,6 @@ def teleoperation_rig(builder, config, limit: ForceLimit) -> TeleoperationRig:
         master=config.robot,
         plant_config=config.simulation.plant_config,
     )
-
-
-def _therapist_arguments(config, reference) -> tuple:
-    t = config.therapist
-    return (reference, t.stiffness, t.damping, t.max_force)
 
 
 @dataclass
@@ -89,7 +84,7 @@ class PickAndPlaceDiagram:
         therapist = source = impedance_system = None
         if kind == "demonstration":
             therapist = builder.AddNamedSystem(
-                "therapist", Therapist(*_therapist_arguments(config, reference))
+                "therapist", Therapist(*therapist_arguments(config.therapist, reference))
             )
             builder.Connect(rig.slave_state.state_port, therapist.end_effector_state_port)
             rig.acts_on_slave(builder, therapist.force_port)
@@ -179,7 +174,9 @@ class PickAndPlaceDiagram:
             return system.GetMyMutableContextFromRoot(root)
 
         if self.therapist is not None:
-            self.therapist.set_human(own(self.therapist), *_therapist_arguments(config, reference))
+            self.therapist.set_human(
+                own(self.therapist), *therapist_arguments(config.therapist, reference)
+            )
         if self.source is not None:
             self.source.set_target(own(self.source), *gmr_source)
             self.impedance.set_parameters(own(self.impedance), impedance)
@@ -189,19 +186,15 @@ class PickAndPlaceDiagram:
 
 def kind_of(config, kind: str) -> str:
     """What shapes a chapter 3 trial's Diagram (everything else is in its Context)."""
-    return repr(
-        (
-            config.experiment,
-            kind,
-            drake_config_fields(config.simulation.plant_config),
-            config.robot,
-            config.teleoperation,
-            config.child,
-            config.game,
-            config.learning.covariance,
-            config.table_3_1.frame_rest_fraction,
-            config.faults if kind == "assisted" else (),
-        )
+    return kind_key(
+        config,
+        kind,
+        config.teleoperation,
+        config.child,
+        config.game,
+        config.learning.covariance,
+        config.table_3_1.frame_rest_fraction,
+        config.faults if kind == "assisted" else (),
     )
 
 

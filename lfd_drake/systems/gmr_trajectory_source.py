@@ -121,18 +121,12 @@ def GmrTrajectorySource_(T):
         derivative on.
         """
 
-        def _construct(
-            self,
-            gmr: Gmr,
-            time_range: tuple[float, float],
-            period: float = 1e-3,
-            covariance_method: CovarianceMethod = "exact",
-            rest_fraction: float = 0.05,
-            converter=None,
-            _target: GmrTarget | None = None,
-        ) -> None:
+        def _construct(self, *target, converter=None, _target: GmrTarget | None = None, **named):
+            """``target``, ``named``: :class:`GmrTarget`'s arguments (gmr, time_range, period,
+            covariance_method, rest_fraction)."""
             LeafSystem_[T].__init__(self, converter)
-            target = _target or GmrTarget(gmr, time_range, period, covariance_method, rest_fraction)
+            target = _target or GmrTarget(*target, **named)
+            period = target.period
             self._default = target
             self._tuned = ContextParameters(self, target)
             # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
@@ -147,17 +141,7 @@ def GmrTrajectorySource_(T):
                 declare_state_slice_output(self, name, self._state, indices)
 
         def _construct_copy(self, other, converter=None):
-            d = other._default
-            Impl._construct(
-                self,
-                d.gmr,
-                d.time_range,
-                d.period,
-                d.covariance_method,
-                d.rest_fraction,
-                converter,
-                d,
-            )
+            Impl._construct(self, converter=converter, _target=other._default)
 
         @property
         def time_range(self) -> tuple[float, float]:
