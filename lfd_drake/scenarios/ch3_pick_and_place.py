@@ -38,6 +38,7 @@ from lfd_drake.scenarios.common import (
     run_and_write_experiment,
     therapist_reference,
 )
+from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import table_3_1_scale_tunable
 from lfd_drake.scenarios.pick_and_place_diagram import (
     PickAndPlaceDiagram,
@@ -45,7 +46,7 @@ from lfd_drake.scenarios.pick_and_place_diagram import (
     teleoperation_rig,
 )
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.visualization import TrialVisualizer, advance
+from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.environment import StiffWall
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.humans import Spring
@@ -188,16 +189,19 @@ def simulate_trial(
     diagram, loggers, monitor = built.diagram, built.loggers, built.monitor
     impedance_system = built.impedance
     simulator = built.simulator(config, **trial)
-    context = simulator.get_mutable_context()
-    if visualizer is not None:
-        if impedance_system is not None:
-            visualizer.tune(name, table_3_1_scale_tunable(impedance_system))
-        visualizer.start()
-    if probe is not None:
-        probe(diagram, simulator)
-    advance(simulator, sim.trial_duration, visualizer)
-
-    logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+    context = simulator.get_context()
+    tuning = None
+    if visualizer is not None and impedance_system is not None:
+        tuning = (name, table_3_1_scale_tunable(impedance_system))
+    logs = run_trial(
+        diagram,
+        simulator,
+        loggers,
+        sim.trial_duration,
+        visualizer=visualizer,
+        tuning=tuning,
+        probe=probe,
+    )
     master = logs["master"].data().T
     faults = sum(
         int(np.count_nonzero(logs[key].data()))

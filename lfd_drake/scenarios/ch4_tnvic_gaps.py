@@ -33,9 +33,10 @@ from lfd_drake.scenarios.common import (
     therapist_reference,
 )
 from lfd_drake.scenarios.gap_trial_diagram import GapTrialDiagram, gap_trial_diagram
+from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.reference_path import SmoothPath
-from lfd_drake.scenarios.visualization import TrialVisualizer, advance
+from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.gap_game import Gap, GapGame
 from lfd_drake.systems.humans import (
@@ -177,17 +178,18 @@ def simulate_trial(
         )
     diagram, assistance, loggers = built.diagram, built.assistance, built.loggers
     simulator = built.simulator(config, rng, **trial)
-    context = simulator.get_mutable_context()
-    if visualizer is not None:
-        if assistance is not None:
-            visualizer.tune(name, tnvic_tunables(assistance.tnvic))
-        visualizer.start()
-    simulator.Initialize()
-    if probe is not None:
-        probe(diagram, simulator)
-    advance(simulator, sim.trial_duration, visualizer)
-
-    logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+    tuning = None
+    if visualizer is not None and assistance is not None:
+        tuning = (name, tnvic_tunables(assistance.tnvic))
+    logs = run_trial(
+        diagram,
+        simulator,
+        loggers,
+        sim.trial_duration,
+        visualizer=visualizer,
+        tuning=tuning,
+        probe=probe,
+    )
     states = logs["state"].data().T
     faults = sum(
         int(np.count_nonzero(logs[key].data()))

@@ -52,12 +52,13 @@ from lfd_drake.scenarios.field_trial_diagram import (
     draw_tremor,
     patient_ports,
 )
+from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
 from lfd_drake.scenarios.velocity_tracking import STRETCHES, stretch_tracking, within
 from lfd_drake.scenarios.velocity_tracking import metrics as tracking_metrics
-from lfd_drake.scenarios.visualization import TrialVisualizer, advance
+from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.environment import EnvironmentDamping
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.friction import FrictionParameters
@@ -326,16 +327,19 @@ def simulate_assistance(
         )
     diagram, assistance, loggers, wire = built.diagram, built.assistance, built.loggers, built.wire
     simulator = built.simulator(config, trial, fields, potential, tank, rng)
-    context = simulator.get_mutable_context()
+    context = simulator.get_context()
+    tuning = None
     if visualizer is not None:
-        visualizer.tune(
-            trial.name, field_tunables(assistance.potential, assistance.velocity, fields)
-        )
-        visualizer.start()
-    if probe is not None:
-        probe(diagram, simulator)
-    advance(simulator, duration or sim.trial_duration, visualizer)
-    logs = {key: logger.FindLog(context) for key, logger in loggers.items()}
+        tuning = (trial.name, field_tunables(assistance.potential, assistance.velocity, fields))
+    logs = run_trial(
+        diagram,
+        simulator,
+        loggers,
+        duration or sim.trial_duration,
+        visualizer=visualizer,
+        tuning=tuning,
+        probe=probe,
+    )
     times = logs["state"].sample_times()
     state = logs["state"].data().T
     series = {key: logs[key].data().T for key in logs if key != "state"}

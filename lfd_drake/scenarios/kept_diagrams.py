@@ -13,6 +13,7 @@ from collections.abc import Callable
 from typing import Any
 
 from lfd_drake.scenarios.common import drake_config_fields
+from lfd_drake.scenarios.visualization import advance
 
 
 def kind_key(config, *shaping) -> str:
@@ -44,3 +45,24 @@ class KeptDiagrams:
 
     def __len__(self) -> int:
         return len(self._built)
+
+
+def run_trial(
+    diagram, simulator, loggers: dict, duration: float, *, visualizer=None, tuning=None, probe=None
+) -> dict:
+    """Every experiment's trial run: on ``simulator`` (a fresh Context of its kind's
+    ``diagram``, the trial's values written in), start the ``visualizer``'s recording (with
+    ``tuning = (trial name, tunables)``, its live sliders), initialise, hand the simulator
+    to ``probe(diagram, simulator)`` when given (``lfd-drake check``), run to ``duration``
+    (through the visualizer's controls when there is one) and return each logger's log of
+    this Context, by key."""
+    if visualizer is not None:
+        if tuning is not None:
+            visualizer.tune(*tuning)
+        visualizer.start()
+    simulator.Initialize()
+    if probe is not None:
+        probe(diagram, simulator)
+    advance(simulator, duration, visualizer)
+    context = simulator.get_context()
+    return {key: logger.FindLog(context) for key, logger in loggers.items()}
