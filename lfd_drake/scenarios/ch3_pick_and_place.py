@@ -186,22 +186,14 @@ def simulate_trial(
         built = pick_and_place_diagram(config, kind, **trial)
     else:
         built = PickAndPlaceDiagram.build(config, kind, **trial, visualizer=visualizer)
-    diagram, loggers, monitor = built.diagram, built.loggers, built.monitor
+    monitor = built.monitor
     impedance_system = built.impedance
     simulator = built.simulator(config, **trial)
     context = simulator.get_context()
     tuning = None
     if visualizer is not None and impedance_system is not None:
         tuning = (name, table_3_1_scale_tunable(impedance_system))
-    logs = run_trial(
-        diagram,
-        simulator,
-        loggers,
-        sim.trial_duration,
-        visualizer=visualizer,
-        tuning=tuning,
-        probe=probe,
-    )
+    logs = run_trial(built, simulator, sim.trial_duration, visualizer, tuning, probe)
     master = logs["master"].data().T
     faults = sum(
         int(np.count_nonzero(logs[key].data()))

@@ -176,20 +176,12 @@ def simulate_trial(
         built = GapTrialDiagram.build(
             config, kind, **trial, visualizer=visualizer, patient_forces=patient_forces
         )
-    diagram, assistance, loggers = built.diagram, built.assistance, built.loggers
+    assistance = built.assistance
     simulator = built.simulator(config, rng, **trial)
     tuning = None
     if visualizer is not None and assistance is not None:
         tuning = (name, tnvic_tunables(assistance.tnvic))
-    logs = run_trial(
-        diagram,
-        simulator,
-        loggers,
-        sim.trial_duration,
-        visualizer=visualizer,
-        tuning=tuning,
-        probe=probe,
-    )
+    logs = run_trial(built, simulator, sim.trial_duration, visualizer, tuning, probe)
     states = logs["state"].data().T
     faults = sum(
         int(np.count_nonzero(logs[key].data()))

@@ -325,21 +325,13 @@ def simulate_assistance(
         built = AssistanceDiagram.build(
             config, trial, fields, potential, tank, visualizer, patient_forces
         )
-    diagram, assistance, loggers, wire = built.diagram, built.assistance, built.loggers, built.wire
+    assistance, wire = built.assistance, built.wire
     simulator = built.simulator(config, trial, fields, potential, tank, rng)
     context = simulator.get_context()
     tuning = None
     if visualizer is not None:
         tuning = (trial.name, field_tunables(assistance.potential, assistance.velocity, fields))
-    logs = run_trial(
-        diagram,
-        simulator,
-        loggers,
-        duration or sim.trial_duration,
-        visualizer=visualizer,
-        tuning=tuning,
-        probe=probe,
-    )
+    logs = run_trial(built, simulator, duration or sim.trial_duration, visualizer, tuning, probe)
     times = logs["state"].sample_times()
     state = logs["state"].data().T
     series = {key: logs[key].data().T for key in logs if key != "state"}

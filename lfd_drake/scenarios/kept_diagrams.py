@@ -47,15 +47,14 @@ class KeptDiagrams:
         return len(self._built)
 
 
-def run_trial(
-    diagram, simulator, loggers: dict, duration: float, *, visualizer=None, tuning=None, probe=None
-) -> dict:
-    """Every experiment's trial run: on ``simulator`` (a fresh Context of its kind's
-    ``diagram``, the trial's values written in), start the ``visualizer``'s recording (with
+def run_trial(built, simulator, duration: float, visualizer=None, tuning=None, probe=None) -> dict:
+    """Every experiment's trial run: on ``simulator`` (a fresh Context of ``built.diagram``,
+    the trial's values written in), start the ``visualizer``'s recording (with
     ``tuning = (trial name, tunables)``, its live sliders), initialise, hand the simulator
     to ``probe(diagram, simulator)`` when given (``lfd-drake check``), run to ``duration``
     (through the visualizer's controls when there is one) and return each logger's log of
-    this Context, by key."""
+    this Context, by key (``built.loggers``)."""
+    diagram, loggers = built.diagram, built.loggers
     if visualizer is not None:
         if tuning is not None:
             visualizer.tune(*tuning)
