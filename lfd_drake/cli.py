@@ -558,6 +558,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def _run(args) -> int:
     from lfd_drake.files.output_folder import check_output_folder, output_folder
+    from lfd_drake.results import RunResult
     from lfd_drake.scenarios import load_experiment
 
     check_output_folder(args.out)
@@ -612,24 +613,26 @@ def _run(args) -> int:
     except StoppedFromMeshcat as stop:
         print(f"lfd-drake: {stop}; no results written", file=sys.stderr)
         return 3
-    for trial in summary["trials"]:
-        if "reached_b" in trial:
-            outcome = f"reached_b={trial['reached_b']!s:<5}"
-        elif "final_distance_to_goal_m" in trial:
+    result = RunResult.from_json(summary)
+    for trial in result.trials:
+        m = trial.metrics
+        if "reached_b" in m:
+            outcome = f"reached_b={m['reached_b']!s:<5}"
+        elif "final_distance_to_goal_m" in m:
             outcome = (
-                f"end to goal {1000 * trial['final_distance_to_goal_m']:.1f} mm "
-                f"contacts={trial['wall_contacts']}"
+                f"end to goal {1000 * m['final_distance_to_goal_m']:.1f} mm "
+                f"contacts={m['wall_contacts']}"
             )
         else:
-            outcome = f"contacts={trial['wall_contacts']}"
+            outcome = f"contacts={m['wall_contacts']}"
         print(
-            f"{trial['name']:<28} success={trial['success']!s:<5} {outcome} "
-            f"normal={1000 * trial['max_normal_deviation_m']:.1f} mm "
-            f"tangential={1000 * trial['max_tangential_deviation_m']:.1f} mm"
+            f"{trial.name:<28} success={trial.success!s:<5} {outcome} "
+            f"normal={1000 * m['max_normal_deviation_m']:.1f} mm "
+            f"tangential={1000 * m['max_tangential_deviation_m']:.1f} mm"
         )
-    learned = f"chosen K = {summary['chosen_k']}; " if "chosen_k" in summary else ""
-    print(f"{learned}passed = {summary['passed']}; results in {args.out}")
-    return 0 if summary["passed"] else 1
+    learned = "" if result.chosen_k is None else f"chosen K = {result.chosen_k}; "
+    print(f"{learned}passed = {result.passed}; results in {args.out}")
+    return 0 if result.passed else 1
 
 
 def _list(args) -> int:

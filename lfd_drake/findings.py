@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from lfd_drake.results import RunResult
+
 
 @dataclass(frozen=True)
 class Finding:
@@ -284,18 +286,17 @@ def criterion_words(name: str) -> str:
     return CRITERIA_WORDS.get(name, name)
 
 
-def findings_for(result: dict) -> list[dict]:
+def findings_for(result: RunResult) -> list[dict]:
     """Per finding of the run's experiment: words, thesis value, this run's value (its
     criteria), and the value over seeds where measured."""
-    experiment = result.get("experiment", "")
-    criteria = result.get("criteria", {})
+    experiment, criteria = result.experiment, result.criteria
     measured = OVER_SEEDS.get(experiment, {})
     rows = []
     for finding in FINDINGS.get(experiment, ()):
         if finding.criterion == "gmm_k":
-            run = f"K = {result['chosen_k']}" if "chosen_k" in result else "—"
+            run = "—" if result.chosen_k is None else f"K = {result.chosen_k}"
         else:
-            checked = {**criteria, **result.get("observations", {})}
+            checked = {**criteria, **result.observations}
             held = [v for k, v in checked.items() if k.startswith(finding.criterion)]
             run = ("holds" if all(held) else "does not hold") if held else "not checked"
         over, sweep = measured.get(finding.criterion, ("not measured", ""))

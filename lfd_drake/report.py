@@ -18,6 +18,7 @@ from pathlib import Path
 
 from lfd_drake.files.atomic import write_atomically
 from lfd_drake.findings import METRIC_DEFINITIONS, PATH_METRICS, criterion_words, findings_for
+from lfd_drake.results import ResultError, RunResult
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 1100px; color: #222; }
@@ -82,11 +83,14 @@ def write_report(folder: str | Path) -> Path:
     return index
 
 
-def _read_result(folder: Path) -> dict:
+def _read_result(folder: Path) -> RunResult:
+    path = folder / "result.json"
     try:
-        return json.loads((folder / "result.json").read_text(encoding="utf-8"))
+        return RunResult.from_json(json.loads(path.read_text(encoding="utf-8")))
     except json.JSONDecodeError as error:
-        raise ReportError(f"{folder / 'result.json'}: not valid JSON ({error})") from None
+        raise ReportError(f"{path}: not valid JSON ({error})") from None
+    except ResultError as error:
+        raise ReportError(f"{path}: not a run's result: {error}") from None
 
 
 def _verdict(passed) -> str:
@@ -104,11 +108,12 @@ def _caption(name: str) -> str:
 def _run_page(folder: Path) -> str:
     result = _read_result(folder)
     e = html.escape
-    title = f"{result.get('experiment', folder.name)} — seed {result.get('seed', '?')}"
-    parts = [f"<h1>{e(title)}</h1>", f"<p>Outcome: {_verdict(result.get('passed'))}."]
-    if "chosen_k" in result:
-        parts.append(f" GMM components by BIC: K = {int(result['chosen_k'])}.")
-    learned_from = result.get("learned_from")
+    details = result.details
+    title = f"{result.experiment} — seed {result.seed}"
+    parts = [f"<h1>{e(title)}</h1>", f"<p>Outcome: {_verdict(result.passed)}."]
+    if result.chosen_k is not None:
+        parts.append(f" GMM components by BIC: K = {result.chosen_k}.")
+    learned_from = details.get("learned_from")
     if learned_from:
         parts.append(f" Learned from: {e(', '.join(map(str, learned_from)))}.")
     parts.append("</p>")
@@ -126,7 +131,7 @@ def _run_page(folder: Path) -> str:
             f"{rows}</table>"
         )
 
-    criteria = result.get("criteria", {})
+    criteria = result.criteria
     if criteria:
         rows = "".join(
             f"<tr><td>{e(criterion_words(name))}</td><td>{_verdict(value)}</td></tr>"
@@ -134,9 +139,9 @@ def _run_page(folder: Path) -> str:
         )
         parts.append(f"<h2>Criteria</h2><table><tr><th>criterion</th><th></th></tr>{rows}</table>")
 
-    trials = result.get("trials", [])
+    trials = result.trials
     if trials:
-        shown = [m for m in _METRICS if any(m[0] in t for t in trials)]
+        shown = [m for m in _METRICS if any(m[0] in t.to_json() for t in trials)]
         head = "".join(f"<th>{e(heading)}</th>" for _, heading, _, _ in shown)
         body = []
         for trial in trials:
@@ -152,7 +157,7 @@ def _run_page(folder: Path) -> str:
                     cells.append("<td>undefined (did not reach B)</td>")
                 else:
                     cells.append(f"<td>{e(form.format(value * scale if scale else value))}</td>")
-            body.append(f"<tr><td>{e(str(trial.get('name', '')))}</td>{''.join(cells)}</tr>")
+            body.append(f"<tr><td>{e(trial.name)}</td>{''.join(cells)}</tr>")
         parts.append(f"<h2>Trials</h2><table><tr><th>trial</th>{head}</tr>{''.join(body)}</table>")
         definitions = "".join(
             f"<dt>{e(heading)}</dt><dd>{e(METRIC_DEFINITIONS[key])}</dd>"
@@ -164,7 +169,7 @@ def _run_page(folder: Path) -> str:
         )
     parts.extend(_chapter_3_tables(folder, result))
 
-    figures = [name for name in result.get("figures", []) if (folder / name).is_file()]
+    figures = [name for name in details.get("figures", []) if (folder / name).is_file()]
     if figures:
         parts.append("<h2>Figures</h2>")
     parts += [_figure(folder, name, _caption(name)) for name in figures]
@@ -172,7 +177,7 @@ def _run_page(folder: Path) -> str:
 
     replays = {
         trial: name
-        for trial, name in result.get("replays", {}).items()
+        for trial, name in details.get("replays", {}).items()
         if (folder / name).is_file()
     }
     parts.append("<h2>Meshcat replays</h2>")
@@ -188,10 +193,10 @@ def _run_page(folder: Path) -> str:
         )
     else:
         parts.append("<p>None recorded: run with <code>--meshcat</code> to record them.</p>")
-    if "config" in result:
+    if "config" in details:
         parts.append(
             "<h2>Parameters</h2><details><summary>the configuration this run used</summary>"
-            f"<pre>{e(json.dumps(result['config'], indent=2))}</pre></details>"
+            f"<pre>{e(json.dumps(details['config'], indent=2))}</pre></details>"
         )
     return _page(title, "".join(parts))
 
@@ -260,7 +265,7 @@ def _stability(folder: Path) -> list[str]:
     return parts
 
 
-def _chapter_3_tables(folder: Path, result: dict) -> list[str]:
+def _chapter_3_tables(folder: Path, result: RunResult) -> list[str]:
     """Table 3.1 (the run's ``table_3_1.md``) and the DFR transparency test, when present."""
     e = html.escape
     parts = []
@@ -277,7 +282,7 @@ def _chapter_3_tables(folder: Path, result: dict) -> list[str]:
                 "<h2>Table 3.1: assistance for each parameter set</h2>"
                 f"<table><tr>{head}</tr>{body}</table>"
             )
-    transparency = result.get("transparency")
+    transparency = result.details.get("transparency")
     if transparency:
         words = {
             "push_force_N": ("the operator's push on the master", "N", 1.0, "{:.2f}"),
@@ -323,8 +328,8 @@ def _index_page(folder: Path, runs: list[Path]) -> str:
         name = html.escape(run.name)
         rows.append(
             f'<tr><td><a href="{name}/index.html">{name}</a></td>'
-            f"<td>{html.escape(str(result.get('experiment', '')))}</td>"
-            f"<td>{_verdict(result.get('passed'))}</td></tr>"
+            f"<td>{html.escape(result.experiment)}</td>"
+            f"<td>{_verdict(result.passed)}</td></tr>"
         )
     body = (
         f"<h1>Runs in {html.escape(folder.name)}</h1><table><tr><th>run</th><th>experiment</th>"

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from lfd_drake.results import RunResult
 from lfd_drake.scenarios import ConfigError, load_yaml
 
 
@@ -105,19 +106,17 @@ def run_task(data: dict, task: Task) -> dict:
     row = {"task": task.index, **task.parameters, "seed": task.seed}
     try:
         module, config = configure(data, task)
-        summary = module.run(config).summary
+        result = RunResult.from_json(module.run(config).summary)
     except Exception as error:  # noqa: BLE001 (a failed task is reported, not fatal)
         return row | {"passed": None, "error": f"{type(error).__name__}: {error}"}
-    row |= {"passed": summary["passed"], "error": ""}
-    for key in ("chosen_k",):
-        if key in summary:
-            row[key] = summary[key]
-    for name, value in summary.get("criteria", {}).items():
+    row |= {"passed": result.passed, "error": ""}
+    if result.chosen_k is not None:
+        row["chosen_k"] = result.chosen_k
+    for name, value in result.criteria.items():
         row[f"criteria.{name}"] = value
-    for trial in summary["trials"]:
-        for key, value in trial.items():
-            if isinstance(value, bool | int | float) and key != "kind":
-                row[f"{trial['name']}.{key}"] = value
+    for trial in result.trials:
+        for key, value in trial.numbers().items():
+            row[f"{trial.name}.{key}"] = value
     return row
 
 

@@ -2,6 +2,7 @@ import json
 
 from lfd_drake.findings import CRITERIA_WORDS, FINDINGS, criterion_words, findings_for
 from lfd_drake.report import write_report
+from lfd_drake.results import RunResult
 
 
 def ch3_result():
@@ -46,7 +47,7 @@ def test_every_experiment_criterion_a_finding_checks_has_words():
 
 
 def test_findings_show_the_thesis_beside_the_run():
-    rows = {row["finding"]: row for row in findings_for(ch3_result())}
+    rows = {row["finding"]: row for row in findings_for(RunResult.from_json(ch3_result()))}
     k = next(row for text, row in rows.items() if "Gaussian components" in text)
     assert (k["thesis"], k["this_run"]) == ("K = 5", "K = 5")
     misses = next(row for text, row in rows.items() if "S = 1" in text)

@@ -16,6 +16,7 @@ from pydrake.systems.analysis import SimulatorConfig
 from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, write_json
 from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
+from lfd_drake.results import RunResult
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
@@ -397,5 +398,6 @@ def write_run(out_dir: Path, config, summary: dict, logs: dict[str, TrialLog], f
     if tuned:
         summary["live_tuning"] = tuned  # the run no longer follows the configuration alone
     summary["config"] = _yaml_spelling(asdict(config))
+    RunResult.from_json(summary)  # the schema every reader relies on, checked before writing
     write_json(out_dir / "result.json", summary)
     return summary
