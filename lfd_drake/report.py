@@ -75,9 +75,13 @@ def write_report(folder: str | Path) -> Path:
                 f"{folder}: no result.json here or in its sub-folders (write one with "
                 "`lfd-drake run CONFIG --out DIR`)"
             )
+        unreadable = {}
         for run in runs:
-            write_report(run)
-        page = _index_page(folder, runs)
+            try:
+                write_report(run)
+            except ReportError as error:  # listed as such; the other runs are still shown
+                unreadable[run] = str(error)
+        page = _index_page(folder, runs, unreadable)
     index = folder / "index.html"
     write_atomically(index, page)
     return index
@@ -321,11 +325,16 @@ def _chapter_3_tables(folder: Path, result: RunResult) -> list[str]:
     return parts
 
 
-def _index_page(folder: Path, runs: list[Path]) -> str:
+def _index_page(folder: Path, runs: list[Path], unreadable: dict) -> str:
     rows = []
     for run in runs:
-        result = _read_result(run)
         name = html.escape(run.name)
+        if run in unreadable:
+            rows.append(
+                f'<tr><td>{name}</td><td colspan="2">{html.escape(unreadable[run])}</td></tr>'
+            )
+            continue
+        result = _read_result(run)
         rows.append(
             f'<tr><td><a href="{name}/index.html">{name}</a></td>'
             f"<td>{html.escape(result.experiment)}</td>"

@@ -58,3 +58,19 @@ def test_a_result_that_does_not_fit_is_refused_naming_the_key(path, value, messa
         parent[path[-1]] = value
     with pytest.raises(ResultError, match=message.replace("[", r"\[").replace("]", r"\]")):
         RunResult.from_json(data)
+
+
+def test_a_folder_of_runs_lists_a_run_that_does_not_fit_and_shows_the_others(tmp_path):
+    import json
+
+    from lfd_drake.report import write_report
+
+    (tmp_path / "good").mkdir()
+    (tmp_path / "good" / "result.json").write_text(json.dumps(RESULT))
+    broken = {k: v for k, v in RESULT.items() if k != "passed"}
+    (tmp_path / "broken").mkdir()
+    (tmp_path / "broken" / "result.json").write_text(json.dumps(broken))
+    page = write_report(tmp_path).read_text()
+    assert 'href="good/index.html"' in page and "result.passed: missing" in page
+    assert (tmp_path / "good" / "index.html").is_file()
+    assert not (tmp_path / "broken" / "index.html").exists()

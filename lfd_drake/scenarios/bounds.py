@@ -19,7 +19,9 @@ from fnmatch import fnmatchcase
 
 from pydrake.systems.analysis import GetIntegrationSchemes
 
-INTEGRATORS = tuple(GetIntegrationSchemes())  # Drake's names for SimulatorConfig
+# Drake's names for SimulatorConfig, but CENIC, which integrates a continuous plant (this
+# project's plants are discrete).
+INTEGRATORS = tuple(s for s in GetIntegrationSchemes() if s != "cenic")
 WORKSPACE = 2.0  # m: |coordinate| of any point of a rehabilitation workspace
 MIN_TIME_STEP, MAX_TIME_STEP = 1e-4, 1e-2  # s: the discrete plant and controllers' step
 MAX_DURATION = 600.0  # s: ten minutes per trial

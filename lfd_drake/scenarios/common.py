@@ -68,10 +68,14 @@ class SimulationConfig:
         return self.simulator_config.integration_scheme
 
     def with_time_step(self, time_step: float) -> SimulationConfig:
-        """This configuration with the plant (and controllers) stepping at ``time_step``."""
+        """This configuration with the plant (and controllers) stepping at ``time_step``, and
+        the continuous states too when they stepped with the plant."""
         plant = MultibodyPlantConfig(**drake_config_fields(self.plant_config))
+        simulator = SimulatorConfig(**drake_config_fields(self.simulator_config))
+        if simulator.max_step_size == plant.time_step:
+            simulator.max_step_size = time_step
         plant.time_step = time_step
-        return replace(self, plant_config=plant)
+        return replace(self, plant_config=plant, simulator_config=simulator)
 
     def _key(self) -> tuple:
         return (

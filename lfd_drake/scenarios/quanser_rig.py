@@ -64,7 +64,7 @@ class QuanserRig:
         cls,
         builder,
         time_step: float = 1e-3,
-        sampled_output_ports: bool = True,
+        sampled_output_ports: bool | None = None,
         friction: FrictionParameters | None = None,
         robot: RobotDescription | None = None,
         plant_config: MultibodyPlantConfig | None = None,
@@ -80,7 +80,8 @@ class QuanserRig:
         welded planar robot moving its end-effector in the world x–y plane, one actuator per
         joint. With ``plant_config`` (Drake's ``MultibodyPlantConfig``, as an experiment's
         ``simulation.plant_config`` gives it) the plant is configured by it, its ``time_step``
-        in place of ``time_step``, its ``use_sampled_output_ports`` set as above."""
+        in place of ``time_step``; ``sampled_output_ports``, when given, overrides its
+        ``use_sampled_output_ports``."""
         plant, scene_graph = AddMultibodyPlant(
             plant_configured(plant_config, time_step, sampled_output_ports), builder
         )
@@ -259,16 +260,19 @@ class QuanserRig:
 
 
 def plant_configured(
-    plant_config: MultibodyPlantConfig | None, time_step: float, sampled_output_ports: bool = True
+    plant_config: MultibodyPlantConfig | None,
+    time_step: float,
+    sampled_output_ports: bool | None = None,
 ) -> MultibodyPlantConfig:
-    """A copy of ``plant_config`` (a default one at ``time_step`` without it) with
-    ``use_sampled_output_ports`` as given."""
+    """A copy of ``plant_config`` (a default one at ``time_step`` without it), with
+    ``use_sampled_output_ports`` set when ``sampled_output_ports`` is given."""
     if plant_config is None:
         configured = MultibodyPlantConfig(time_step=time_step)
     else:
         fields = {f.name: getattr(plant_config, f.name) for f in MultibodyPlantConfig.__fields__}
         configured = MultibodyPlantConfig(**fields)
-    configured.use_sampled_output_ports = sampled_output_ports
+    if sampled_output_ports is not None:
+        configured.use_sampled_output_ports = sampled_output_ports
     return configured
 
 
