@@ -22,6 +22,7 @@ import yaml
 
 from lfd_drake.results import RunResult
 from lfd_drake.scenarios import ConfigError, load_yaml
+from lfd_drake.scenarios.common import SimulationConfig
 
 
 @dataclass(frozen=True)
@@ -59,7 +60,14 @@ def set_path(data: dict, dotted: str, value) -> None:
     elif isinstance(node, dict) and last in node:
         node[last] = value
     else:
-        raise ValueError(f"--grid {dotted}: no such key in the experiment file")
+        raise ValueError(f"--grid {dotted}: no such key in the experiment file{_moved(dotted)}")
+
+
+def _moved(dotted: str) -> str:
+    """The hint for a simulator key that Drake's config blocks replaced."""
+    section, _, key = dotted.partition(".")
+    moved = SimulationConfig.MOVED_KEYS.get(key) if section == "simulation" else None
+    return "" if moved is None else f" (now simulation.{moved})"
 
 
 def _index(node: list, part: str, dotted: str) -> int:

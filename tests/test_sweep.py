@@ -38,6 +38,9 @@ def test_keys_must_exist_in_the_file():
         set_path(data, "tank.volume", 3)
     with pytest.raises(ValueError, match="not an index"):
         set_path(data, "trials.4.start", [1, 1])
+    data["simulation"] = {"plant_config": {"time_step": 0.001}}
+    with pytest.raises(ValueError, match=r"now simulation\.plant_config\.time_step"):
+        set_path(data, "simulation.time_step", 0.002)
 
 
 @pytest.fixture(scope="module")
