@@ -191,7 +191,9 @@ def time_indexed_case(
     rng = np.random.default_rng(seed)
     kind = KINDS[seed % len(KINDS)]
     builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, config.simulation.time_step)
+    rig = QuanserRig.add_to(
+        builder, config.simulation.time_step, plant_config=config.simulation.plant_config
+    )
     path = gmr.mean(np.linspace(*time_range, 100))
     patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
     builder.Connect(rig.end_effector.state_port, patient.state_port)
@@ -213,7 +215,9 @@ def time_indexed_case(
     force = LogVectorOutput(patient.get_output_port(), builder, step)
     desired = LogVectorOutput(assistance.impedance.GetOutputPort("desired_state"), builder, step)
     start = path[0] if kind != "far_start" else path[0] + np.array([0.0, 0.08])
-    simulator = rig.simulator(builder.Build(), start, "explicit_euler", assistance)
+    simulator = rig.simulator(
+        builder.Build(), start, config.simulation.simulator_config, assistance
+    )
     simulator.AdvanceTo(duration)
     context = simulator.get_context()
     states, targets = state.FindLog(context).data().T, desired.FindLog(context).data().T
