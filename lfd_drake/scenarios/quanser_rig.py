@@ -7,13 +7,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.learning.gmr import CovarianceMethod
-from lfd_drake.robots import EndEffectorRobot, QuanserRehabRobot, RobotDescription
+from lfd_drake.robots import QUANSER, EndEffectorRobot, RobotDescription
+from lfd_drake.scenarios.station import Station
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
@@ -82,26 +83,17 @@ class QuanserRig:
         ``simulation.plant_config`` gives it) the plant is configured by it, its ``time_step``
         in place of ``time_step``; ``sampled_output_ports``, when given, overrides its
         ``use_sampled_output_ports``."""
-        plant, scene_graph = AddMultibodyPlant(
-            plant_configured(plant_config, time_step, sampled_output_ports), builder
+        station = Station.add_to(
+            builder,
+            {"robot": robot or QUANSER},
+            time_step,
+            plant_config,
+            sampled_output_ports,
+            state_names={"robot": "end_effector"},
         )
-        time_step = plant.time_step()
-        if robot is None:
-            robot = QuanserRehabRobot.add_to(plant)
-        else:
-            robot = EndEffectorRobot.add_to(plant, robot)
-        plant.Finalize()
-        if plant.num_actuators() != plant.num_velocities():
-            raise ValueError(
-                f"robot.model: {plant.num_velocities()} joint velocities but "
-                f"{plant.num_actuators()} actuators; a welded robot with one actuator per "
-                "joint is needed (a URDF <transmission> per joint)"
-            )
-        kinematics = FrameKinematics(plant, robot.end_effector)  # the frame every adapter uses
-        end_effector = builder.AddNamedSystem(
-            "end_effector", EndEffectorState(plant, robot.end_effector, kinematics=kinematics)
-        )
-        builder.Connect(plant.get_state_output_port(), end_effector.plant_state_port)
+        plant, scene_graph, time_step = station.plant, station.scene_graph, station.time_step
+        robot, end_effector = station.robots["robot"], station.end_effector["robot"]
+        kinematics = end_effector.kinematics  # the frame every adapter uses
         human_torque = builder.AddNamedSystem(
             "human_torque",
             CartesianForceToJointTorque(
@@ -257,23 +249,6 @@ class QuanserRig:
             impedance = assistance.impedance
             impedance.set_initial_position(impedance.GetMyMutableContextFromRoot(context), start)
         return simulator
-
-
-def plant_configured(
-    plant_config: MultibodyPlantConfig | None,
-    time_step: float,
-    sampled_output_ports: bool | None = None,
-) -> MultibodyPlantConfig:
-    """A copy of ``plant_config`` (a default one at ``time_step`` without it), with
-    ``use_sampled_output_ports`` set when ``sampled_output_ports`` is given."""
-    if plant_config is None:
-        configured = MultibodyPlantConfig(time_step=time_step)
-    else:
-        fields = {f.name: getattr(plant_config, f.name) for f in MultibodyPlantConfig.__fields__}
-        configured = MultibodyPlantConfig(**fields)
-    if sampled_output_ports is not None:
-        configured.use_sampled_output_ports = sampled_output_ports
-    return configured
 
 
 def configured_simulator(diagram, time_step: float, integrator="explicit_euler") -> Simulator:

@@ -7,11 +7,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.primitives import Adder, ConstantVectorSource
 
-from lfd_drake.robots import QUANSER, EndEffectorRobot, PhantomPremium, RobotDescription
-from lfd_drake.scenarios.quanser_rig import configured_simulator, plant_configured
+from lfd_drake.robots import PHANTOM, QUANSER, EndEffectorRobot, RobotDescription
+from lfd_drake.scenarios.quanser_rig import configured_simulator
+from lfd_drake.scenarios.station import Station
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
@@ -49,19 +50,12 @@ class TeleoperationRig:
         actuator per joint, its end-effector moving in the world x–y plane. ``plant_config``:
         Drake's ``MultibodyPlantConfig`` for the plant (its ``time_step`` in place of
         ``time_step``)."""
-        plant, scene_graph = AddMultibodyPlant(plant_configured(plant_config, time_step), builder)
-        time_step = plant.time_step()
-        master = EndEffectorRobot.add_to(plant, master or QUANSER)
-        slave = PhantomPremium.add_to(plant)
-        plant.Finalize()
-        master_state = builder.AddNamedSystem(
-            "master_state", EndEffectorState(plant, master.end_effector)
+        station = Station.add_to(
+            builder, {"master": master or QUANSER, "slave": PHANTOM}, time_step, plant_config
         )
-        slave_state = builder.AddNamedSystem(
-            "slave_state", EndEffectorState(plant, slave.end_effector)
-        )
-        for system in (master_state, slave_state):
-            builder.Connect(plant.get_state_output_port(), system.plant_state_port)
+        plant, scene_graph, time_step = station.plant, station.scene_graph, station.time_step
+        master, slave = station.robots["master"], station.robots["slave"]
+        master_state, slave_state = station.end_effector["master"], station.end_effector["slave"]
         link = builder.AddNamedSystem("master_to_slave", MasterToSlave(offset, plane_height))
         builder.Connect(master_state.state_port, link.master_state_port)
         slave_controller = builder.AddNamedSystem(
