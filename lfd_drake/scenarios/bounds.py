@@ -19,6 +19,8 @@ from fnmatch import fnmatchcase
 
 from pydrake.systems.analysis import GetIntegrationSchemes
 
+from lfd_drake.scenarios.config import drake_config_fields, is_drake_struct
+
 # Drake's names for SimulatorConfig, but CENIC, which integrates a continuous plant (this
 # project's plants are discrete).
 INTEGRATORS = tuple(s for s in GetIntegrationSchemes() if s != "cenic")
@@ -141,9 +143,9 @@ def _values(value, path: str):
     if dataclasses.is_dataclass(value):
         for f in dataclasses.fields(value):
             yield from _values(getattr(value, f.name), f"{path}.{f.name}" if path else f.name)
-    elif hasattr(type(value), "__fields__") and type(value).__module__.startswith("pydrake"):
-        for f in type(value).__fields__:  # a Drake config struct
-            yield from _values(getattr(value, f.name), f"{path}.{f.name}")
+    elif is_drake_struct(type(value)):
+        for name, item in drake_config_fields(value).items():
+            yield from _values(item, f"{path}.{name}")
     elif isinstance(value, tuple | list):
         for i, item in enumerate(value):
             yield from _values(item, f"{path}[{i}]")

@@ -17,16 +17,11 @@ from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, wri
 from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.results import RunResult
+from lfd_drake.scenarios.config import drake_config_copy, drake_config_fields
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
-
-
-def drake_config_fields(config) -> dict:
-    """A Drake config struct (``SimulatorConfig``, ``MultibodyPlantConfig``) as a mapping of its
-    fields, as its YAML block spells it."""
-    return {f.name: getattr(config, f.name) for f in type(config).__fields__}
 
 
 def _default_simulator_config() -> SimulatorConfig:
@@ -70,8 +65,8 @@ class SimulationConfig:
     def with_time_step(self, time_step: float) -> SimulationConfig:
         """This configuration with the plant (and controllers) stepping at ``time_step``, and
         the continuous states too when they stepped with the plant."""
-        plant = MultibodyPlantConfig(**drake_config_fields(self.plant_config))
-        simulator = SimulatorConfig(**drake_config_fields(self.simulator_config))
+        plant = drake_config_copy(self.plant_config)
+        simulator = drake_config_copy(self.simulator_config)
         if simulator.max_step_size == plant.time_step:
             simulator.max_step_size = time_step
         plant.time_step = time_step

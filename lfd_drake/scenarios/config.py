@@ -149,7 +149,7 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
             ):
                 raise ConfigError(f"{key}: missing")
             continue
-        if _is_drake_struct(hints[name]):
+        if is_drake_struct(hints[name]):
             default = field.default_factory() if callable(field.default_factory) else None
             values[name] = _drake_struct(hints[name], data[name], key, default)
         else:
@@ -168,7 +168,7 @@ def from_mapping(cls: type[T], data: Any, where: str = "") -> T:
     return built
 
 
-def _is_drake_struct(hint: Any) -> bool:
+def is_drake_struct(hint: Any) -> bool:
     """A Drake config struct (``SimulatorConfig``, ``MultibodyPlantConfig``): its bound schema
     lists its fields."""
     return (
@@ -176,6 +176,16 @@ def _is_drake_struct(hint: Any) -> bool:
         and hint.__module__.startswith("pydrake")
         and hasattr(hint, "__fields__")
     )
+
+
+def drake_config_fields(config) -> dict:
+    """A Drake config struct as a mapping of its fields, as its YAML block spells it."""
+    return {f.name: getattr(config, f.name) for f in type(config).__fields__}
+
+
+def drake_config_copy(config):
+    """A new Drake config struct with ``config``'s values (the structs are mutable)."""
+    return type(config)(**drake_config_fields(config))
 
 
 def _drake_struct(schema: type, data: Any, where: str, default=None):
@@ -193,7 +203,7 @@ def _drake_struct(schema: type, data: Any, where: str, default=None):
         raise ConfigError(
             f"{_join(where, unknown[0])}: not a key of Drake's {schema.__name__} ({hint})"
         )
-    built = schema() if default is None else schema(**{k: getattr(default, k) for k in types_})
+    built = schema() if default is None else drake_config_copy(default)
     for name, value in data.items():
         setattr(built, name, _convert(types_[name], value, _join(where, name)))
     return built

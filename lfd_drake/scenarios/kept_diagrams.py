@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any
 
-from lfd_drake.scenarios.common import drake_config_fields
+from lfd_drake.scenarios.config import drake_config_fields
 from lfd_drake.scenarios.visualization import advance
 
 

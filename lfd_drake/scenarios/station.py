@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 
 from lfd_drake.robots import EndEffectorRobot, RobotDescription
+from lfd_drake.scenarios.config import drake_config_copy
 from lfd_drake.systems.task_space import EndEffectorState, FrameKinematics
 
 
@@ -28,8 +29,7 @@ def plant_configured(
     if plant_config is None:
         configured = MultibodyPlantConfig(time_step=time_step)
     else:
-        fields = {f.name: getattr(plant_config, f.name) for f in MultibodyPlantConfig.__fields__}
-        configured = MultibodyPlantConfig(**fields)
+        configured = drake_config_copy(plant_config)
     if sampled_output_ports is not None:
         configured.use_sampled_output_ports = sampled_output_ports
     return configured

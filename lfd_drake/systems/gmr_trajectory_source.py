@@ -127,7 +127,6 @@ def GmrTrajectorySource_(T):
             LeafSystem_[T].__init__(self, converter)
             target = _target or GmrTarget(*target, **named)
             period = target.period
-            self._default = target
             self._tuned = ContextParameters(self, target)
             # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
             self._state = self.DeclareDiscreteState(target.initial_values())
@@ -141,11 +140,11 @@ def GmrTrajectorySource_(T):
                 declare_state_slice_output(self, name, self._state, indices)
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, converter=converter, _target=other._default)
+            Impl._construct(self, converter=converter, _target=other._tuned.default)
 
         @property
         def time_range(self) -> tuple[float, float]:
-            return self._default.time_range
+            return self._tuned.default.time_range
 
         def get_target(self, context) -> GmrTarget:
             return self._tuned.get(context)
@@ -153,7 +152,7 @@ def GmrTrajectorySource_(T):
         def set_target(self, context, gmr: Gmr, time_range: tuple[float, float]) -> None:
             """Follow ``gmr`` over ``time_range`` in ``context`` (the period, covariance method
             and rest fraction kept), from its start: for a Context at the trial's start."""
-            d = self._default
+            d = self._tuned.default
             target = GmrTarget(gmr, time_range, d.period, d.covariance_method, d.rest_fraction)
             self._tuned.set(context, target)
             context.SetDiscreteState(self._state, scalar.as_vector(T, target.initial_values()))

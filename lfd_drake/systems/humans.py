@@ -38,15 +38,14 @@ def _human(name: str, law: type):
     gives the force it applies. Input ``end_effector_state`` [x; ẋ] (4); output ``force``
     (2), a function of that state and of time (so the integrator's stages reuse it). The
     law, built from the constructor's arguments, is a parameter in the Context:
-    ``set_human(context, *args, **kwargs)`` gives one Context another human of the kind; the
-    system's own attributes are the defaults."""
+    ``set_human(context, *args, **kwargs)`` gives one Context another human of the kind;
+    ``parameters`` is the default law."""
 
     @TemplateSystem.define(name + "_", T_list=scalar.SCALARS)
     def template(T):
-        class Impl(TunedSystem, law, LeafSystem_[T]):
+        class Impl(TunedSystem, LeafSystem_[T]):
             def _construct(self, *args, converter=None, **kwargs):
                 LeafSystem_[T].__init__(self, converter)
-                law.__init__(self, *args, **kwargs)
                 self._arguments = (args, kwargs)
                 self._tuned = ContextParameters(self, law(*args, **kwargs))
                 declare_state_to_force(self, self._calc_force, time_dependent=True)
