@@ -17,6 +17,9 @@ simulation:
     integration_scheme: explicit_euler
     max_step_size: 0.001
     publish_every_time_step: false
+  visualization_config:      # Drake's VisualizationConfig: what --meshcat shows
+    publish_period: 0.03333
+    publish_proximity: false
 
 game:
   start: [-0.16, -0.06]  # A

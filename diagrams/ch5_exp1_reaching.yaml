@@ -15,6 +15,9 @@ simulation:
     integration_scheme: runge_kutta2
     max_step_size: 0.001
     publish_every_time_step: false
+  visualization_config:      # Drake's VisualizationConfig: what --meshcat shows
+    publish_period: 0.03333
+    publish_proximity: false
 
 path_waypoints: [[-0.12, -0.04], [-0.05, 0.02], [0.03, 0.03], [0.10, 0.04]]
 

@@ -97,18 +97,18 @@ def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
     patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
-    builder.Connect(rig.end_effector.state_port, patient.state_port)
+    builder.Connect(rig.state_port, patient.state_port)
     environment = builder.AddSystem(ViscousEnvironment(rng.uniform(0.0, 10.0)))
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    builder.Connect(rig.state_port, environment.end_effector_state_port)
     port = rig.connect_human_forces(builder, patient.get_output_port(), environment.force_port)
     assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
     logs = {
-        "plant": LogVectorOutput(rig.plant.get_state_output_port(), builder, time_step),
+        "plant": LogVectorOutput(rig.plant_state_port, builder, time_step),
         "force": LogVectorOutput(port, builder, time_step),
         "patient": LogVectorOutput(patient.get_output_port(), builder, time_step),
         "tank": LogVectorOutput(assistance.velocity.tank_level_port, builder, time_step),
         "fault": LogVectorOutput(assistance.reading.fault_port, builder, time_step),
-        "state": LogVectorOutput(rig.end_effector.state_port, builder, time_step),
+        "state": LogVectorOutput(rig.state_port, builder, time_step),
         "monitor": LogVectorOutput(assistance.monitor.energy_port, builder, time_step),
         "command": LogVectorOutput(assistance.command.torque_port, builder, time_step),
         "potential_force": LogVectorOutput(assistance.potential.force_port, builder, time_step),
@@ -196,7 +196,7 @@ def time_indexed_case(
     )
     path = gmr.mean(np.linspace(*time_range, 100))
     patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
-    builder.Connect(rig.end_effector.state_port, patient.state_port)
+    builder.Connect(rig.state_port, patient.state_port)
     rig.connect_human_forces(builder, patient.get_output_port())
     if controller == "tnvic":
         assistance = rig.add_tnvic_assistance(
@@ -211,7 +211,7 @@ def time_indexed_case(
             ImpedanceParameters.table_3_1("T<N", 2.0),
         )
     step = config.simulation.time_step
-    state = LogVectorOutput(rig.end_effector.state_port, builder, step)
+    state = LogVectorOutput(rig.state_port, builder, step)
     force = LogVectorOutput(patient.get_output_port(), builder, step)
     desired = LogVectorOutput(assistance.impedance.GetOutputPort("desired_state"), builder, step)
     start = path[0] if kind != "far_start" else path[0] + np.array([0.0, 0.08])

@@ -80,7 +80,7 @@ def _alternately_as_alone(diagram, contexts):
 def test_two_contexts_stepped_alternately_match_separate_runs(simulate):
     diagram, start = _diagram_and_start(simulate)
     other = start.Clone()
-    plant = diagram.GetSubsystemByName("plant")
+    plant = diagram.GetSubsystemByName("station").GetSubsystemByName("plant")
     plant_context = plant.GetMyMutableContextFromRoot(other)
     # The second run starts elsewhere: the plant's first joint turned by 0.05 rad.
     plant.SetPositions(plant_context, plant.GetPositions(plant_context) + [0.05, 0.0])

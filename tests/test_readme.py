@@ -46,3 +46,24 @@ def test_readme_python_example_runs_on_an_own_robot(tmp_path):
     (imported,) = re.findall(r"`(from lfd_drake\.robots import RobotDescription)`", text)
     shutil.copy(README.parent / "tests" / "table_arm.urdf", tmp_path / "my_arm.urdf")
     run_example(tmp_path, f"{imported}\n" + python_example().replace(shipped, own))
+
+
+def test_readme_station_example_runs_on_an_own_robot(tmp_path):
+    """The second block: the station's exported ports alone, a spring pulling the passive
+    arm to its anchor."""
+    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    (example,) = [block for block in blocks if "Station.add_to" in block]
+    code = [
+        line
+        for line in example.splitlines()
+        if line.strip() and not line.startswith(("from ", "import "))
+    ]
+    assert len(code) < 20
+    shutil.copy(README.parent / "tests" / "table_arm.urdf", tmp_path / "my_arm.urdf")
+    (tmp_path / "example.py").write_text(example)
+    done = subprocess.run(
+        [sys.executable, "example.py"], capture_output=True, text=True, timeout=300, cwd=tmp_path
+    )
+    assert done.returncode == 0, done.stderr
+    position = [float(v) for v in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", done.stdout)]
+    assert abs(position[0] - 0.05) < 1e-3 and abs(position[1] + 0.02) < 1e-3

@@ -78,6 +78,8 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("simulation.simulator_config.accuracy", positive(1.0)),
     ("simulation.simulator_config.start_time", Range(0.0, 0.0, "s")),  # trials start at 0
     ("simulation.simulator_config.target_realtime_rate", non_negative(1e3)),
+    ("simulation.visualization_config.publish_period", Range(1e-3, 10.0, "s")),
+    ("simulation.visualization_config.initial_proximity_alpha", Range(0.0, 1.0)),
     ("simulation.trial_duration", positive(MAX_DURATION, "s")),
     ("transparency.duration", positive(MAX_DURATION, "s")),
     ("demonstrations", Range(1, 50)),

@@ -244,13 +244,13 @@ def transparency(config: Ch3Config) -> dict:
     wall = builder.AddNamedSystem(
         "wall", StiffWall((1.0, 0.0), test.wall_x, test.wall_stiffness, test.wall_damping)
     )
-    builder.Connect(rig.slave_state.state_port, wall.end_effector_state_port)
+    builder.Connect(rig.slave_state_port, wall.end_effector_state_port)
     rig.acts_on_slave(builder, wall.force_port)
     rig.finish_human_forces(builder)
     reflection = rig.reflect_to_master(builder, wall.force_port, limit)
     logs = {
-        "master": LogVectorOutput(rig.master_state.state_port, builder, sim.time_step),
-        "slave": LogVectorOutput(rig.slave_state.state_port, builder, sim.time_step),
+        "master": LogVectorOutput(rig.master_state_port, builder, sim.time_step),
+        "slave": LogVectorOutput(rig.slave_state_port, builder, sim.time_step),
         "wall": LogVectorOutput(wall.force_port, builder, sim.time_step),
         "reflected": LogVectorOutput(reflection.master_force_port, builder, sim.time_step),
     }

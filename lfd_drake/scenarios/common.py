@@ -12,14 +12,15 @@ import numpy as np
 from numpy.typing import NDArray
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
+from pydrake.visualization import VisualizationConfig
 
 from lfd_drake.files.atomic import write_atomically, write_bytes_atomically, write_json
 from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.results import RunResult
-from lfd_drake.scenarios.config import drake_config_copy, drake_config_fields
+from lfd_drake.scenarios.config import drake_config_copy, drake_config_plain, is_drake_struct
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
-from lfd_drake.scenarios.visualization import TrialVisualizer
+from lfd_drake.scenarios.visualization import TrialVisualizer, default_visualization_config
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
 
@@ -36,14 +37,17 @@ class SimulationConfig:
     ``plant_config`` (``MultibodyPlantConfig``: its ``time_step`` is the step of the discrete
     plant and of every controller, 1 kHz as on the hardware) and ``simulator_config``
     (``SimulatorConfig``: the ``integration_scheme`` and ``max_step_size`` for the continuous
-    states — PID integrals, the energy tank), with the trial's length. Fields a block leaves
-    out keep this project's defaults (explicit Euler at 1 ms, no publish every step)."""
+    states — PID integrals, the energy tank) and ``visualization_config``
+    (``VisualizationConfig``: what Meshcat shows when a run is visualized), with the trial's
+    length. Fields a block leaves out keep this project's defaults (explicit Euler at 1 ms, no
+    publish every step; the illustration alone at 30 Hz)."""
 
     trial_duration: float = 14.0
     plant_config: MultibodyPlantConfig = field(
         default_factory=lambda: MultibodyPlantConfig(time_step=1e-3)
     )
     simulator_config: SimulatorConfig = field(default_factory=_default_simulator_config)
+    visualization_config: VisualizationConfig = field(default_factory=default_visualization_config)
 
     MOVED_KEYS = {  # earlier spellings, for the error that names the new key
         "time_step": "plant_config.time_step",
@@ -73,11 +77,8 @@ class SimulationConfig:
         return replace(self, plant_config=plant, simulator_config=simulator)
 
     def _key(self) -> tuple:
-        return (
-            self.trial_duration,
-            tuple(drake_config_fields(self.plant_config).items()),
-            tuple(drake_config_fields(self.simulator_config).items()),
-        )
+        blocks = (self.plant_config, self.simulator_config, self.visualization_config)
+        return (self.trial_duration, *(repr(drake_config_plain(block)) for block in blocks))
 
     def __eq__(self, other) -> bool:
         return isinstance(other, SimulationConfig) and self._key() == other._key()
@@ -88,7 +89,8 @@ class SimulationConfig:
     def __repr__(self) -> str:
         return (
             f"SimulationConfig(trial_duration={self.trial_duration!r}, "
-            f"plant_config={self.plant_config!r}, simulator_config={self.simulator_config!r})"
+            f"plant_config={self.plant_config!r}, simulator_config={self.simulator_config!r}, "
+            f"visualization_config={self.visualization_config!r})"
         )
 
 
@@ -332,7 +334,9 @@ def run_and_write_experiment(
     """``run(config, …)`` with a Meshcat visualizer when given one, then :func:`write_run` with
     ``write_figures(result, config, out_dir)``; returns (the run's result, the summary)."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    visualizer = TrialVisualizer(meshcat, realtime_rate) if meshcat is not None else None
+    visualizer = None
+    if meshcat is not None:
+        visualizer = TrialVisualizer(meshcat, realtime_rate, config.simulation.visualization_config)
     result = run(config, visualizer=visualizer, progress=progress, model=model, options=options)
     if options.logs:
         write_logs(out_dir / "logs", result.logs)
@@ -371,8 +375,8 @@ def write_logs(folder: Path, logs: dict[str, TrialLog]) -> None:
 def _yaml_spelling(value):
     """``value`` with each non-finite number as the experiment file spells it (``.nan``,
     ``.inf``, ``-.inf``): a fault campaign's values, kept in strict JSON."""
-    if isinstance(value, MultibodyPlantConfig | SimulatorConfig):
-        return _yaml_spelling(drake_config_fields(value))
+    if is_drake_struct(type(value)):
+        return _yaml_spelling(drake_config_plain(value))
     if isinstance(value, dict):
         return {key: _yaml_spelling(item) for key, item in value.items()}
     if isinstance(value, list | tuple):

@@ -16,6 +16,7 @@ import typing
 from pathlib import Path
 from typing import Any, TypeVar
 
+import numpy as np
 import yaml
 
 from lfd_drake.files.demonstrations import is_number
@@ -184,8 +185,24 @@ def drake_config_fields(config) -> dict:
 
 
 def drake_config_copy(config):
-    """A new Drake config struct with ``config``'s values (the structs are mutable)."""
-    return type(config)(**drake_config_fields(config))
+    """A new Drake config struct with ``config``'s values, nested structs copied too (the
+    structs are mutable)."""
+    copy = type(config)()
+    for name, value in drake_config_fields(config).items():
+        setattr(copy, name, drake_config_copy(value) if is_drake_struct(type(value)) else value)
+    return copy
+
+
+def drake_config_plain(config) -> dict:
+    """A Drake config struct as plain data (nested structs as mappings, arrays as lists), as
+    its YAML block spells it: for ``result.json`` and for comparing configurations."""
+
+    def plain(value):
+        if is_drake_struct(type(value)):
+            return drake_config_plain(value)
+        return value.tolist() if hasattr(value, "tolist") else value
+
+    return {name: plain(value) for name, value in drake_config_fields(config).items()}
 
 
 def _drake_struct(schema: type, data: Any, where: str, default=None):
@@ -205,7 +222,15 @@ def _drake_struct(schema: type, data: Any, where: str, default=None):
         )
     built = schema() if default is None else drake_config_copy(default)
     for name, value in data.items():
-        setattr(built, name, _convert(types_[name], value, _join(where, name)))
+        key, hint = _join(where, name), types_[name]
+        if is_drake_struct(hint):  # a nested struct (an Rgba colour: {rgba: [r, g, b, a]})
+            value = _drake_struct(hint, value, key, getattr(built, name))
+        else:
+            value = _convert(hint, value, key)
+        try:
+            setattr(built, name, value)
+        except (ValueError, TypeError, RuntimeError) as error:  # Drake's own check of it
+            raise ConfigError(f"{key}: {error}") from None
     return built
 
 
@@ -258,4 +283,8 @@ def _convert(hint: Any, value: Any, where: str) -> Any:
         if not isinstance(value, str):
             raise ConfigError(f"{where}: expected a string, got {short(value)}")
         return value
+    if hint is np.ndarray:  # a Drake struct's vector field
+        if not isinstance(value, list | tuple):
+            raise ConfigError(f"{where}: expected a list of numbers, got {short(value)}")
+        return np.array([_convert(float, v, f"{where}[{i}]") for i, v in enumerate(value)])
     raise TypeError(f"{where}: unsupported field type {hint!r}")

@@ -56,7 +56,7 @@ def add_field_assistance(
     field = bounded_field(potential_field, safety)
     measured = faulted_reading(
         builder,
-        rig.end_effector.state_port,
+        rig.state_port,
         faults,
         {"end_effector_position": slice(0, n), "end_effector_velocity": slice(n, 2 * n)},
         "end_effector_faults",
@@ -89,8 +89,8 @@ def add_field_assistance(
             rig.time_step,
         ),
     )
-    builder.Connect(rig.plant.get_state_output_port(), monitor.plant_state_port)
-    builder.Connect(rig.end_effector.kinematics_port, monitor.kinematics_port)
+    builder.Connect(rig.plant_state_port, monitor.plant_state_port)
+    builder.Connect(rig.kinematics_port, monitor.kinematics_port)
     builder.Connect(port_force, monitor.port_force_port)
     builder.Connect(velocity.tank_level_port, monitor.tank_level_port)
     builder.Connect(potential.field_port, monitor.field_port)

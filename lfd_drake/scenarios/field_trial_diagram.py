@@ -33,11 +33,11 @@ def patient_ports(config, builder, rig, phase: float = 0.0) -> tuple[list, Tremo
     a Context parameter: :func:`tremor`); returns their force ports and the tremor system."""
     p = config.patient
     springs = builder.AddNamedSystem("patient", SpringArrayPatient(p.springs, p.arm_damping))
-    builder.Connect(rig.end_effector.state_port, springs.end_effector_state_port)
+    builder.Connect(rig.state_port, springs.end_effector_state_port)
     ports, tremor_system = [springs.force_port], None
     if p.tremor.amplitude > 0.0:
         tremor_system = builder.AddNamedSystem("tremor", TremorForce(tremor(config, phase)))
-        builder.Connect(rig.end_effector.state_port, tremor_system.end_effector_state_port)
+        builder.Connect(rig.state_port, tremor_system.end_effector_state_port)
         ports.append(tremor_system.force_port)
     return ports, tremor_system
 
@@ -75,7 +75,7 @@ def add_environment(builder, rig, damping: EnvironmentDamping):
     environment = builder.AddNamedSystem(
         "environment", ViscousEnvironment(damping.damping, 2, damping.section_2)
     )
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    builder.Connect(rig.state_port, environment.end_effector_state_port)
     return environment
 
 
@@ -113,6 +113,7 @@ class AssistanceDiagram:
             friction=config.friction,
             robot=config.robot,
             plant_config=sim.plant_config,
+            visualizer=visualizer,
         )
         tremor_system = None
         if patient_forces is None:
@@ -135,7 +136,7 @@ class AssistanceDiagram:
             config.faults,
         )
         logged = {
-            "state": rig.end_effector.state_port,
+            "state": rig.state_port,
             "patient_force": patient_total,
             "environment_force": environment.force_port,
             "energy": assistance.monitor.energy_port,
@@ -152,7 +153,7 @@ class AssistanceDiagram:
             "fault_command": assistance.command.fault_port,
         }
         if rig.friction is not None:
-            logged["friction_power"] = rig.friction.power_port
+            logged["friction_power"] = rig.station.output("friction_power")
         loggers = {k: LogVectorOutput(port, builder, sim.time_step) for k, port in logged.items()}
         wire = None
         if config.wire_loop_radius is not None:
@@ -160,9 +161,7 @@ class AssistanceDiagram:
                 "wire_loop",
                 WireLoopMonitor(fields.resampled.positions, config.wire_loop_radius, sim.time_step),
             )
-            builder.Connect(rig.end_effector.state_port, wire.end_effector_state_port)
-        if visualizer is not None:
-            visualizer.add_to(builder, rig.scene_graph)
+            builder.Connect(rig.state_port, wire.end_effector_state_port)
         return cls(builder.Build(), rig, assistance, environment, tremor_system, wire, loggers)
 
     def simulator(self, config, trial, fields, potential, tank, rng: np.random.Generator):

@@ -1,25 +1,26 @@
 """The chapter 4 trials' Diagrams, one per trial kind, built once and run per trial by Context
 (:mod:`~lfd_drake.scenarios.kept_diagrams`).
 
-Kinds: ``patient_alone`` (passive robot), ``demonstration`` (patient and therapist on a
-passive robot), ``assisted`` (TENS patient, TNVIC) and ``worst_case`` (constant T–N force,
-TNVIC). Each trial writes into a fresh Context what is its own: the patient's law (its
-tremor frequency and phase drawn from the trial's generator), the therapist's reference,
-the worst-case force, the learned GMR target, the TNVIC's parameters and the start. What
-shapes a Diagram — the kind, the robot, the step, the controller's gains and limits, the
-covariance method, the injected faults — is its key (:func:`kind_of`).
+Kinds (:class:`GapTrialKind`): ``patient_alone`` (passive robot), ``demonstration`` (patient
+and therapist on a passive robot), ``assisted`` (TENS patient, TNVIC) and ``worst_case``
+(constant T–N force, TNVIC). Each trial writes into a fresh Context what is its own: the
+patient's law (its tremor frequency and phase drawn from the trial's generator), the
+therapist's reference, the worst-case force, the learned GMR target, the TNVIC's parameters
+and the start. What shapes a Diagram — the kind, the robot, the step, the controller's gains
+and limits, the covariance method, the injected faults — is its key (:func:`kind_of`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.scenarios.common import therapist_arguments
-from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key, trial_kind
 from lfd_drake.scenarios.quanser_rig import QuanserRig, TnvicAssistance
 from lfd_drake.scenarios.visualization import draw_gap_game
 from lfd_drake.systems.fault_injection import faulted_reading
@@ -32,7 +33,17 @@ from lfd_drake.systems.humans import (
 )
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
 
-KINDS = ("patient_alone", "demonstration", "assisted", "worst_case")
+
+class GapTrialKind(StrEnum):
+    """What a chapter 4 trial is: it shapes the trial's Diagram."""
+
+    PATIENT_ALONE = "patient_alone"  # the TENS patient on the passive robot
+    DEMONSTRATION = "demonstration"  # the patient and the therapist on the passive robot
+    ASSISTED = "assisted"  # the TENS patient (or its recorded forces), TNVIC
+    WORST_CASE = "worst_case"  # a constant T–N force, TNVIC
+
+
+KINDS = tuple(GapTrialKind)
 KEPT = KeptDiagrams()  # per process
 
 
@@ -66,7 +77,7 @@ def tens_patient_arguments(config, rng: np.random.Generator | None) -> dict:
 class GapTrialDiagram:
     """A chapter 4 trial's Diagram and the systems a trial writes into or reads from."""
 
-    kind: str
+    kind: GapTrialKind
     diagram: object
     rig: QuanserRig
     patient: object
@@ -78,7 +89,7 @@ class GapTrialDiagram:
     def build(
         cls,
         config,
-        kind: str,
+        kind: GapTrialKind | str,
         reference=None,
         gmr_source=None,
         worst_case_force_tn=None,
@@ -87,35 +98,38 @@ class GapTrialDiagram:
     ) -> GapTrialDiagram:
         """Build the Diagram of ``kind`` (its defaults from these arguments; every trial
         sets its own); recorded ``patient_forces`` replace the TENS patient of a trial."""
-        if kind not in KINDS:
-            raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+        kind = trial_kind(GapTrialKind, kind)
         sim = config.simulation
         builder = DiagramBuilder()
         rig = QuanserRig.add_to(
-            builder, sim.time_step, robot=config.robot, plant_config=sim.plant_config
+            builder,
+            sim.time_step,
+            robot=config.robot,
+            plant_config=sim.plant_config,
+            visualizer=visualizer,
         )
-        if kind == "worst_case":
+        if kind == GapTrialKind.WORST_CASE:
             patient = builder.AddNamedSystem("patient", WorstCasePatient(worst_case_force_tn))
             patient_force = patient.force_port
-        elif kind == "assisted" and patient_forces is not None:
+        elif kind == GapTrialKind.ASSISTED and patient_forces is not None:
             patient = builder.AddNamedSystem("patient", recorded_patient(*patient_forces))
             patient_force = patient.get_output_port()
         else:
             patient = builder.AddNamedSystem(
                 "patient", TensPatient(**tens_patient_arguments(config, None))
             )
-            builder.Connect(rig.end_effector.state_port, patient.end_effector_state_port)
+            builder.Connect(rig.state_port, patient.end_effector_state_port)
             patient_force = patient.force_port
         loggers = {
-            "state": LogVectorOutput(rig.end_effector.state_port, builder, sim.time_step),
+            "state": LogVectorOutput(rig.state_port, builder, sim.time_step),
             "patient_force": LogVectorOutput(patient_force, builder, sim.time_step),
         }
         therapist = None
-        if kind == "demonstration":
+        if kind == GapTrialKind.DEMONSTRATION:
             therapist = builder.AddNamedSystem(
                 "therapist", Therapist(*therapist_arguments(config.therapist, reference))
             )
-            builder.Connect(rig.end_effector.state_port, therapist.end_effector_state_port)
+            builder.Connect(rig.state_port, therapist.end_effector_state_port)
             rig.connect_human_forces(builder, patient_force, therapist.force_port)
             loggers["therapist_force"] = LogVectorOutput(
                 therapist.force_port, builder, sim.time_step
@@ -123,17 +137,15 @@ class GapTrialDiagram:
         else:
             rig.connect_human_forces(builder, patient_force)
         assistance = None
-        if kind in ("assisted", "worst_case"):
+        if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE):
             assistance = _add_assistance(builder, rig, config, gmr_source, patient_force, loggers)
-            if kind == "worst_case":
+            if kind == GapTrialKind.WORST_CASE:
                 builder.Connect(assistance.source.GetOutputPort("frame"), patient.frame_port)
         else:
             rig.make_passive(builder)
         if visualizer is not None:
             game = config.game.game()
-            visualizer.add_to(
-                builder,
-                rig.scene_graph,
+            visualizer.draw(
                 lambda meshcat: draw_gap_game(meshcat, game, config.patient.wrong_goal),
             )
         return cls(kind, builder.Build(), rig, patient, therapist, assistance, loggers)
@@ -150,7 +162,7 @@ class GapTrialDiagram:
         def own(system):
             return system.GetMyMutableContextFromRoot(root)
 
-        if self.kind == "worst_case":
+        if self.kind == GapTrialKind.WORST_CASE:
             self.patient.set_force(own(self.patient), worst_case_force_tn)
         elif isinstance(self.patient, TensPatient):
             self.patient.set_human(own(self.patient), **tens_patient_arguments(config, rng))
@@ -196,13 +208,14 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
     return assistance
 
 
-def kind_of(config, kind: str) -> str:
+def kind_of(config, kind: GapTrialKind | str) -> str:
     """What shapes a chapter 4 trial's Diagram (everything else is in its Context)."""
-    faults = config.faults if kind in ("assisted", "worst_case") else ()
-    return kind_key(config, kind, config.controller, config.learning.covariance, faults)
+    kind = trial_kind(GapTrialKind, kind)
+    faults = config.faults if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE) else ()
+    return kind_key(config, kind.value, config.controller, config.learning.covariance, faults)
 
 
-def gap_trial_diagram(config, kind: str, **defaults) -> GapTrialDiagram:
+def gap_trial_diagram(config, kind: GapTrialKind | str, **defaults) -> GapTrialDiagram:
     """The Diagram of ``kind`` for ``config``, built on first use (with ``defaults``: see
     :meth:`GapTrialDiagram.build`) and kept."""
     return KEPT.get(kind_of(config, kind), lambda: GapTrialDiagram.build(config, kind, **defaults))

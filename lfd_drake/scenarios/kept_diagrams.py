@@ -10,10 +10,21 @@ the Diagram; a kind not seen before is built on first use.
 from __future__ import annotations
 
 from collections.abc import Callable
+from enum import StrEnum
 from typing import Any
 
 from lfd_drake.scenarios.config import drake_config_fields
 from lfd_drake.scenarios.visualization import advance
+
+
+def trial_kind(kinds: type[StrEnum], kind) -> StrEnum:
+    """``kind`` (a member or its value) as a member of ``kinds``; a ``ValueError`` naming
+    the known kinds otherwise."""
+    try:
+        return kinds(kind)
+    except ValueError:
+        known = ", ".join(repr(k.value) for k in kinds)
+        raise ValueError(f"kind must be one of {known}, got {kind!r}") from None
 
 
 def kind_key(config, *shaping) -> str:

@@ -12,12 +12,13 @@ method and frame rest fraction, the injected faults — is its key (:func:`kind_
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.scenarios.common import therapist_arguments
-from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key, trial_kind
 from lfd_drake.scenarios.teleoperation_rig import TeleoperationRig
 from lfd_drake.scenarios.visualization import draw_pick_and_place
 from lfd_drake.systems.fault_injection import faulted_reading
@@ -27,12 +28,22 @@ from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
 from lfd_drake.systems.safety import ForceLimit, WorkspaceBox
 from lfd_drake.systems.tangential_normal_impedance import TangentialNormalImpedance
 
-KINDS = ("child_alone", "demonstration", "assisted")
+
+class PickAndPlaceKind(StrEnum):
+    """What a chapter 3 trial is: it shapes the trial's Diagram."""
+
+    CHILD_ALONE = "child_alone"  # the child on the passive master, the slave following
+    DEMONSTRATION = "demonstration"  # the therapist on the slave, force reflected (DFR)
+    ASSISTED = "assisted"  # the T–N impedance on the master
+
+
+KINDS = tuple(PickAndPlaceKind)
 KEPT = KeptDiagrams()  # per process
 
 
-def teleoperation_rig(builder, config, limit: ForceLimit) -> TeleoperationRig:
-    """The master (the experiment's robot, or the Quanser) and the Phantom in one plant."""
+def teleoperation_rig(builder, config, limit: ForceLimit, visualizer=None) -> TeleoperationRig:
+    """The master (the experiment's robot, or the Quanser) and the Phantom in one plant
+    (shown by ``visualizer`` when given)."""
     teleop = config.teleoperation
     return TeleoperationRig.add_to(
         builder,
@@ -43,6 +54,7 @@ def teleoperation_rig(builder, config, limit: ForceLimit) -> TeleoperationRig:
         config.simulation.time_step,
         master=config.robot,
         plant_config=config.simulation.plant_config,
+        visualizer=visualizer,
     )
 
 
@@ -50,7 +62,7 @@ def teleoperation_rig(builder, config, limit: ForceLimit) -> TeleoperationRig:
 class PickAndPlaceDiagram:
     """A chapter 3 trial's Diagram and the systems a trial writes into or reads from."""
 
-    kind: str
+    kind: PickAndPlaceKind
     diagram: object
     rig: TeleoperationRig
     therapist: Therapist | None
@@ -61,32 +73,37 @@ class PickAndPlaceDiagram:
 
     @classmethod
     def build(
-        cls, config, kind: str, reference=None, gmr_source=None, impedance=None, visualizer=None
+        cls,
+        config,
+        kind: PickAndPlaceKind | str,
+        reference=None,
+        gmr_source=None,
+        impedance=None,
+        visualizer=None,
     ) -> PickAndPlaceDiagram:
         """Build the Diagram of ``kind`` (its defaults from these arguments; every trial
         sets its own)."""
-        if kind not in KINDS:
-            raise ValueError(f"kind must be one of {KINDS}, got {kind!r}")
+        kind = trial_kind(PickAndPlaceKind, kind)
         sim, teleop = config.simulation, config.teleoperation
         limit = ForceLimit(teleop.max_force)
         builder = DiagramBuilder()
-        rig = teleoperation_rig(builder, config, limit)
+        rig = teleoperation_rig(builder, config, limit, visualizer)
         child = builder.AddNamedSystem(
             "child", SpringArrayPatient(config.child.springs, config.child.arm_damping)
         )
-        builder.Connect(rig.master_state.state_port, child.end_effector_state_port)
+        builder.Connect(rig.master_state_port, child.end_effector_state_port)
         rig.child_acts_on_master(builder, child.force_port)
         loggers = {
-            "master": LogVectorOutput(rig.master_state.state_port, builder, sim.time_step),
-            "slave": LogVectorOutput(rig.slave_state.state_port, builder, sim.time_step),
+            "master": LogVectorOutput(rig.master_state_port, builder, sim.time_step),
+            "slave": LogVectorOutput(rig.slave_state_port, builder, sim.time_step),
             "child_force": LogVectorOutput(child.force_port, builder, sim.time_step),
         }
         therapist = source = impedance_system = None
-        if kind == "demonstration":
+        if kind == PickAndPlaceKind.DEMONSTRATION:
             therapist = builder.AddNamedSystem(
                 "therapist", Therapist(*therapist_arguments(config.therapist, reference))
             )
-            builder.Connect(rig.slave_state.state_port, therapist.end_effector_state_port)
+            builder.Connect(rig.slave_state_port, therapist.end_effector_state_port)
             rig.acts_on_slave(builder, therapist.force_port)
             reflection = rig.reflect_to_master(builder, therapist.force_port, limit)
             loggers["therapist_force"] = LogVectorOutput(
@@ -96,7 +113,7 @@ class PickAndPlaceDiagram:
                 reflection.master_force_port, builder, sim.time_step
             )
             loggers["fault"] = LogVectorOutput(reflection.fault_port, builder, sim.time_step)
-        elif kind == "assisted":
+        elif kind == PickAndPlaceKind.ASSISTED:
             gmr, time_range = gmr_source
             source = builder.AddNamedSystem(
                 "gmr_source",
@@ -144,11 +161,9 @@ class PickAndPlaceDiagram:
                 sim.time_step,
             ),
         )
-        builder.Connect(rig.slave_state.state_port, monitor.slave_state_port)
+        builder.Connect(rig.slave_state_port, monitor.slave_state_port)
         if visualizer is not None:
-            visualizer.add_to(
-                builder,
-                rig.scene_graph,
+            visualizer.draw(
                 lambda meshcat: draw_pick_and_place(
                     meshcat, (game.box_a, game.box_b), game.box_half_size, teleop.plane_height
                 ),
@@ -162,7 +177,7 @@ class PickAndPlaceDiagram:
         trial's therapist reference, GMR target and impedance set written into the Context."""
         master_start = (
             gmr_source[0].mean(gmr_source[1][0])
-            if self.kind == "assisted"
+            if self.kind == PickAndPlaceKind.ASSISTED
             else config.master_point(config.game.box_a)
         )
         simulator = self.rig.simulator(
@@ -184,21 +199,22 @@ class PickAndPlaceDiagram:
         return simulator
 
 
-def kind_of(config, kind: str) -> str:
+def kind_of(config, kind: PickAndPlaceKind | str) -> str:
     """What shapes a chapter 3 trial's Diagram (everything else is in its Context)."""
+    kind = trial_kind(PickAndPlaceKind, kind)
     return kind_key(
         config,
-        kind,
+        kind.value,
         config.teleoperation,
         config.child,
         config.game,
         config.learning.covariance,
         config.table_3_1.frame_rest_fraction,
-        config.faults if kind == "assisted" else (),
+        config.faults if kind == PickAndPlaceKind.ASSISTED else (),
     )
 
 
-def pick_and_place_diagram(config, kind: str, **defaults) -> PickAndPlaceDiagram:
+def pick_and_place_diagram(config, kind: PickAndPlaceKind | str, **defaults) -> PickAndPlaceDiagram:
     """The Diagram of ``kind`` for ``config``, built on first use (with ``defaults``: see
     :meth:`PickAndPlaceDiagram.build`) and kept."""
     return KEPT.get(

@@ -52,13 +52,14 @@ class ImpedanceAssistance:
 
 @dataclass
 class QuanserRig:
-    plant: object
-    scene_graph: object
+    """The robot's :class:`Station` and, as attributes, what a trial connects to: the
+    end-effector ``state_port`` [x; ẋ] and ``kinematics_port``, the ``plant_state_port``,
+    the humans' ``human_force_port`` (task-space force in) and the ``actuation_port``."""
+
+    station: Station
     robot: EndEffectorRobot
     end_effector: EndEffectorState
-    human_torque: CartesianForceToJointTorque
     time_step: float
-    friction: JointFriction | None = None
 
     @classmethod
     def add_to(
@@ -69,6 +70,7 @@ class QuanserRig:
         friction: FrictionParameters | None = None,
         robot: RobotDescription | None = None,
         plant_config: MultibodyPlantConfig | None = None,
+        visualizer=None,
     ) -> QuanserRig:
         """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
 
@@ -76,13 +78,14 @@ class QuanserRig:
         periodic update at t_k reads the plant state x_k that the step from t_k starts from,
         and the continuous states integrated over [t_k, t_k+1] see x_k+1: the phase the energy
         bookkeeping of the chapter 5 loop is written in. With ``friction``, a JointFriction
-        system's torque is added to the humans' (the f(ẋ) of (5.1)); its ``power`` port is
-        the rig's ``friction`` system's. With ``robot``, that robot replaces the Quanser: a
-        welded planar robot moving its end-effector in the world x–y plane, one actuator per
+        system's torque is added to the humans' (the f(ẋ) of (5.1)); its power is the
+        station's ``friction_power`` output. With ``robot``, that robot replaces the Quanser:
+        a welded planar robot moving its end-effector in the world x–y plane, one actuator per
         joint. With ``plant_config`` (Drake's ``MultibodyPlantConfig``, as an experiment's
         ``simulation.plant_config`` gives it) the plant is configured by it, its ``time_step``
         in place of ``time_step``; ``sampled_output_ports``, when given, overrides its
-        ``use_sampled_output_ports``."""
+        ``use_sampled_output_ports``. With ``visualizer`` (a ``TrialVisualizer``), the trial
+        is shown in Meshcat."""
         station = Station.add_to(
             builder,
             {"robot": robot or QUANSER},
@@ -90,35 +93,49 @@ class QuanserRig:
             plant_config,
             sampled_output_ports,
             state_names={"robot": "end_effector"},
+            friction=friction,
+            visualizer=visualizer,
         )
-        plant, scene_graph, time_step = station.plant, station.scene_graph, station.time_step
-        robot, end_effector = station.robots["robot"], station.end_effector["robot"]
-        kinematics = end_effector.kinematics  # the frame every adapter uses
-        human_torque = builder.AddNamedSystem(
-            "human_torque",
-            CartesianForceToJointTorque(
-                plant, robot.end_effector, limit=None, kinematics=kinematics, shared_kinematics=True
-            ),
+        return cls(
+            station, station.robots["robot"], station.end_effector["robot"], station.time_step
         )
-        builder.Connect(plant.get_state_output_port(), human_torque.plant_state_port)
-        builder.Connect(end_effector.kinematics_port, human_torque.kinematics_port)
-        joint_friction = None
-        if friction is None:
-            builder.Connect(
-                human_torque.torque_port, plant.get_applied_generalized_force_input_port()
-            )
-        else:
-            joint_friction = builder.AddNamedSystem(
-                "joint_friction", JointFriction.for_plant(plant, friction)
-            )
-            builder.Connect(plant.get_state_output_port(), joint_friction.plant_state_port)
-            torques = builder.AddNamedSystem("applied_torques", Adder(2, plant.num_velocities()))
-            builder.Connect(human_torque.torque_port, torques.get_input_port(0))
-            builder.Connect(joint_friction.torque_port, torques.get_input_port(1))
-            builder.Connect(
-                torques.get_output_port(), plant.get_applied_generalized_force_input_port()
-            )
-        return cls(plant, scene_graph, robot, end_effector, human_torque, time_step, joint_friction)
+
+    @property
+    def plant(self):
+        return self.station.plant
+
+    @property
+    def scene_graph(self):
+        return self.station.scene_graph
+
+    @property
+    def friction(self) -> JointFriction | None:
+        return self.station.friction
+
+    @property
+    def state_port(self):
+        return self.station.output("robot.end_effector_state")
+
+    @property
+    def kinematics_port(self):
+        return self.station.output("robot.end_effector_kinematics")
+
+    @property
+    def plant_state_port(self):
+        return self.station.output("plant_state")
+
+    @property
+    def query_object_port(self):
+        """SceneGraph's query object, for a visualizer."""
+        return self.station.output("query_object")
+
+    @property
+    def human_force_port(self):
+        return self.station.input("robot.applied_force")
+
+    @property
+    def actuation_port(self):
+        return self.station.input("robot.actuation")
 
     @property
     def kinematics(self) -> FrameKinematics:
@@ -128,14 +145,7 @@ class QuanserRig:
     def connect_human_forces(self, builder, *force_ports):
         """Apply the sum of the humans' (and environment's) forces (world, N) to the
         end-effector; return the port carrying that sum."""
-        if len(force_ports) == 1:
-            builder.Connect(force_ports[0], self.human_torque.force_port)
-            return force_ports[0]
-        total = builder.AddNamedSystem("human_forces", Adder(len(force_ports), 2))
-        for i, port in enumerate(force_ports):
-            builder.Connect(port, total.get_input_port(i))
-        builder.Connect(total.get_output_port(), self.human_torque.force_port)
-        return total.get_output_port()
+        return sum_forces(builder, "human_forces", force_ports, self.human_force_port)
 
     def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
         """The controller's task-space force, clamped, as actuation (τ = Jᵀ F)."""
@@ -149,10 +159,10 @@ class QuanserRig:
                 shared_kinematics=True,
             ),
         )
-        builder.Connect(self.plant.get_state_output_port(), command.plant_state_port)
-        builder.Connect(self.end_effector.kinematics_port, command.kinematics_port)
+        builder.Connect(self.plant_state_port, command.plant_state_port)
+        builder.Connect(self.kinematics_port, command.kinematics_port)
         builder.Connect(force_port, command.force_port)
-        builder.Connect(command.torque_port, self.plant.get_actuation_input_port())
+        builder.Connect(command.torque_port, self.actuation_port)
         return command
 
     def make_passive(self, builder) -> None:
@@ -160,7 +170,7 @@ class QuanserRig:
         zero = builder.AddNamedSystem(
             "passive", ConstantVectorSource(np.zeros(self.plant.num_actuators()))
         )
-        builder.Connect(zero.get_output_port(), self.plant.get_actuation_input_port())
+        builder.Connect(zero.get_output_port(), self.actuation_port)
 
     def add_tnvic_assistance(
         self,
@@ -226,14 +236,12 @@ class QuanserRig:
                 end_effector_inputs=True,
             ),
         )
-        builder.Connect(self.end_effector.state_port, controller.GetInputPort("end_effector_state"))
-        builder.Connect(self.end_effector.kinematics_port, controller.GetInputPort("kinematics"))
+        builder.Connect(self.state_port, controller.GetInputPort("end_effector_state"))
+        builder.Connect(self.kinematics_port, controller.GetInputPort("kinematics"))
         builder.Connect(
             impedance.GetOutputPort("desired_state"), controller.GetInputPort("desired_state")
         )
-        builder.Connect(
-            controller.GetOutputPort("actuation"), self.plant.get_actuation_input_port()
-        )
+        builder.Connect(controller.GetOutputPort("actuation"), self.actuation_port)
         return controller
 
     def simulator(self, diagram, start, integrator="explicit_euler", assistance=None) -> Simulator:
@@ -249,6 +257,19 @@ class QuanserRig:
             impedance = assistance.impedance
             impedance.set_initial_position(impedance.GetMyMutableContextFromRoot(context), start)
         return simulator
+
+
+def sum_forces(builder, name: str, force_ports, into):
+    """Connect the sum of ``force_ports`` (an Adder named ``name`` for more than one) into the
+    input port ``into``; return the port carrying that sum."""
+    if len(force_ports) == 1:
+        builder.Connect(force_ports[0], into)
+        return force_ports[0]
+    total = builder.AddNamedSystem(name, Adder(len(force_ports), into.size()))
+    for i, port in enumerate(force_ports):
+        builder.Connect(port, total.get_input_port(i))
+    builder.Connect(total.get_output_port(), into)
+    return total.get_output_port()
 
 
 def configured_simulator(diagram, time_step: float, integrator="explicit_euler") -> Simulator:

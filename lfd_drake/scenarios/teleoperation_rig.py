@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlantConfig
-from pydrake.systems.primitives import Adder, ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource
 
 from lfd_drake.robots import PHANTOM, QUANSER, EndEffectorRobot, RobotDescription
-from lfd_drake.scenarios.quanser_rig import configured_simulator
+from lfd_drake.scenarios.quanser_rig import configured_simulator, sum_forces
 from lfd_drake.scenarios.station import Station
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
@@ -23,15 +23,18 @@ SLAVE_AXES = (0, 1, 2)
 
 @dataclass
 class TeleoperationRig:
-    plant: object
-    scene_graph: object
+    """Both robots' :class:`Station` (robots ``master`` and ``slave``) and the link; the
+    ports a trial connects to are attributes (``master_state_port``, ``slave_state_port``,
+    ``plant_state_port``)."""
+
+    station: Station
     master: EndEffectorRobot  # the Quanser, or the experiment's robot
     slave: EndEffectorRobot  # the Phantom
     master_state: EndEffectorState  # [x; ẋ] of the master handle (4)
     slave_state: EndEffectorState  # [x; ẋ] of the slave stylus in its play plane (4)
     link: MasterToSlave
     time_step: float
-    _human_torques: list
+    _human_forces: dict
 
     @classmethod
     def add_to(
@@ -44,24 +47,28 @@ class TeleoperationRig:
         time_step: float = 1e-3,
         master: RobotDescription | None = None,
         plant_config: MultibodyPlantConfig | None = None,
+        visualizer=None,
     ) -> TeleoperationRig:
         """Both robots in one plant, and the slave tracking the master in its play plane
         (3.30). ``master``: the child's robot (the Quanser when not given), welded, one
         actuator per joint, its end-effector moving in the world x–y plane. ``plant_config``:
         Drake's ``MultibodyPlantConfig`` for the plant (its ``time_step`` in place of
-        ``time_step``)."""
+        ``time_step``). ``visualizer``: a ``TrialVisualizer`` to show the trial in Meshcat."""
         station = Station.add_to(
-            builder, {"master": master or QUANSER, "slave": PHANTOM}, time_step, plant_config
+            builder,
+            {"master": master or QUANSER, "slave": PHANTOM},
+            time_step,
+            plant_config,
+            visualizer=visualizer,
         )
-        plant, scene_graph, time_step = station.plant, station.scene_graph, station.time_step
         master, slave = station.robots["master"], station.robots["slave"]
         master_state, slave_state = station.end_effector["master"], station.end_effector["slave"]
         link = builder.AddNamedSystem("master_to_slave", MasterToSlave(offset, plane_height))
-        builder.Connect(master_state.state_port, link.master_state_port)
+        builder.Connect(station.output("master.end_effector_state"), link.master_state_port)
         slave_controller = builder.AddNamedSystem(
             "slave_controller",
             TaskSpacePositionController(
-                plant,
+                station.plant,
                 slave.end_effector,
                 slave_gains,
                 force_limit,
@@ -70,54 +77,67 @@ class TeleoperationRig:
                 gravity_compensation=True,
             ),
         )
-        builder.Connect(plant.get_state_output_port(), slave_controller.GetInputPort("plant_state"))
+        builder.Connect(station.output("plant_state"), slave_controller.GetInputPort("plant_state"))
         builder.Connect(
             link.slave_desired_state_port, slave_controller.GetInputPort("desired_state")
         )
         builder.Connect(
-            slave_controller.GetOutputPort("actuation"),
-            plant.get_actuation_input_port(slave.model),
+            slave_controller.GetOutputPort("actuation"), station.input("slave.actuation")
         )
+        forces = {"master": [], "slave": []}
         return cls(
-            plant, scene_graph, master, slave, master_state, slave_state, link, time_step, []
+            station, master, slave, master_state, slave_state, link, station.time_step, forces
         )
 
-    def _human_torque(self, builder, state, force_port):
-        torque = builder.AddSystem(
-            CartesianForceToJointTorque(
-                self.plant, state.kinematics.frame, limit=None, shared_kinematics=True
-            )
-        )
-        builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)
-        builder.Connect(state.kinematics_port, torque.kinematics_port)
-        builder.Connect(force_port, torque.force_port)
-        self._human_torques.append(torque.torque_port)
+    @property
+    def plant(self):
+        return self.station.plant
+
+    @property
+    def scene_graph(self):
+        return self.station.scene_graph
+
+    @property
+    def plant_state_port(self):
+        return self.station.output("plant_state")
+
+    @property
+    def query_object_port(self):
+        """SceneGraph's query object, for a visualizer."""
+        return self.station.output("query_object")
+
+    @property
+    def master_state_port(self):
+        return self.station.output("master.end_effector_state")
+
+    @property
+    def slave_state_port(self):
+        return self.station.output("slave.end_effector_state")
 
     def child_acts_on_master(self, builder, force_port) -> None:
-        self._human_torque(builder, self.master_state, force_port)
+        self._human_forces["master"].append(force_port)
 
     def acts_on_slave(self, builder, force_port) -> None:
         """A force in the slave's play plane (the therapist's, or the environment's)."""
-        self._human_torque(builder, self.slave_state, force_port)
+        self._human_forces["slave"].append(force_port)
 
     def finish_human_forces(self, builder) -> None:
-        """Sum every force added above into the plant's applied generalized force."""
-        nv = self.plant.num_velocities()
-        total = builder.AddNamedSystem("human_forces", Adder(len(self._human_torques), nv))
-        for i, port in enumerate(self._human_torques):
-            builder.Connect(port, total.get_input_port(i))
-        builder.Connect(
-            total.get_output_port(), self.plant.get_applied_generalized_force_input_port()
-        )
+        """Apply the forces added above, summed on each robot (none: zero)."""
+        for name, ports in self._human_forces.items():
+            into = self.station.input(f"{name}.applied_force")
+            if not ports:
+                zero = builder.AddNamedSystem(
+                    f"{name}_no_force", ConstantVectorSource(np.zeros(into.size()))
+                )
+                ports = [zero.get_output_port()]
+            sum_forces(builder, f"{name}_forces", ports, into)
 
     def master_passive(self, builder) -> None:
         zero = builder.AddNamedSystem(
             "master_passive",
             ConstantVectorSource(np.zeros(self.plant.num_actuators(self.master.model))),
         )
-        builder.Connect(
-            zero.get_output_port(), self.plant.get_actuation_input_port(self.master.model)
-        )
+        builder.Connect(zero.get_output_port(), self.station.input("master.actuation"))
 
     def reflect_to_master(self, builder, slave_force_port, limit: ForceLimit = ForceLimit()):
         """Direct force reflection (fig. 3.2): the force sensed at the slave, applied by the
@@ -134,10 +154,12 @@ class TeleoperationRig:
                 shared_kinematics=True,
             ),
         )
-        builder.Connect(self.plant.get_state_output_port(), torque.plant_state_port)
-        builder.Connect(self.master_state.kinematics_port, torque.kinematics_port)
+        builder.Connect(self.plant_state_port, torque.plant_state_port)
+        builder.Connect(
+            self.station.output("master.end_effector_kinematics"), torque.kinematics_port
+        )
         builder.Connect(reflection.master_force_port, torque.force_port)
-        builder.Connect(torque.torque_port, self.plant.get_actuation_input_port(self.master.model))
+        builder.Connect(torque.torque_port, self.station.input("master.actuation"))
         return reflection
 
     def master_position_control(self, builder, desired_state_port, gains, limit):
@@ -153,12 +175,14 @@ class TeleoperationRig:
                 end_effector_inputs=True,
             ),
         )
-        builder.Connect(self.master_state.state_port, controller.GetInputPort("end_effector_state"))
-        builder.Connect(self.master_state.kinematics_port, controller.GetInputPort("kinematics"))
+        builder.Connect(self.master_state_port, controller.GetInputPort("end_effector_state"))
+        builder.Connect(
+            self.station.output("master.end_effector_kinematics"),
+            controller.GetInputPort("kinematics"),
+        )
         builder.Connect(desired_state_port, controller.GetInputPort("desired_state"))
         builder.Connect(
-            controller.GetOutputPort("actuation"),
-            self.plant.get_actuation_input_port(self.master.model),
+            controller.GetOutputPort("actuation"), self.station.input("master.actuation")
         )
         return controller
 

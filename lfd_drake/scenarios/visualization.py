@@ -10,12 +10,25 @@ from pydrake.geometry import (
     Meshcat,
     MeshcatParams,
     MeshcatVisualizer,
-    MeshcatVisualizerParams,
     Rgba,
 )
+from pydrake.lcm import DrakeLcm
 from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.visualization import ApplyVisualizationConfig, VisualizationConfig
 
 from lfd_drake.scenarios.live_tuning import LiveTuning, Tunable
+
+
+def default_visualization_config() -> VisualizationConfig:
+    """The robots' illustration at 30 Hz, nothing else drawn (no proximity geometry, contact
+    forces or inertia), and no Meshcat created when none is given."""
+    return VisualizationConfig(
+        publish_period=1 / 30,
+        publish_proximity=False,
+        publish_contacts=False,
+        publish_inertia=False,
+        enable_meshcat_creation=False,
+    )
 
 
 def start_meshcat(port: int | None = None) -> Meshcat:
@@ -24,33 +37,63 @@ def start_meshcat(port: int | None = None) -> Meshcat:
 
 
 class TrialVisualizer:
-    """Adds a recording MeshcatVisualizer to each trial's Diagram, runs the trial with live
-    tuning sliders and a Stop button, and exports its replay.
+    """Shows each trial in Meshcat as Drake's ``VisualizationConfig`` says (applied by the
+    station, :meth:`apply`), runs the trial with live tuning sliders and a Stop button, and
+    exports its replay.
 
     ``realtime_rate``: 0 runs as fast as it can; 1 paces the simulation to the wall clock,
-    which is what tuning by hand needs.
+    which is what tuning by hand needs. ``config``: an experiment's
+    ``simulation.visualization_config`` (the robots' illustration at 30 Hz without one).
     """
 
-    def __init__(self, meshcat: Meshcat, realtime_rate: float = 0.0) -> None:
+    def __init__(
+        self,
+        meshcat: Meshcat,
+        realtime_rate: float = 0.0,
+        config: VisualizationConfig | None = None,
+    ) -> None:
         if realtime_rate < 0.0:
             raise ValueError(f"realtime rate must be ≥ 0, got {realtime_rate}")
         self.meshcat = meshcat
         self.realtime_rate = realtime_rate
+        self.config = config if config is not None else default_visualization_config()
+        self._lcm = DrakeLcm("memq://")  # Drake's LCM publishers stay in this process
         self._visualizer: MeshcatVisualizer | None = None
         self._tuning: LiveTuning | None = None
 
-    def add_to(self, builder, scene_graph, draw=None) -> None:
-        """Add the visualizer to this trial's Diagram; ``draw(meshcat)`` adds the game."""
+    def apply(self, builder, plant, scene_graph) -> None:
+        """Add the visualizers of :attr:`config` for ``plant`` and ``scene_graph`` (in
+        ``builder``, the station's) to this trial's Diagram, after clearing the last trial's
+        scene."""
         self.meshcat.Delete()
         self.meshcat.DeleteRecording()
-        self._visualizer = MeshcatVisualizer.AddToBuilder(
-            builder, scene_graph, self.meshcat, MeshcatVisualizerParams(publish_period=1 / 30)
+        before = set(id(system) for system in builder.GetSystems())
+        ApplyVisualizationConfig(
+            self.config,
+            builder,
+            plant=plant,
+            scene_graph=scene_graph,
+            meshcat=self.meshcat,
+            lcm=self._lcm,
         )
+        added = [
+            system
+            for system in builder.GetSystems()
+            if id(system) not in before and isinstance(system, MeshcatVisualizer)
+        ]
+        if not added:
+            raise ValueError(
+                "simulation.visualization_config draws nothing in Meshcat (publish_illustration, "
+                "publish_proximity are both false): set one to true to visualize a run"
+            )
+        self._visualizer = added[0]  # Meshcat records every visualizer's transforms
         # Looking down on the play area from in front of the robot's base.
         self.meshcat.SetCameraPose([0.0, -0.75, 0.55], [0.0, -0.1, 0.0])
-        if draw is not None:
-            draw(self.meshcat)
         self._tuning = None
+
+    def draw(self, draw) -> None:
+        """``draw(meshcat)`` adds the trial's game to the scene."""
+        draw(self.meshcat)
 
     def tune(self, trial: str, tunables: list[Tunable]) -> None:
         """Show ``tunables`` as sliders (and the Stop button) for this trial."""

@@ -16,6 +16,7 @@ from lfd_drake.systems.friction import FrictionParameters, JointFriction, JointF
 from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, GmrTrajectorySource_
 from lfd_drake.systems.humans import (
+    Spring,
     SpringArrayPatient,
     SpringArrayPatient_,
     TensPatient,
@@ -97,6 +98,7 @@ __all__ = [
     "ReadingBounds",
     "SafetyLimits",
     "SignalFault",
+    "Spring",
     "SpringArrayPatient",
     "SpringArrayPatient_",
     "StiffWall",

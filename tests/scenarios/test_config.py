@@ -1,3 +1,4 @@
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -102,7 +103,7 @@ def test_drake_config_blocks_are_applied_as_written(tmp_path):
     found = {}
 
     def probe(diagram, simulator):
-        found["plant"] = diagram.GetSubsystemByName("plant")
+        found["plant"] = diagram.GetSubsystemByName("station").GetSubsystemByName("plant")
         found["integrator"] = simulator.get_integrator()
 
     gap_trial_diagram.KEPT.clear()
@@ -112,3 +113,60 @@ def test_drake_config_blocks_are_applied_as_written(tmp_path):
     assert type(found["integrator"]).__name__.startswith("RungeKutta3Integrator")
     assert found["integrator"].get_maximum_step_size() == 0.0005
     assert np.allclose(np.diff(log.times), 0.002)  # logged at the plant's step
+
+
+def test_a_visualization_config_block_reaches_meshcat(tmp_path):
+    """Drake's VisualizationConfig as written: its visualizers are in the trial's station, its
+    colour and period are applied; left out, the illustration alone at 30 Hz; and a block that
+    draws nothing is refused when a run is visualized."""
+    import numpy as np
+    from pydrake.geometry import MeshcatVisualizer
+
+    from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
+    from lfd_drake.scenarios.common import SimulationConfig
+    from lfd_drake.scenarios.visualization import TrialVisualizer, start_meshcat
+
+    data = yaml.safe_load(CH4.read_text())
+    data["simulation"]["trial_duration"] = 0.05
+    data["simulation"]["visualization_config"] = {
+        "publish_period": 0.05,
+        "publish_proximity": True,
+        "default_illustration_color": {"rgba": [0.2, 0.4, 0.6, 1.0]},
+    }
+    written = tmp_path / "visualized.yaml"
+    written.write_text(yaml.safe_dump(data))
+    config, _ = load_experiment(written)
+    block = config.simulation.visualization_config
+    assert block.publish_period == 0.05 and block.publish_proximity
+    np.testing.assert_allclose(block.default_illustration_color.rgba, [0.2, 0.4, 0.6, 1.0])
+    assert block.publish_contacts is False  # left out: the project's default
+
+    def visualizers(config):
+        found = {}
+
+        def probe(diagram, simulator):
+            station = diagram.GetSubsystemByName("station")
+            found.update(
+                (s.get_name(), s) for s in station.GetSystems() if isinstance(s, MeshcatVisualizer)
+            )
+
+        meshcat = start_meshcat()
+        visualizer = TrialVisualizer(meshcat, 0.0, config.simulation.visualization_config)
+        ch4.simulate_trial(
+            config,
+            "x",
+            "patient_alone",
+            np.random.default_rng(0),
+            visualizer=visualizer,
+            probe=probe,
+        )
+        return found
+
+    shown = visualizers(config)
+    assert set(shown) == {"meshcat_visualizer(illustration)", "meshcat_visualizer(proximity)"}
+    default = replace(config, simulation=SimulationConfig(trial_duration=0.05))
+    assert set(visualizers(default)) == {"meshcat_visualizer(illustration)"}
+    nothing = SimulationConfig(trial_duration=0.05)
+    nothing.visualization_config.publish_illustration = False
+    with pytest.raises(ValueError, match="draws nothing in Meshcat"):
+        visualizers(replace(config, simulation=nothing))

@@ -98,8 +98,12 @@ def test_the_kind_is_what_shapes_the_diagram(config):
     assert kind(config, "assisted") != kind(config, "worst_case")
     stiffer = replace(config, controller=replace(config.controller, max_force=20.0))
     assert kind(config, "assisted") != kind(stiffer, "assisted")
-    with pytest.raises(ValueError, match="kind must be one of"):
+    # A kind is typed: its member and its value are one kind; a wrong one is named.
+    assert kind(config, gap_trial_diagram.GapTrialKind.WORST_CASE) == kind(config, "worst_case")
+    with pytest.raises(ValueError, match="kind must be one of 'patient_alone', .*'assisted_twice'"):
         gap_trial_diagram.GapTrialDiagram.build(config, "assisted_twice")
+    with pytest.raises(ValueError, match="kind must be one of"):
+        kind(config, "Assisted")
 
 
 def test_the_worst_case_force_is_checked():

@@ -39,7 +39,7 @@ def test_a_moving_robot_with_friction_loses_the_energy_friction_reports():
     still = builder.AddSystem(ConstantVectorSource(np.zeros(2)))
     rig.connect_human_forces(builder, still.get_output_port())
     rig.make_passive(builder)
-    power = LogVectorOutput(rig.friction.power_port, builder, 1e-3)
+    power = LogVectorOutput(rig.station.output("friction_power"), builder, 1e-3)
     diagram = builder.Build()
     simulator = configured_simulator(diagram, 1e-3, "explicit_euler")
     context = simulator.get_mutable_context()

@@ -56,7 +56,7 @@ def assisted(fields, start, tank, time_step=1e-3, damping=5.0, patient=None, dur
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
     environment = builder.AddSystem(ViscousEnvironment(damping))
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    builder.Connect(rig.state_port, environment.end_effector_state_port)
     ports = [environment.force_port] + (
         [builder.AddSystem(patient).get_output_port()] if patient else []
     )
@@ -64,7 +64,7 @@ def assisted(fields, start, tank, time_step=1e-3, damping=5.0, patient=None, dur
     assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
     energy = LogVectorOutput(assistance.monitor.energy_port, builder, time_step)
     tank_level = LogVectorOutput(assistance.velocity.tank_level_port, builder, time_step)
-    state = LogVectorOutput(rig.end_effector.state_port, builder, time_step)
+    state = LogVectorOutput(rig.state_port, builder, time_step)
     simulator = rig.simulator(builder.Build(), start, "runge_kutta2")
     simulator.AdvanceTo(duration)
     context = simulator.get_context()
@@ -132,6 +132,9 @@ class PointMassRig:
         self.plant, self.frame, self.time_step = plant, bodies[-1].body_frame(), time_step
         self.end_effector = builder.AddSystem(EndEffectorState(plant, self.frame, (0, 1, 2)))
         builder.Connect(plant.get_state_output_port(), self.end_effector.plant_state_port)
+        self.state_port = self.end_effector.state_port
+        self.kinematics_port = self.end_effector.kinematics_port
+        self.plant_state_port = plant.get_state_output_port()
 
     def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
         command = builder.AddSystem(
@@ -150,12 +153,12 @@ def test_a_three_dimensional_field_converges_too(reach, start):
     builder = DiagramBuilder()
     rig = PointMassRig(builder)
     environment = builder.AddSystem(ViscousEnvironment(5.0, dimension=3))
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    builder.Connect(rig.state_port, environment.end_effector_state_port)
     environment_torque = builder.AddSystem(
         CartesianForceToJointTorque(rig.plant, rig.frame, None, (0, 1, 2))
     )
     builder.Connect(environment.force_port, environment_torque.force_port)
-    builder.Connect(rig.plant.get_state_output_port(), environment_torque.plant_state_port)
+    builder.Connect(rig.plant_state_port, environment_torque.plant_state_port)
     builder.Connect(
         environment_torque.torque_port, rig.plant.get_applied_generalized_force_input_port()
     )
@@ -190,7 +193,7 @@ def test_the_tank_pays_for_a_clipped_potential_force(fields):
     rig = QuanserRig.add_to(builder, 1e-3, sampled_output_ports=False)
     push = builder.AddSystem(Push(np.array([0.0, -15.0])))
     environment = builder.AddSystem(ViscousEnvironment(20.0))
-    builder.Connect(rig.end_effector.state_port, environment.end_effector_state_port)
+    builder.Connect(rig.state_port, environment.end_effector_state_port)
     port = rig.connect_human_forces(builder, push.get_output_port(), environment.force_port)
     tank = TankParameters(capacity=5.0, initial_level=5.0)
     assistance = add_field_assistance(

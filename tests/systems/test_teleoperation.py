@@ -71,15 +71,15 @@ def wall_contact():
     push = builder.AddSystem(ConstantVectorSource([5.0, 0.0]))
     rig.child_acts_on_master(builder, push.get_output_port())
     wall = builder.AddSystem(StiffWall((1.0, 0.0), 1.03, 5000.0, 20.0))
-    builder.Connect(rig.slave_state.state_port, wall.end_effector_state_port)
+    builder.Connect(rig.slave_state_port, wall.end_effector_state_port)
     rig.acts_on_slave(builder, wall.force_port)
     rig.finish_human_forces(builder)
     reflection = rig.reflect_to_master(builder, wall.force_port)
     logs = [
         LogVectorOutput(port, builder, 1e-3)
         for port in (
-            rig.master_state.state_port,
-            rig.slave_state.state_port,
+            rig.master_state_port,
+            rig.slave_state_port,
             wall.force_port,
             reflection.master_force_port,
         )

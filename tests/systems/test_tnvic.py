@@ -28,7 +28,7 @@ def assisted_run(force_tn, duration=12.0):
         "deviation": LogVectorOutput(assistance.tnvic.deviation_port, builder, 1e-3),
         "sigma": LogVectorOutput(assistance.tnvic.standard_deviation_port, builder, 1e-3),
         "stiffness": LogVectorOutput(assistance.tnvic.stiffness_port, builder, 1e-3),
-        "state": LogVectorOutput(rig.end_effector.state_port, builder, 1e-3),
+        "state": LogVectorOutput(rig.state_port, builder, 1e-3),
         "target": LogVectorOutput(assistance.source.GetOutputPort("target"), builder, 1e-3),
     }
     diagram = builder.Build()
