@@ -50,6 +50,37 @@ def _per_call(function, calls: int, repeats: int) -> float:
     return _median_seconds(lambda: [function() for _ in range(calls)], repeats) / calls
 
 
+def python_callbacks(function) -> int:
+    """How many times C++ called into Python while ``function()`` advanced a Simulator: the
+    Python outputs, updates and derivatives of its Diagram, whether entered from
+    ``Simulator.AdvanceTo`` or from a port evaluated in another callback (a plain Python call
+    is not counted)."""
+    import sys
+
+    count, in_c, advancing = 0, [], [0]
+
+    def profile(frame, event, arg):
+        nonlocal count
+        if event == "c_call":
+            in_c.append(frame)
+            if getattr(arg, "__name__", "") == "AdvanceTo":
+                advancing[0] += 1
+        elif event in ("c_return", "c_exception") and in_c:
+            in_c.pop()
+            if getattr(arg, "__name__", "") == "AdvanceTo":
+                advancing[0] -= 1
+        elif event == "call" and advancing[0] and in_c and frame.f_back is in_c[-1]:
+            count += 1
+
+    previous = sys.getprofile()
+    sys.setprofile(profile)
+    try:
+        function()
+    finally:
+        sys.setprofile(previous)
+    return count
+
+
 def _rss_bytes() -> int:
     with open("/proc/self/statm") as stream:
         return int(stream.read().split()[1]) * resource.getpagesize()
@@ -155,6 +186,11 @@ def closed_loop(repeats: int) -> list[Figure]:
                 f"{name}: cost per 1 ms step above the bare plant",
                 1e6 * (ours_s - plant_s) / steps,
                 "µs",
+            ),
+            Figure.report(
+                f"{name}: calls from Drake into Python per 1 ms step",
+                python_callbacks(trial) / steps,
+                "",
             ),
         ]
     # What a 1 kHz Python LeafSystem costs at the least, side by side.

@@ -21,8 +21,10 @@ from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.potential_field import PotentialFieldParameters, learn_potential_field
 from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.scenarios.field_assistance import add_field_assistance, bounded_field
+from lfd_drake.scenarios.kept_diagrams import KeptDiagrams
 from lfd_drake.scenarios.quanser_rig import QuanserRig
-from lfd_drake.systems.environment import ViscousEnvironment
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.environment import EnvironmentDamping, ViscousEnvironment
 from lfd_drake.systems.safety import SafetyLimits
 from lfd_drake.systems.velocity_field_controller import TankParameters
 
@@ -31,60 +33,146 @@ SPRING_MAX_FORCE = 60.0  # N: a stiff arm still pulls no harder than this
 KINDS = ("multisine", "impulses", "push", "bang_bang", "spring", "far_start")
 
 
-class AdversarialPatient(LeafSystem):
-    """One seeded nasty patient: a force on the end effector (N, world)."""
+class AdversarialForce:
+    """One seeded nasty patient's law: a force on the end effector (N, world) of a ``kind``
+    (:data:`KINDS`), its values drawn by :meth:`draw`. Immutable: Contexts that hold it
+    share it."""
 
-    def __init__(self, kind: str, rng: np.random.Generator, path: np.ndarray):
-        super().__init__()
-        self.kind = kind
+    def __init__(self, kind: str = "none", direction=(1.0, 0.0), **values) -> None:
+        self.kind, self.direction = kind, np.asarray(direction, dtype=float)
+        for name, value in values.items():
+            setattr(self, name, value)
+
+    def __deepcopy__(self, memo):
+        return self
+
+    @classmethod
+    def draw(cls, kind: str, rng: np.random.Generator, path: np.ndarray) -> AdversarialForce:
+        """A patient of ``kind`` with its values drawn from ``rng`` (a path point from ``path``
+        for a spring's anchor)."""
         direction = rng.normal(size=2)
-        self.direction = direction / np.linalg.norm(direction)
+        direction = direction / np.linalg.norm(direction)
+        values = {}
         if kind == "multisine":  # up to 20 N in all and 15 Hz
-            self.amplitude = rng.uniform(0.0, 20.0 / 4, size=(4, 2))
-            self.frequency = rng.uniform(0.5, 15.0, size=4)
-            self.phase = rng.uniform(0.0, 2 * np.pi, size=4)
+            values["amplitude"] = rng.uniform(0.0, 20.0 / 4, size=(4, 2))
+            values["frequency"] = rng.uniform(0.5, 15.0, size=4)
+            values["phase"] = rng.uniform(0.0, 2 * np.pi, size=4)
         elif kind == "impulses":  # 150 N for 1–5 ms at random times
-            self.times = np.sort(rng.uniform(0.0, DURATION, size=3))
-            self.widths = rng.uniform(1e-3, 5e-3, size=3)
-            self.peak = rng.uniform(50.0, 150.0)
+            values["times"] = np.sort(rng.uniform(0.0, DURATION, size=3))
+            values["widths"] = rng.uniform(1e-3, 5e-3, size=3)
+            values["peak"] = rng.uniform(50.0, 150.0)
         elif kind == "push":  # against the limits: 25–60 N away from the path
-            self.magnitude = rng.uniform(25.0, 60.0)
+            values["magnitude"] = rng.uniform(25.0, 60.0)
         elif kind == "bang_bang":  # ±20 N switched at random
-            self.switches = np.sort(rng.uniform(0.0, DURATION, size=8))
-            self.magnitude = rng.uniform(5.0, 20.0)
+            values["switches"] = np.sort(rng.uniform(0.0, DURATION, size=8))
+            values["magnitude"] = rng.uniform(5.0, 20.0)
         elif kind == "spring":  # a stiff spring to a point off the path
-            self.anchor = path[rng.integers(len(path))] + rng.uniform(0.03, 0.1) * self.direction
-            self.stiffness = rng.uniform(300.0, 2000.0)
+            values["anchor"] = path[rng.integers(len(path))] + rng.uniform(0.03, 0.1) * direction
+            values["stiffness"] = rng.uniform(300.0, 2000.0)
+        return cls(kind, direction, **values)
+
+    def force(self, t: float, position) -> np.ndarray:
+        """At time ``t``; ``position()`` gives the end-effector position when a law needs it."""
+        if self.kind == "multisine":
+            return np.sin(2 * np.pi * self.frequency * t + self.phase) @ self.amplitude
+        if self.kind == "impulses":
+            on = np.any((self.times <= t) & (t < self.times + self.widths))
+            return self.peak * self.direction * float(on)
+        if self.kind == "push":
+            return self.magnitude * self.direction
+        if self.kind == "bang_bang":
+            sign = 1.0 if np.searchsorted(self.switches, t) % 2 == 0 else -1.0
+            return sign * self.magnitude * self.direction
+        if self.kind == "spring":
+            force = self.stiffness * (self.anchor - position())
+            norm = float(np.linalg.norm(force))
+            return force * (min(1.0, SPRING_MAX_FORCE / norm) if norm > 0.0 else 1.0)
+        return np.zeros(2)
+
+
+class AdversarialPatient(TunedSystem, LeafSystem):
+    """One seeded nasty patient: its :class:`AdversarialForce` a parameter in the Context
+    (``set_parameters``), its force the output (N, world)."""
+
+    def __init__(self, law: AdversarialForce | None = None):
+        super().__init__()
+        self._tuned = ContextParameters(self, law or AdversarialForce())
         self.state_port = self.DeclareVectorInputPort("end_effector_state", 4)
         self.DeclareVectorOutputPort("force", 2, self._calc)
 
     def _calc(self, context, output):
-        t = context.get_time()
-        if self.kind == "multisine":
-            force = np.sin(2 * np.pi * self.frequency * t + self.phase) @ self.amplitude
-        elif self.kind == "impulses":
-            on = np.any((self.times <= t) & (t < self.times + self.widths))
-            force = self.peak * self.direction * float(on)
-        elif self.kind == "push":
-            force = self.magnitude * self.direction
-        elif self.kind == "bang_bang":
-            sign = 1.0 if np.searchsorted(self.switches, t) % 2 == 0 else -1.0
-            force = sign * self.magnitude * self.direction
-        elif self.kind == "spring":
-            x = self.state_port.Eval(context)[:2]
-            force = self.stiffness * (self.anchor - x)
-            norm = float(np.linalg.norm(force))
-            force *= min(1.0, SPRING_MAX_FORCE / norm) if norm > 0.0 else 1.0
-        else:
-            force = np.zeros(2)
-        output.SetFromVector(force)
+        law = self._tuned.get(context)
+        output.SetFromVector(
+            law.force(context.get_time(), lambda: self.state_port.Eval(context)[:2])
+        )
+
+
+@dataclass
+class FieldCaseDiagram:
+    """The chapter 5 loop's Diagram for the campaign at one step, built once and kept: each
+    case writes its patient, environment damping, fields, tank and start into a fresh
+    Context."""
+
+    diagram: object
+    rig: QuanserRig
+    patient: AdversarialPatient
+    environment: ViscousEnvironment
+    assistance: object
+    logs: dict
+
+    @classmethod
+    def build(cls, fields, time_step: float) -> FieldCaseDiagram:
+        potential, velocity = fields
+        builder = DiagramBuilder()
+        rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
+        patient = builder.AddSystem(AdversarialPatient())
+        builder.Connect(rig.state_port, patient.state_port)
+        environment = builder.AddSystem(ViscousEnvironment(0.0))
+        builder.Connect(rig.state_port, environment.end_effector_state_port)
+        port = rig.connect_human_forces(builder, patient.get_output_port(), environment.force_port)
+        assistance = add_field_assistance(builder, rig, potential, velocity, TankParameters(), port)
+        logged = {
+            "plant": rig.plant_state_port,
+            "force": port,
+            "patient": patient.get_output_port(),
+            "tank": assistance.velocity.tank_level_port,
+            "fault": assistance.reading.fault_port,
+            "state": rig.state_port,
+            "monitor": assistance.monitor.energy_port,
+            "command": assistance.command.torque_port,
+            "potential_force": assistance.potential.force_port,
+            "velocity_force": assistance.velocity.force_port,
+        }
+        logs = {key: LogVectorOutput(port, builder, time_step) for key, port in logged.items()}
+        return cls(builder.Build(), rig, patient, environment, assistance, logs)
+
+    def run(self, fields, start, law, damping: float, tank: TankParameters, duration: float):
+        """One case on a fresh Context; its logs."""
+        simulator = self.rig.simulator(self.diagram, start, "runge_kutta2")
+        root = simulator.get_mutable_context()
+
+        def own(system):
+            return system.GetMyMutableContextFromRoot(root)
+
+        a = self.assistance
+        a.potential.set_field(own(a.potential), fields[0])
+        a.velocity.set_field(own(a.velocity), fields[1])
+        a.velocity.set_parameters(own(a.velocity), tank)
+        a.velocity.set_initial_level(own(a.velocity), tank.initial_level)
+        self.patient.set_parameters(own(self.patient), law)
+        self.environment.set_parameters(own(self.environment), EnvironmentDamping(damping))
+        simulator.AdvanceTo(duration)
+        context = simulator.get_context()
+        return {key: log.FindLog(context).data().T for key, log in self.logs.items()}
+
+
+FIELD_CASES = KeptDiagrams()  # per process: one Diagram per step
 
 
 def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
     rng = np.random.default_rng(seed)
     kind = KINDS[seed % len(KINDS)]
-    potential, velocity = fields
-    path = potential.samples
+    path = fields[0].samples
     start = path[rng.integers(len(path))] + rng.normal(0.0, 0.005, size=2)
     if kind == "far_start":
         start = path[rng.integers(len(path))] + rng.uniform(0.05, 0.12) * np.array([0.0, 1.0])
@@ -94,31 +182,13 @@ def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
         capacity=2.0,
         initial_level=rng.uniform(0.0, 2.0),
     )
-    builder = DiagramBuilder()
-    rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
-    patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
-    builder.Connect(rig.state_port, patient.state_port)
-    environment = builder.AddSystem(ViscousEnvironment(rng.uniform(0.0, 10.0)))
-    builder.Connect(rig.state_port, environment.end_effector_state_port)
-    port = rig.connect_human_forces(builder, patient.get_output_port(), environment.force_port)
-    assistance = add_field_assistance(builder, rig, potential, velocity, tank, port)
-    logs = {
-        "plant": LogVectorOutput(rig.plant_state_port, builder, time_step),
-        "force": LogVectorOutput(port, builder, time_step),
-        "patient": LogVectorOutput(patient.get_output_port(), builder, time_step),
-        "tank": LogVectorOutput(assistance.velocity.tank_level_port, builder, time_step),
-        "fault": LogVectorOutput(assistance.reading.fault_port, builder, time_step),
-        "state": LogVectorOutput(rig.state_port, builder, time_step),
-        "monitor": LogVectorOutput(assistance.monitor.energy_port, builder, time_step),
-        "command": LogVectorOutput(assistance.command.torque_port, builder, time_step),
-        "potential_force": LogVectorOutput(assistance.potential.force_port, builder, time_step),
-        "velocity_force": LogVectorOutput(assistance.velocity.force_port, builder, time_step),
-    }
-    simulator = rig.simulator(builder.Build(), start, "runge_kutta2")
-    simulator.AdvanceTo(duration)
-    context = simulator.get_context()
-    data = {key: log.FindLog(context).data().T for key, log in logs.items()}
-    return kind, rig, data, tank
+    law = AdversarialForce.draw(kind, rng, path)
+    damping = rng.uniform(0.0, 10.0)
+    built = FIELD_CASES.get(
+        repr(float(time_step)), lambda: FieldCaseDiagram.build(fields, time_step)
+    )
+    data = built.run(fields, start, law, damping, tank, duration)
+    return kind, built.rig, data, tank
 
 
 def independent_margin(rig, potential, data) -> tuple[float, int]:
@@ -195,7 +265,7 @@ def time_indexed_case(
         builder, config.simulation.time_step, plant_config=config.simulation.plant_config
     )
     path = gmr.mean(np.linspace(*time_range, 100))
-    patient = builder.AddSystem(AdversarialPatient(kind, rng, path))
+    patient = builder.AddSystem(AdversarialPatient(AdversarialForce.draw(kind, rng, path)))
     builder.Connect(rig.state_port, patient.state_port)
     rig.connect_human_forces(builder, patient.get_output_port())
     if controller == "tnvic":

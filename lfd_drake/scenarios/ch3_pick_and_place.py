@@ -27,7 +27,6 @@ from lfd_drake.scenarios.common import (
     LearningConfig,
     RunOptions,
     SimulationConfig,
-    TherapistConfig,
     TrialLog,
     chatter_metrics,
     check_model,
@@ -38,6 +37,7 @@ from lfd_drake.scenarios.common import (
     run_and_write_experiment,
     therapist_reference,
 )
+from lfd_drake.scenarios.human_configs import SpringArrayPatientConfig, VaryingTherapistConfig
 from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import table_3_1_scale_tunable
 from lfd_drake.scenarios.pick_and_place_diagram import (
@@ -49,7 +49,6 @@ from lfd_drake.scenarios.reference_path import SmoothPath
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.environment import StiffWall
 from lfd_drake.systems.fault_injection import SignalFault, check_signals
-from lfd_drake.systems.humans import Spring
 from lfd_drake.systems.pick_and_place import Box
 from lfd_drake.systems.position_controller import PidGains
 from lfd_drake.systems.safety import ForceLimit
@@ -68,14 +67,6 @@ class GameConfig:
     box_b: tuple[float, float]
     path_waypoints: tuple[tuple[float, float], ...]
     box_half_size: float = 0.015
-
-
-@dataclass(frozen=True)
-class ChildConfig:
-    """The spring array on the master (master coordinates)."""
-
-    springs: tuple[Spring, ...]
-    arm_damping: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -134,12 +125,12 @@ class CriteriaConfig:
 class Ch3Config:
     experiment: str
     game: GameConfig
-    child: ChildConfig
+    child: SpringArrayPatientConfig
     seed: int = 0
     demonstrations: int = 5
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
     teleoperation: TeleoperationConfig = field(default_factory=TeleoperationConfig)
-    therapist: TherapistConfig = field(default_factory=TherapistConfig)
+    therapist: VaryingTherapistConfig = field(default_factory=VaryingTherapistConfig)
     learning: LearningConfig = field(default_factory=LearningConfig)
     table_3_1: SweepConfig = field(default_factory=SweepConfig)
     transparency: TransparencyConfig = field(default_factory=TransparencyConfig)
@@ -153,6 +144,8 @@ class Ch3Config:
             raise ValueError(f"experiment must be 'ch3_pick_and_place', got {self.experiment!r}")
         if self.demonstrations < 2:
             raise ValueError("demonstrations must be ≥ 2")
+        if self.child.tremor.amplitude != 0.0:
+            raise ValueError("child.tremor: the chapter 3 child has no tremor (amplitude 0)")
 
     def master_point(self, slave_xy) -> NDArray[np.float64]:
         return np.asarray(slave_xy, dtype=float) - np.asarray(self.teleoperation.slave_offset)

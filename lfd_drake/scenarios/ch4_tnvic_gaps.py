@@ -21,7 +21,6 @@ from lfd_drake.scenarios.common import (
     LearningConfig,
     RunOptions,
     SimulationConfig,
-    TherapistConfig,
     TrialLog,
     chatter_metrics,
     check_model,
@@ -33,6 +32,7 @@ from lfd_drake.scenarios.common import (
     therapist_reference,
 )
 from lfd_drake.scenarios.gap_trial_diagram import GapTrialDiagram, gap_trial_diagram
+from lfd_drake.scenarios.human_configs import TensPatientConfig, VaryingTherapistConfig
 from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import tnvic_tunables
 from lfd_drake.scenarios.reference_path import SmoothPath
@@ -73,25 +73,6 @@ class GameConfig:
 
 
 @dataclass(frozen=True)
-class TremorConfig:
-    amplitude: float = 2.0
-    frequency: float = 4.0
-    frequency_spread: float = 0.1  # relative, per trial
-    direction: tuple[float, float] = (0.0, 1.0)
-
-
-@dataclass(frozen=True)
-class PatientConfig:
-    wrong_goal: tuple[float, float]
-    intent_gain: float = 60.0
-    max_intent_force: float = 6.0
-    arm_damping: float = 8.0
-    muscle_stiffness: float = 0.0
-    max_force: float = 10.0
-    tremor: TremorConfig = field(default_factory=TremorConfig)
-
-
-@dataclass(frozen=True)
 class ControllerConfig:
     pid: PidGains = field(default_factory=PidGains)
     max_force: float = 40.0
@@ -111,14 +92,14 @@ class CriteriaConfig:
 class Ch4Config:
     experiment: str
     game: GameConfig
-    patient: PatientConfig
+    patient: TensPatientConfig
     seed: int = 0
     demonstrations: int = 5
     assisted_trials: int = 3
     patient_alone_trials: int = 3  # the thesis runs the patient alone three times (§4.3.2)
     worst_case_force: float = 10.0
     simulation: SimulationConfig = field(default_factory=SimulationConfig)
-    therapist: TherapistConfig = field(default_factory=TherapistConfig)
+    therapist: VaryingTherapistConfig = field(default_factory=VaryingTherapistConfig)
     learning: LearningConfig = field(default_factory=LearningConfig)
     tnvic: TnvicParameters = field(default_factory=TnvicParameters)  # Table 4.1
     controller: ControllerConfig = field(default_factory=ControllerConfig)

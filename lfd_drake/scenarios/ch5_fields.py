@@ -52,6 +52,7 @@ from lfd_drake.scenarios.field_trial_diagram import (
     draw_tremor,
     patient_ports,
 )
+from lfd_drake.scenarios.human_configs import SpringArrayPatientConfig, TherapistConfig
 from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
@@ -64,7 +65,6 @@ from lfd_drake.systems.fault_injection import SignalFault, check_signals
 from lfd_drake.systems.friction import FrictionParameters
 from lfd_drake.systems.humans import (
     SampledReference,
-    Spring,
     Therapist,
 )
 from lfd_drake.systems.safety import ForceLimit, SafetyLimits
@@ -73,29 +73,6 @@ from lfd_drake.systems.wire_loop import distance_to_polyline
 
 EXPERIMENTS = ("ch5_exp1_reaching", "ch5_exp2_wire_loop", "ch5_exp3_tens")
 STATE_SIGNALS = ("end_effector_position", "end_effector_velocity")  # what the fields read
-
-
-@dataclass(frozen=True)
-class TremorConfig:
-    amplitude: float = 0.0
-    frequency: float = 1.5
-    direction: tuple[float, float] = (0.0, 1.0)
-    active_below_x1: float | None = None  # tremor only in section 1 (x₁ below this)
-
-
-@dataclass(frozen=True)
-class PatientConfig:
-    springs: tuple[Spring, ...]
-    arm_damping: float = 2.0
-    tremor: TremorConfig = field(default_factory=TremorConfig)
-
-
-@dataclass(frozen=True)
-class TherapistConfig:
-    stiffness: float = 2500.0
-    damping: float = 100.0
-    max_force: float = 40.0
-    cruise_speed: float = 0.05
 
 
 @dataclass(frozen=True)
@@ -143,7 +120,7 @@ class CriteriaConfig:
 class Ch5Config:
     experiment: str
     path_waypoints: tuple[tuple[float, float], ...]
-    patient: PatientConfig
+    patient: SpringArrayPatientConfig
     trials: tuple[TrialConfig, ...]
     seed: int = 0
     goal_radius: float = 0.01

@@ -19,6 +19,7 @@ from lfd_drake.learned_models import GmrModel, kind_name, learn_gmr_model
 from lfd_drake.learning import Gmr, rotation
 from lfd_drake.results import RunResult
 from lfd_drake.scenarios.config import drake_config_copy, drake_config_plain, is_drake_struct
+from lfd_drake.scenarios.human_configs import VaryingTherapistConfig
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
 from lfd_drake.scenarios.visualization import TrialVisualizer, default_visualization_config
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
@@ -92,27 +93,6 @@ class SimulationConfig:
             f"plant_config={self.plant_config!r}, simulator_config={self.simulator_config!r}, "
             f"visualization_config={self.visualization_config!r})"
         )
-
-
-@dataclass(frozen=True)
-class VariabilityConfig:
-    """Standard deviation (m) of the therapist's normal offset from the corrective path."""
-
-    free: float = 0.012
-    gaps: float = 0.0015
-    after_last_gap: float = 0.002
-    gap_width: float = 0.025  # arc length (m) over which the therapist is careful at a gap
-    timing: float = 0.05  # relative spread of the therapist's speed
-
-
-@dataclass(frozen=True)
-class TherapistConfig:
-    stiffness: float = 2500.0
-    damping: float = 100.0
-    max_force: float = 40.0
-    cruise_speed: float = 0.06
-    gap_speed_ratio: float = 0.4
-    variability: VariabilityConfig = field(default_factory=VariabilityConfig)
 
 
 @dataclass(frozen=True)
@@ -231,7 +211,7 @@ def therapist_arguments(therapist, reference) -> tuple:
 
 
 def therapist_reference(
-    therapist: TherapistConfig,
+    therapist: VaryingTherapistConfig,
     path: SmoothPath,
     careful_points,
     time_step: float,

@@ -44,8 +44,7 @@ def patient_ports(config, builder, rig, phase: float = 0.0) -> tuple[list, Tremo
 
 def tremor(config, phase: float) -> Tremor:
     """The configured tremor (§5.4.2) with its phase (rad)."""
-    t = config.patient.tremor
-    return Tremor(t.amplitude, t.frequency, phase, t.direction, t.active_below_x1)
+    return config.patient.tremor.law(phase)
 
 
 def draw_tremor(config, rng: np.random.Generator) -> Tremor | None:
@@ -53,7 +52,7 @@ def draw_tremor(config, rng: np.random.Generator) -> Tremor | None:
     without a tremor."""
     if not config.patient.tremor.amplitude > 0.0:
         return None
-    return tremor(config, rng.uniform(0.0, 2.0 * np.pi))
+    return config.patient.tremor.drawn(rng)
 
 
 def environment_damping(config, trial) -> EnvironmentDamping:

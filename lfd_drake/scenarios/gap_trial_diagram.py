@@ -27,7 +27,6 @@ from lfd_drake.systems.fault_injection import faulted_reading
 from lfd_drake.systems.humans import (
     TensPatient,
     Therapist,
-    Tremor,
     WorstCasePatient,
     recorded_patient,
 )
@@ -50,12 +49,7 @@ KEPT = KeptDiagrams()  # per process
 def tens_patient_arguments(config, rng: np.random.Generator | None) -> dict:
     """The TENS patient's law (§4.3.1) for one trial: its tremor's frequency (within the
     configured spread) and phase drawn from ``rng``; the configured ones without it."""
-    p, tremor = config.patient, config.patient.tremor
-    spread, phase = 0.0, 0.0
-    if rng is not None:
-        spread = rng.uniform(-1, 1)
-        phase = rng.uniform(0.0, 2.0 * np.pi)
-    frequency = tremor.frequency * (1.0 + tremor.frequency_spread * spread)
+    p = config.patient
     return {
         "goal": p.wrong_goal,
         "intent_gain": p.intent_gain,
@@ -63,12 +57,7 @@ def tens_patient_arguments(config, rng: np.random.Generator | None) -> dict:
         "arm_damping": p.arm_damping,
         "muscle_stiffness": p.muscle_stiffness,
         "rest_position": config.game.start,
-        "tremor": Tremor(
-            amplitude=tremor.amplitude,
-            frequency=frequency,
-            phase=phase,
-            direction=tremor.direction,
-        ),
+        "tremor": p.tremor.drawn(rng),
         "max_force": p.max_force,
     }
 
