@@ -8,7 +8,9 @@ demonstrations: 5
 
 simulation:
   trial_duration: 16.0
-  plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+  plant_config:              # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+    time_step: 0.001
+    use_sampled_output_ports: false  # the plant reads each Python input once per step
   simulator_config:          # Drake's SimulatorConfig: the continuous states (PID integrals)
     integration_scheme: explicit_euler
     max_step_size: 0.001

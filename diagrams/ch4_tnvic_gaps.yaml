@@ -12,7 +12,9 @@ worst_case_force: 10.0   # N, along the four T-N diagonals (fig. 4.10)
 
 simulation:
   trial_duration: 14.0   # s
-  plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+  plant_config:              # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
+    time_step: 0.001
+    use_sampled_output_ports: false  # the plant reads each Python input once per step
   simulator_config:          # Drake's SimulatorConfig: the continuous states (PID integrals)
     integration_scheme: explicit_euler
     max_step_size: 0.001

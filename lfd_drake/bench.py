@@ -50,11 +50,18 @@ def _per_call(function, calls: int, repeats: int) -> float:
     return _median_seconds(lambda: [function() for _ in range(calls)], repeats) / calls
 
 
+def _is_pydrake(callable_) -> bool:
+    owner = getattr(callable_, "__self__", None)
+    module = getattr(callable_, "__module__", None) or type(owner).__module__
+    return bool(module) and module.startswith("pydrake")
+
+
 def python_callbacks(function) -> int:
-    """How many times C++ called into Python while ``function()`` advanced a Simulator: the
-    Python outputs, updates and derivatives of its Diagram, whether entered from
-    ``Simulator.AdvanceTo`` or from a port evaluated in another callback (a plain Python call
-    is not counted)."""
+    """How many times Drake's C++ called into Python while ``function()`` advanced a
+    Simulator: the Python outputs, updates and derivatives of its Diagram, entered from
+    ``Simulator.AdvanceTo`` or from a port that a callback evaluated (Python's own calls,
+    generators and builtins calling back are not counted)."""
+    import inspect
     import sys
 
     count, in_c, advancing = 0, [], [0]
@@ -62,15 +69,18 @@ def python_callbacks(function) -> int:
     def profile(frame, event, arg):
         nonlocal count
         if event == "c_call":
-            in_c.append(frame)
+            in_c.append((frame, _is_pydrake(arg)))
             if getattr(arg, "__name__", "") == "AdvanceTo":
                 advancing[0] += 1
         elif event in ("c_return", "c_exception") and in_c:
             in_c.pop()
             if getattr(arg, "__name__", "") == "AdvanceTo":
                 advancing[0] -= 1
-        elif event == "call" and advancing[0] and in_c and frame.f_back is in_c[-1]:
-            count += 1
+        elif event == "call" and advancing[0] and in_c:
+            caller, from_drake = in_c[-1]
+            generator = frame.f_code.co_flags & inspect.CO_GENERATOR
+            if from_drake and frame.f_back is caller and not generator:
+                count += 1
 
     previous = sys.getprofile()
     sys.setprofile(profile)

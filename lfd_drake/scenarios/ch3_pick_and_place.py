@@ -145,7 +145,9 @@ class Ch3Config:
         if self.demonstrations < 2:
             raise ValueError("demonstrations must be ≥ 2")
         if self.child.tremor.amplitude != 0.0:
-            raise ValueError("child.tremor: the chapter 3 child has no tremor (amplitude 0)")
+            raise ValueError(
+                "child.tremor.amplitude: the chapter 3 child has no tremor (leave it at 0)"
+            )
 
     def master_point(self, slave_xy) -> NDArray[np.float64]:
         return np.asarray(slave_xy, dtype=float) - np.asarray(self.teleoperation.slave_offset)

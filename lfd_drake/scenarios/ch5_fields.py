@@ -171,10 +171,9 @@ Config = Ch5Config
 
 
 def _patient(config: Ch5Config, builder, rig, rng):
-    """The spring array and, with an amplitude, the tremor (its phase drawn from ``rng``);
-    returns their force ports."""
-    drawn = draw_tremor(config, rng)
-    return patient_ports(config, builder, rig, 0.0 if drawn is None else drawn.phase)[0]
+    """The spring array and, with an amplitude, the tremor (drawn from ``rng``); returns
+    their force ports."""
+    return patient_ports(config, builder, rig, draw_tremor(config, rng))[0]
 
 
 def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> TrialLog:

@@ -21,7 +21,11 @@ from lfd_drake.results import RunResult
 from lfd_drake.scenarios.config import drake_config_copy, drake_config_plain, is_drake_struct
 from lfd_drake.scenarios.human_configs import VaryingTherapistConfig
 from lfd_drake.scenarios.reference_path import SmoothPath, bump, walk
-from lfd_drake.scenarios.visualization import TrialVisualizer, default_visualization_config
+from lfd_drake.scenarios.visualization import (
+    TrialVisualizer,
+    check_visualization_config,
+    default_visualization_config,
+)
 from lfd_drake.systems.gmr_trajectory_source import held_tangent_angles
 from lfd_drake.systems.humans import SampledReference
 
@@ -58,6 +62,7 @@ class SimulationConfig:
     def __post_init__(self) -> None:
         if not (self.time_step > 0.0 and self.trial_duration > 0.0):
             raise ValueError("simulation.plant_config.time_step and trial_duration must be > 0")
+        check_visualization_config(self.visualization_config, "simulation.visualization_config")
 
     @property
     def time_step(self) -> float:

@@ -48,10 +48,12 @@ def add_field_assistance(
     safety: SafetyLimits = SafetyLimits(),
     faults: tuple[SignalFault, ...] = (),
 ) -> FieldAssistance:
-    """Potential and velocity fields on ``rig`` (with ``end_effector``, ``plant``,
-    ``time_step`` and ``command_force``), reading the end-effector state through a
-    plausibility check (after any injected ``faults`` of its position or velocity), and the
-    passivity monitor fed the humans' and environment's force ``port_force``."""
+    """Potential and velocity fields on ``rig`` (with ``state_port``, ``kinematics_port``,
+    ``plant_state_port``, ``end_effector``, ``plant``, ``time_step`` and ``command_force``,
+    as a :class:`~lfd_drake.scenarios.quanser_rig.QuanserRig` has them), reading the
+    end-effector state through a plausibility check (after any injected ``faults`` of its
+    position or velocity), and the passivity monitor fed the humans' and environment's
+    force ``port_force``."""
     n = velocity_field.dimension
     field = bounded_field(potential_field, safety)
     measured = faulted_reading(

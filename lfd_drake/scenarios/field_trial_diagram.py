@@ -28,23 +28,22 @@ from lfd_drake.systems.wire_loop import WireLoopMonitor
 KEPT = KeptDiagrams()  # per process
 
 
-def patient_ports(config, builder, rig, phase: float = 0.0) -> tuple[list, TremorForce | None]:
-    """The spring array and, with an amplitude, the tremor (its phase, by default ``phase``,
-    a Context parameter: :func:`tremor`); returns their force ports and the tremor system."""
+def patient_ports(
+    config, builder, rig, drawn: Tremor | None = None
+) -> tuple[list, TremorForce | None]:
+    """The spring array and, with an amplitude, the tremor (by default the ``drawn`` one, the
+    configured one at phase 0 without it; a Context parameter each trial sets); returns their
+    force ports and the tremor system."""
     p = config.patient
     springs = builder.AddNamedSystem("patient", SpringArrayPatient(p.springs, p.arm_damping))
     builder.Connect(rig.state_port, springs.end_effector_state_port)
     ports, tremor_system = [springs.force_port], None
     if p.tremor.amplitude > 0.0:
-        tremor_system = builder.AddNamedSystem("tremor", TremorForce(tremor(config, phase)))
+        law = drawn if drawn is not None else config.patient.tremor.law()
+        tremor_system = builder.AddNamedSystem("tremor", TremorForce(law))
         builder.Connect(rig.state_port, tremor_system.end_effector_state_port)
         ports.append(tremor_system.force_port)
     return ports, tremor_system
-
-
-def tremor(config, phase: float) -> Tremor:
-    """The configured tremor (§5.4.2) with its phase (rad)."""
-    return config.patient.tremor.law(phase)
 
 
 def draw_tremor(config, rng: np.random.Generator) -> Tremor | None:

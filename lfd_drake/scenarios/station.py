@@ -37,7 +37,7 @@ ROBOT_OUTPUTS = ("end_effector_state", "end_effector_kinematics", "joint_state")
 PORTS = {
     "inputs": [f"ROBOT.{port}" for port in ROBOT_INPUTS],
     "outputs": [f"ROBOT.{port}" for port in ROBOT_OUTPUTS]
-    + ["plant_state", "query_object", "friction_power (with friction)"],
+    + ["plant_state", "query_object", "friction_power"],  # the last with joint friction
 }
 
 

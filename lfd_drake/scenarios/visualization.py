@@ -31,6 +31,33 @@ def default_visualization_config() -> VisualizationConfig:
     )
 
 
+def check_visualization_config(config: VisualizationConfig, where: str) -> None:
+    """Refuse what a trial's Meshcat cannot honour, naming the key under ``where``: it must
+    draw something Meshcat can record (the illustration, the proximity geometry or the
+    inertia), the Meshcat is the one ``--meshcat`` starts, its sliders are the live-tuning
+    panel's, and Drake's LCM messages stay in the process."""
+    if not (config.publish_illustration or config.publish_proximity or config.publish_inertia):
+        raise ValueError(
+            f"{where}: draws nothing in Meshcat; set {where}.publish_illustration (or "
+            "publish_proximity, publish_inertia) to true"
+        )
+    if config.enable_alpha_sliders:
+        raise ValueError(
+            f"{where}.enable_alpha_sliders: Meshcat's controls are the live-tuning panel's "
+            "here; leave it false"
+        )
+    if config.enable_meshcat_creation:
+        raise ValueError(
+            f"{where}.enable_meshcat_creation: the Meshcat is the one --meshcat starts; leave "
+            "it false"
+        )
+    if config.lcm_bus != "default":
+        raise ValueError(
+            f"{where}.lcm_bus: Drake's visualization messages stay in this process "
+            f"(memq://); only 'default' is meaningful, got {config.lcm_bus!r}"
+        )
+
+
 def start_meshcat(port: int | None = None) -> Meshcat:
     """A Meshcat server bound to localhost (never all interfaces)."""
     return Meshcat(MeshcatParams(host="localhost", port=port))
@@ -57,6 +84,7 @@ class TrialVisualizer:
         self.meshcat = meshcat
         self.realtime_rate = realtime_rate
         self.config = config if config is not None else default_visualization_config()
+        check_visualization_config(self.config, "visualization config")
         self._lcm = DrakeLcm("memq://")  # Drake's LCM publishers stay in this process
         self._visualizer: MeshcatVisualizer | None = None
         self._tuning: LiveTuning | None = None
@@ -67,7 +95,7 @@ class TrialVisualizer:
         scene."""
         self.meshcat.Delete()
         self.meshcat.DeleteRecording()
-        before = set(id(system) for system in builder.GetSystems())
+        before = {system.get_name() for system in builder.GetSystems()}
         ApplyVisualizationConfig(
             self.config,
             builder,
@@ -79,13 +107,8 @@ class TrialVisualizer:
         added = [
             system
             for system in builder.GetSystems()
-            if id(system) not in before and isinstance(system, MeshcatVisualizer)
+            if system.get_name() not in before and isinstance(system, MeshcatVisualizer)
         ]
-        if not added:
-            raise ValueError(
-                "simulation.visualization_config draws nothing in Meshcat (publish_illustration, "
-                "publish_proximity are both false): set one to true to visualize a run"
-            )
         self._visualizer = added[0]  # Meshcat records every visualizer's transforms
         # Looking down on the play area from in front of the robot's base.
         self.meshcat.SetCameraPose([0.0, -0.75, 0.55], [0.0, -0.1, 0.0])

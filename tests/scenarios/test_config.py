@@ -166,7 +166,7 @@ def test_a_visualization_config_block_reaches_meshcat(tmp_path):
     assert set(shown) == {"meshcat_visualizer(illustration)", "meshcat_visualizer(proximity)"}
     default = replace(config, simulation=SimulationConfig(trial_duration=0.05))
     assert set(visualizers(default)) == {"meshcat_visualizer(illustration)"}
-    nothing = SimulationConfig(trial_duration=0.05)
-    nothing.visualization_config.publish_illustration = False
+    nothing = default.simulation.visualization_config
+    nothing.publish_illustration = False
     with pytest.raises(ValueError, match="draws nothing in Meshcat"):
-        visualizers(replace(config, simulation=nothing))
+        SimulationConfig(visualization_config=nothing)
