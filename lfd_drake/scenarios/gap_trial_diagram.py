@@ -17,7 +17,7 @@ from enum import StrEnum
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput
 
 from lfd_drake.scenarios.common import therapist_arguments
 from lfd_drake.scenarios.kept_diagrams import KeptDiagrams, kind_key, trial_kind
@@ -186,8 +186,11 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
         WorkspaceBox(c.workspace_lower, c.workspace_upper),
     )
     tnvic = assistance.tnvic
+    # x_des out of [x_des; ẋ_des] by Drake's Demultiplexer (C++, no Python call per step).
+    desired = builder.AddNamedSystem("desired_position", Demultiplexer([2, 2]))
+    builder.Connect(tnvic.desired_state_port, desired.get_input_port())
     for key, port in (
-        ("desired", tnvic.desired_position_port),
+        ("desired", desired.get_output_port(0)),
         ("stiffness", tnvic.stiffness_port),
         ("tnvic_fault", tnvic.fault_port),
         ("controller_fault", assistance.controller.GetOutputPort("fault")),

@@ -14,7 +14,7 @@ from lfd_drake import scalar
 from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.systems.context_parameters import ContextParameters
-from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.ports import StateGroups
 
 _GRID_POINTS = 2001
 _MAX_TABLE_ROWS = 200_000  # the update times tabulated up front (200 s at 1 kHz)
@@ -128,16 +128,22 @@ def GmrTrajectorySource_(T):
             target = _target or GmrTarget(*target, **named)
             period = target.period
             self._tuned = ContextParameters(self, target)
-            # State: [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
-            self._state = self.DeclareDiscreteState(target.initial_values())
+            # State [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ] in groups, each output's a
+            # state output port.
+            self._state = StateGroups(
+                self,
+                (
+                    ("target", 2),
+                    ("target_derivative", 2),
+                    ("covariance", 4),
+                    ("angle", 1),
+                    ("frame", 2),
+                ),
+                target.initial_values(),
+                ("target", "target_derivative", "covariance", "frame"),
+            )
+            self._angle = self._state.index["angle"]
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            for name, indices in (
-                ("target", slice(0, 2)),
-                ("target_derivative", slice(2, 4)),
-                ("covariance", slice(4, 8)),
-                ("frame", slice(9, 11)),
-            ):
-                declare_state_slice_output(self, name, self._state, indices)
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, converter=converter, _target=other._tuned.default)
@@ -155,14 +161,14 @@ def GmrTrajectorySource_(T):
             d = self._tuned.default
             target = GmrTarget(gmr, time_range, d.period, d.covariance_method, d.rest_fraction)
             self._tuned.set(context, target)
-            context.SetDiscreteState(self._state, scalar.as_vector(T, target.initial_values()))
+            self._state.set(context, scalar.as_vector(T, target.initial_values()))
 
         def _update(self, context, discrete_state) -> None:
-            previous_angle = context.get_discrete_state(self._state).GetAtIndex(8)
+            previous_angle = context.get_discrete_state(self._angle).GetAtIndex(0)
             values = self._tuned.get(context).values(
                 scalar.value(context.get_time()), previous_angle
             )
-            discrete_state.set_value(self._state, scalar.as_vector(T, values))
+            self._state.write(discrete_state, scalar.as_vector(T, values))
 
     return Impl
 

@@ -18,7 +18,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, as_vector, value
-from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.ports import StateGroups
 from lfd_drake.systems.task_space import ContextKinematics, FrameKinematics
 
 _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
@@ -71,14 +71,19 @@ def PassivityMonitor_(T):
             self.potential_at_port = self.DeclareVectorInputPort(
                 "potential_at", len(kinematics.axes) + 1
             )
-            # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step.
-            self._state = self.DeclareDiscreteState(_Q + nq + nv)
+            # State: V, W, margin, V_0, [KE, U, S], then q_k (nq) and τ_k (nv) of the last step;
+            # in groups, the two outputs' state output ports.
+            layout = (("energy", 3), ("initial_storage", 1), ("storage_terms", 3))
+            self._state = StateGroups(
+                self,
+                (*layout, ("positions", nq), ("torques", nv)),
+                np.zeros(_Q + nq + nv),
+                ("energy", "storage_terms"),
+            )
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            self.energy_port = declare_state_slice_output(self, "energy", self._state, slice(0, 3))
-            self.storage_terms_port = declare_state_slice_output(
-                self, "storage_terms", self._state, slice(4, 7)
-            )
+            self.energy_port = self._state.ports["energy"]
+            self.storage_terms_port = self._state.ports["storage_terms"]
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -124,15 +129,11 @@ def PassivityMonitor_(T):
                     self._torque(context),
                 ]
             )
-            discrete_state.set_value(self._state, as_vector(T, values))
+            self._state.write(discrete_state, as_vector(T, values))
 
         def _update(self, context, discrete_state) -> None:
-            stored = context.get_discrete_state(self._state)
-            previous = (
-                stored.value()
-                if T is float
-                else np.array([value(v) for v in stored.CopyToVector()])
-            )
+            stored = self._state.read(context)
+            previous = np.array(stored if T is float else [value(v) for v in stored])
             nq = self._nq
             state = self._values(self.plant_state_port, context)
             q = state[:nq]
@@ -146,7 +147,7 @@ def PassivityMonitor_(T):
                     self._torque(context),
                 ]
             )
-            discrete_state.set_value(self._state, as_vector(T, values))
+            self._state.write(discrete_state, as_vector(T, values))
 
     return Impl
 

@@ -18,7 +18,7 @@ from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
-from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.ports import StateGroups, declare_state_slice_output
 from lfd_drake.systems.safety import NEVER, WorkspaceBox, held_fault, is_finite
 
 
@@ -56,19 +56,24 @@ def Tnvic_(T):
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
             # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
-            # time, and whether the deviation is still to be set from a start position.
-            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(11), [NEVER, 0.0]]))
+            # time, and whether the deviation is still to be set from a start position; in
+            # groups, each output's a state output port.
+            outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
+            self._state = StateGroups(
+                self,
+                (
+                    *((name, size) for name, size in zip(outputs, (2, 4, 2, 2, 1), strict=True)),
+                    ("bookkeeping", 2),
+                ),
+                np.concatenate([np.zeros(11), [NEVER, 0.0]]),
+                outputs,
+            )
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            for name, indices in (
-                ("deviation", slice(0, 2)),
-                ("desired_position", slice(2, 4)),
-                ("desired_state", slice(2, 6)),
-                ("standard_deviation", slice(6, 8)),
-                ("stiffness", slice(8, 10)),
-                ("fault", slice(10, 11)),
-            ):
-                port = declare_state_slice_output(self, name, self._state, indices)
-                setattr(self, f"{name}_port", port)
+            for name in outputs:
+                setattr(self, f"{name}_port", self._state.ports[name])
+            self.desired_position_port = declare_state_slice_output(  # x_des alone
+                self, "desired_position", self._state.index["desired_state"], slice(0, 2)
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -88,7 +93,7 @@ def Tnvic_(T):
             state = np.zeros(13)
             state[2:4] = position
             state[11], state[12] = NEVER, 1.0
-            context.SetDiscreteState(self._state, state)
+            self._state.set(context, state)
 
         def _update(self, context, discrete_state) -> None:
             # Scalar arithmetic throughout: at 1 kHz, numpy's per-call cost on 2-vectors
@@ -97,7 +102,7 @@ def Tnvic_(T):
             target = self.target_port.Eval(context).tolist()
             cos, sin = self.frame_port.Eval(context).tolist()
             covariance = self.covariance_port.Eval(context).tolist()
-            state = context.get_discrete_state(self._state).CopyToVector().tolist()
+            state = self._state.read(context)
             finite = (
                 all(map(math.isfinite, [cos, sin, *target, *covariance]))
                 if T is float
@@ -109,7 +114,7 @@ def Tnvic_(T):
             if faulted:
                 state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
                 state[10] = 1.0
-                discrete_state.set_value(self._state, state)
+                self._state.write(discrete_state, state)
                 return
             parameters = self._tuned.get(context)
             sigma, stiffness, _ = one_schedule_values(covariance, [cos, sin, -sin, cos], parameters)
@@ -136,8 +141,8 @@ def Tnvic_(T):
             velocity = [
                 (new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)
             ]
-            discrete_state.set_value(
-                self._state,
+            self._state.write(
+                discrete_state,
                 [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
             )
 

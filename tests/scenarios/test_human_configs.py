@@ -72,5 +72,7 @@ def test_a_tens_patient_tremor_keeps_to_its_section():
 def test_the_chapter_3_child_has_no_tremor(tmp_path):
     data = yaml.safe_load((DIAGRAMS / "ch3_pick_and_place.yaml").read_text())
     data["child"]["tremor"] = {"amplitude": 1.0}
-    with pytest.raises(ConfigError, match="child.tremor: the chapter 3 child has no tremor"):
+    with pytest.raises(
+        ConfigError, match="child.tremor.amplitude: the chapter 3 child has no tremor"
+    ):
         load_experiment(written(tmp_path, data))

@@ -49,7 +49,7 @@ def test_plausible_reading_holds_safe_values_then_recovers(value):
     np.testing.assert_array_equal(guard.reading_port.Eval(context), [0.05, 0.02, 0.0, -0.1])
     assert guard.fault_port.Eval(context)[0] == 1.0
     np.testing.assert_array_equal(guard.implausible_port.Eval(context), [1, 0, 1, 0])
-    assert np.all(np.isfinite(context.get_discrete_state_vector().CopyToVector()))
+    assert np.all(np.isfinite(_discrete_state(context)))
     guard.measured_port.FixValue(context, good)
     simulator.AdvanceTo(0.04)  # sane again, but within the hold time
     assert guard.fault_port.Eval(context)[0] == 1.0
@@ -160,7 +160,7 @@ def test_a_patient_force_reading_out_of_range_holds_the_desired_position(kind, v
     assert system.fault_port.Eval(context)[0] == 1.0
     np.testing.assert_array_equal(system.desired_position_port.Eval(context), held)
     np.testing.assert_array_equal(system.desired_state_port.Eval(context)[2:], [0.0, 0.0])
-    assert np.all(np.isfinite(context.get_discrete_state_vector().CopyToVector()))
+    assert np.all(np.isfinite(_discrete_state(context)))
     system.patient_force_port.FixValue(context, [5.0, 2.0])
     simulator.AdvanceTo(0.24)  # sane, within the 50 ms hold
     assert system.fault_port.Eval(context)[0] == 1.0
@@ -202,3 +202,9 @@ def test_tnvic_loop_survives_a_patient_force_fault(ch4_setup, value):
     assert np.ptp(desired[during], axis=0).max() < 1e-12  # the desired position is held
     assert np.all(np.isfinite(log.position)) and np.all(np.isfinite(desired))
     assert np.max(np.linalg.norm(log.velocity, axis=1)) < 0.5
+
+
+def _discrete_state(context) -> np.ndarray:
+    """Every discrete state group of ``context``, in order."""
+    groups = range(context.num_discrete_state_groups())
+    return np.concatenate([context.get_discrete_state(g).CopyToVector() for g in groups])

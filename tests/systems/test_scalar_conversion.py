@@ -40,7 +40,7 @@ NEVER = -1e9
 
 
 def _evaluate(system, inputs: dict, state, t, scalar=float):
-    """[the discrete update of state group 0 (when there is one); the time derivatives (when
+    """[the discrete update of every state group (when there is one); the time derivatives (when
     there is continuous state, which then ends ``state``); every vector output]."""
     context = system.CreateDefaultContext()
     context.SetTime(t if scalar is float else AutoDiffXd(t))
@@ -51,9 +51,14 @@ def _evaluate(system, inputs: dict, state, t, scalar=float):
     if continuous:
         context.SetContinuousState(state[-continuous:])
         state = state[:-continuous]
-    if state is not None and len(state):
-        context.SetDiscreteState(0, state)
-        parts.append(system.EvalUniquePeriodicDiscreteUpdate(context).get_vector(0).CopyToVector())
+    if state is not None and len(state):  # the flat state over the groups, in order
+        groups, offset = context.num_discrete_state_groups(), 0
+        for g in range(groups):
+            size = context.get_discrete_state(g).size()
+            context.SetDiscreteState(g, state[offset : offset + size])
+            offset += size
+        update = system.EvalUniquePeriodicDiscreteUpdate(context)
+        parts += [update.get_vector(g).CopyToVector() for g in range(groups)]
     if continuous:
         parts.append(system.EvalTimeDerivatives(context).CopyToVector())
     ports = [system.get_output_port(i) for i in range(system.num_output_ports())]
@@ -129,7 +134,9 @@ def test_gmr_source(t):
     """Inside the time range (at an update time and between), and past it where the frame
     is held: then the held angle's derivative carries on."""
     source = GmrTrajectorySource(straight_reach_gmr(), (0.0, 11.0))
-    state = source.CreateDefaultContext().get_discrete_state(0).CopyToVector()
+    context = source.CreateDefaultContext()
+    groups = range(context.num_discrete_state_groups())
+    state = np.concatenate([context.get_discrete_state(g).CopyToVector() for g in groups])
     state[8:11] = [0.3, np.cos(0.3), np.sin(0.3)]
     drake = check_derivatives(source, {}, state, t)
     moving = t < 11.0
