@@ -14,7 +14,7 @@ from pydrake.systems.primitives import Adder, ConstantVectorSource
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.robots import QUANSER, EndEffectorRobot, RobotDescription
-from lfd_drake.scenarios.station import Station
+from lfd_drake.scenarios.station import Station, StationRig
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
@@ -51,7 +51,7 @@ class ImpedanceAssistance:
 
 
 @dataclass
-class QuanserRig:
+class QuanserRig(StationRig):
     """The robot's :class:`Station` and, as attributes, what a trial connects to: the
     end-effector ``state_port`` [x; ẋ] and ``kinematics_port``, the ``plant_state_port``,
     the humans' ``human_force_port`` (task-space force in) and the ``actuation_port``."""
@@ -101,14 +101,6 @@ class QuanserRig:
         )
 
     @property
-    def plant(self):
-        return self.station.plant
-
-    @property
-    def scene_graph(self):
-        return self.station.scene_graph
-
-    @property
     def friction(self) -> JointFriction | None:
         return self.station.friction
 
@@ -119,15 +111,6 @@ class QuanserRig:
     @property
     def kinematics_port(self):
         return self.station.output("robot.end_effector_kinematics")
-
-    @property
-    def plant_state_port(self):
-        return self.station.output("plant_state")
-
-    @property
-    def query_object_port(self):
-        """SceneGraph's query object, for a visualizer."""
-        return self.station.output("query_object")
 
     @property
     def human_force_port(self):

@@ -171,3 +171,27 @@ class Station:
                 return port
         known = ", ".join(port.get_name() for port in ports)
         raise KeyError(f"the station has no port {name!r}; it has: {known}")
+
+
+class StationRig:
+    """Mixin for a rig built on a :class:`Station` (its ``station`` attribute): the plant,
+    the scene graph and the station's robot-independent ports."""
+
+    station: Station
+
+    @property
+    def plant(self):
+        return self.station.plant
+
+    @property
+    def scene_graph(self):
+        return self.station.scene_graph
+
+    @property
+    def plant_state_port(self):
+        return self.station.output("plant_state")
+
+    @property
+    def query_object_port(self):
+        """SceneGraph's query object, for a visualizer."""
+        return self.station.output("query_object")

@@ -12,7 +12,7 @@ from pydrake.systems.primitives import ConstantVectorSource
 
 from lfd_drake.robots import PHANTOM, QUANSER, EndEffectorRobot, RobotDescription
 from lfd_drake.scenarios.quanser_rig import configured_simulator, sum_forces
-from lfd_drake.scenarios.station import Station
+from lfd_drake.scenarios.station import Station, StationRig
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
@@ -22,7 +22,7 @@ SLAVE_AXES = (0, 1, 2)
 
 
 @dataclass
-class TeleoperationRig:
+class TeleoperationRig(StationRig):
     """Both robots' :class:`Station` (robots ``master`` and ``slave``) and the link; the
     ports a trial connects to are attributes (``master_state_port``, ``slave_state_port``,
     ``plant_state_port``)."""
@@ -88,23 +88,6 @@ class TeleoperationRig:
         return cls(
             station, master, slave, master_state, slave_state, link, station.time_step, forces
         )
-
-    @property
-    def plant(self):
-        return self.station.plant
-
-    @property
-    def scene_graph(self):
-        return self.station.scene_graph
-
-    @property
-    def plant_state_port(self):
-        return self.station.output("plant_state")
-
-    @property
-    def query_object_port(self):
-        """SceneGraph's query object, for a visualizer."""
-        return self.station.output("query_object")
 
     @property
     def master_state_port(self):
