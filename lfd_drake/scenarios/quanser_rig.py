@@ -9,12 +9,12 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
-from pydrake.systems.primitives import Adder, ConstantVectorSource
+from pydrake.systems.primitives import ConstantVectorSource
 
 from lfd_drake.learning import Gmr, TnvicParameters
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.robots import QUANSER, EndEffectorRobot, RobotDescription
-from lfd_drake.scenarios.station import Station, StationRig
+from lfd_drake.scenarios.station import Station, StationRig, sum_into
 from lfd_drake.systems.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
@@ -128,7 +128,7 @@ class QuanserRig(StationRig):
     def connect_human_forces(self, builder, *force_ports):
         """Apply the sum of the humans' (and environment's) forces (world, N) to the
         end-effector; return the port carrying that sum."""
-        return sum_forces(builder, "human_forces", force_ports, self.human_force_port)
+        return sum_into(builder, "human_forces", force_ports, self.human_force_port)
 
     def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
         """The controller's task-space force, clamped, as actuation (τ = Jᵀ F)."""
@@ -240,19 +240,6 @@ class QuanserRig(StationRig):
             impedance = assistance.impedance
             impedance.set_initial_position(impedance.GetMyMutableContextFromRoot(context), start)
         return simulator
-
-
-def sum_forces(builder, name: str, force_ports, into):
-    """Connect the sum of ``force_ports`` (an Adder named ``name`` for more than one) into the
-    input port ``into``; return the port carrying that sum."""
-    if len(force_ports) == 1:
-        builder.Connect(force_ports[0], into)
-        return force_ports[0]
-    total = builder.AddNamedSystem(name, Adder(len(force_ports), into.size()))
-    for i, port in enumerate(force_ports):
-        builder.Connect(port, total.get_input_port(i))
-    builder.Connect(total.get_output_port(), into)
-    return total.get_output_port()
 
 
 def configured_simulator(diagram, time_step: float, integrator="explicit_euler") -> Simulator:

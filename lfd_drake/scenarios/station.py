@@ -5,8 +5,7 @@ Each robot is data (:class:`~lfd_drake.robots.RobotDescription`: a URDF or SDFor
 ``package://`` URL and its end-effector frame), loaded into one MultibodyPlant configured by
 Drake's ``MultibodyPlantConfig``. The station checks that each is welded with one actuator
 per joint and gives each, by name, its end-effector state [x; ẋ] and kinematics (p, J, v)
-from the plant: no length or base is written in Python. Its ports (:data:`PORTS`), for a
-robot named ``r``:
+from the plant: no length or base is written in Python. Its ports, for a robot named ``r``:
 
 - inputs ``r.actuation`` (the robot's actuators) and ``r.applied_force`` (a task-space force
   on its end effector, world frame, N: the humans' and the environment's, applied by τ = Jᵀ F);
@@ -32,14 +31,6 @@ from lfd_drake.systems.task_space import (
     FrameKinematics,
 )
 
-ROBOT_INPUTS = ("actuation", "applied_force")
-ROBOT_OUTPUTS = ("end_effector_state", "end_effector_kinematics", "joint_state")
-PORTS = {
-    "inputs": [f"ROBOT.{port}" for port in ROBOT_INPUTS],
-    "outputs": [f"ROBOT.{port}" for port in ROBOT_OUTPUTS]
-    + ["plant_state", "query_object", "friction_power"],  # the last with joint friction
-}
-
 
 def plant_configured(
     plant_config: MultibodyPlantConfig | None,
@@ -55,6 +46,19 @@ def plant_configured(
     if sampled_output_ports is not None:
         configured.use_sampled_output_ports = sampled_output_ports
     return configured
+
+
+def sum_into(builder, name: str, ports, into):
+    """Connect the sum of ``ports`` (an Adder named ``name`` for more than one) into the input
+    port ``into``; return the port carrying that sum."""
+    if len(ports) == 1:
+        builder.Connect(ports[0], into)
+        return ports[0]
+    total = builder.AddNamedSystem(name, Adder(len(ports), into.size()))
+    for i, port in enumerate(ports):
+        builder.Connect(port, total.get_input_port(i))
+    builder.Connect(total.get_output_port(), into)
+    return total.get_output_port()
 
 
 @dataclass
@@ -139,16 +143,9 @@ class Station:
             inner.Connect(plant.get_state_output_port(), joint_friction.plant_state_port)
             inner.ExportOutput(joint_friction.power_port, "friction_power")
             torques.append(joint_friction.torque_port)
-        applied = plant.get_applied_generalized_force_input_port()
-        if len(torques) == 1:
-            inner.Connect(torques[0], applied)
-        else:
-            total = inner.AddNamedSystem(
-                "applied_torques", Adder(len(torques), plant.num_velocities())
-            )
-            for i, port in enumerate(torques):
-                inner.Connect(port, total.get_input_port(i))
-            inner.Connect(total.get_output_port(), applied)
+        sum_into(
+            inner, "applied_torques", torques, plant.get_applied_generalized_force_input_port()
+        )
         if visualizer is not None:
             visualizer.apply(inner, plant, scene_graph)
         inner.ExportOutput(plant.get_state_output_port(), "plant_state")
@@ -157,11 +154,11 @@ class Station:
         return cls(diagram, plant, scene_graph, plant.time_step(), added, states, joint_friction)
 
     def input(self, name: str):
-        """The station's input port ``name`` (:data:`PORTS`)."""
+        """The station's input port ``name`` (the module's list)."""
         return self._port(name, self.diagram.num_input_ports(), self.diagram.get_input_port)
 
     def output(self, name: str):
-        """The station's output port ``name`` (:data:`PORTS`)."""
+        """The station's output port ``name`` (the module's list)."""
         return self._port(name, self.diagram.num_output_ports(), self.diagram.get_output_port)
 
     def _port(self, name, count, get):

@@ -11,8 +11,8 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.primitives import ConstantVectorSource
 
 from lfd_drake.robots import PHANTOM, QUANSER, EndEffectorRobot, RobotDescription
-from lfd_drake.scenarios.quanser_rig import configured_simulator, sum_forces
-from lfd_drake.scenarios.station import Station, StationRig
+from lfd_drake.scenarios.quanser_rig import configured_simulator
+from lfd_drake.scenarios.station import Station, StationRig, sum_into
 from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
 from lfd_drake.systems.safety import ForceLimit
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
@@ -113,7 +113,7 @@ class TeleoperationRig(StationRig):
                     f"{name}_no_force", ConstantVectorSource(np.zeros(into.size()))
                 )
                 ports = [zero.get_output_port()]
-            sum_forces(builder, f"{name}_forces", ports, into)
+            sum_into(builder, f"{name}_forces", ports, into)
 
     def master_passive(self, builder) -> None:
         zero = builder.AddNamedSystem(

@@ -35,7 +35,6 @@ class StateGroups:
             if name in outputs:
                 self.ports[name] = system.DeclareStateOutputPort(name, index)
             offset += size
-        self.size = offset
 
     def read(self, context) -> list:
         """The flat state in ``context``."""
