@@ -130,6 +130,16 @@ class FieldModel:
     def dimension(self) -> int:
         return int(self.potential.dimension)
 
+    def demonstrated_force_near_start(self) -> float:
+        """The largest demonstrated force (N) over the first σ of the first demonstration's
+        path: what the field would reproduce where the robot is released at A (docs §6.1,
+        the pull at the path's start)."""
+        first = self.demonstrations[0].demonstration
+        steps = np.linalg.norm(np.diff(first.positions, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(steps)])
+        near = arc <= self.potential.sigma
+        return float(np.max(np.linalg.norm(first.forces[near], axis=1)))
+
     @cached_property
     def task(self) -> Task:
         """Start: the mean first position; goal: the field's target; path: the first

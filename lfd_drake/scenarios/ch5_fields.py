@@ -482,6 +482,10 @@ def run(
             "samples": int(len(first_field.samples)),
             "residual_force_at_target_N": first_field.residual_force,
             "equilibrium_shift_m": first_field.equilibrium_shift,
+            "force_at_start_N": float(
+                np.linalg.norm(bounded[first_scale].force(first_field_model.resampled.positions[0]))
+            ),
+            "demonstrated_force_near_start_N": first_field_model.demonstrated_force_near_start(),
             "force_bound_N": config.safety.field_force_bound,
             "largest_force_in_workspace_N": max(largest.values()),
             "assistance_scaling_on_path": min(b.path_scaling for b in bounded.values()),

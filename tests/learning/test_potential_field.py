@@ -2,7 +2,7 @@ import cvxpy as cp
 import numpy as np
 import pytest
 
-from lfd_drake.learning.arc_length import resample_by_arc_length
+from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.learning.potential_field import (
     PotentialField,
@@ -170,3 +170,41 @@ def test_one_point_path_matches_the_batch_path(learned):
         one_u, one_f = field.potential_and_force(point)
         assert one_u == pytest.approx(u, rel=1e-10, abs=1e-10)
         np.testing.assert_allclose(one_f, f, rtol=1e-9, atol=1e-9 * max(1.0, np.abs(f).max()))
+
+
+def straight_demonstration(force=0.3):
+    """4 s along x₁ at 50 mm/s, pushed with a constant ``force`` (N) along the motion."""
+    s = 0.05 * np.arange(0.0, 4.0, 0.01)
+    positions = np.column_stack([s, np.zeros_like(s)])
+    velocities = np.column_stack([np.full_like(s, 0.05), np.zeros_like(s)])
+    forces = np.column_stack([np.full_like(s, force), np.zeros_like(s)])
+    return Demonstration.checked(positions, velocities, forces)
+
+
+@pytest.mark.parametrize("k_t", [200.0, 50.0])
+def test_at_the_paths_start_the_bowls_pull_forward_by_about_0_4_sigma_k_t(k_t):
+    # docs §6.1 (the pull at the path's start): with every sample ahead, the bowls of (5.9)
+    # pull forward by ≈ ½√(2/π) σ K_T whatever u0; u0, non-increasing (5.15), cannot cancel it.
+    field = learn_potential_field(
+        [straight_demonstration()], PotentialFieldParameters(tangential_stiffness=k_t)
+    )
+    flat = PotentialField(
+        field.samples, field.stiffness, np.zeros_like(field.u0), 0.02, field.target
+    )
+    bowls = flat.force(field.samples[0])
+    estimate = 0.5 * np.sqrt(2.0 / np.pi) * field.sigma * k_t
+    assert bowls[0] == pytest.approx(estimate, rel=0.1) and abs(bowls[1]) < 1e-9
+    start, middle = (
+        field.force(field.samples[0]),
+        field.force(field.samples[len(field.samples) // 2]),
+    )
+    assert start[0] >= bowls[0] - 1e-6  # u0 adds to the pull, never cancels it
+    assert middle[0] == pytest.approx(0.3, rel=0.05)  # inside the path: the demonstrated force
+    if k_t == 200.0:  # K_T = K_min: over five times the demonstrated 0.3 N
+        assert start[0] > 5 * 0.3
+    # The other end of the trade: at the target the bowls hold with about K_T / 2.
+    h = 1e-4
+    holding = (
+        field.force(field.target - [h, 0.0])[0] - field.force(field.target + [h, 0.0])[0]
+    ) / (2 * h)
+    assert holding == pytest.approx(k_t / 2, rel=0.1)

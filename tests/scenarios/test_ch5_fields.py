@@ -71,6 +71,10 @@ def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
     # Not the thesis's slower-then-faster: the robot leaves A faster than demonstrated, F_vel
     # resisting, then runs close to the demonstration (README, chapter 5: within 3 %).
     assert not result["observations"]["slower_then_faster"]
+    # Why (docs §6.1, the pull at the path's start): at A the field pulls with over three times
+    # the largest force demonstrated over the first σ of the path (1.68 against 0.53 N).
+    field = result["field"]
+    assert field["force_at_start_N"] > 3 * field["demonstrated_force_near_start_N"] > 0.3
     for trial in result["trials"][1:]:  # c_T > 0
         assert trial["speed_ratio_third_1"] > 1.1 and trial["velocity_force_along_third_1_N"] < 0
         assert abs(trial["speed_ratio_third_2"] - 1.0) < 0.05
