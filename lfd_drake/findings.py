@@ -15,11 +15,17 @@ from lfd_drake.results import RunResult
 
 @dataclass(frozen=True)
 class Finding:
-    """``criterion`` is a key of ``result["criteria"]`` (or a prefix of several keys)."""
+    """``criterion`` is a key of ``result["criteria"]`` (or a prefix of several keys), and the
+    key of its figures over seeds; ``covers``, further keys or prefixes the finding needs."""
 
     criterion: str
     words: str
     thesis: str
+    covers: tuple[str, ...] = ()
+
+    @property
+    def prefixes(self) -> tuple[str, ...]:
+        return (self.criterion, *self.covers)
 
 
 FINDINGS: dict[str, tuple[Finding, ...]] = {
@@ -44,6 +50,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "T<N: larger S",
             "A larger S gives less deviation in the stiffer direction (Table 3.1, fig. 3.10).",
             "deviation falls as S rises",
+            covers=("N<T: larger S",),
         ),
         Finding(
             "S=",
@@ -55,6 +62,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "Direct force reflection is transparent: the master follows the slave in contact "
             "and the reflected force equals the wall's (§3.3).",
             "transparent teleoperation",
+            covers=("transparency_force",),
         ),
         Finding(
             "gmm_k",
@@ -221,6 +229,10 @@ CRITERIA_WORDS: dict[str, str] = {
     "transparency_position_error": "DFR in contact: steady master–slave position error small",
     "transparency_force": "DFR in contact: reflected force equals the slave's contact force",
     "no_faults": "no sensor fault was flagged in any trial",
+    "no_chatter": "in every trial the commanded and the human forces change sign in fewer "
+    "than criteria.max_force_sign_flip_fraction of the steps (no chatter)",
+    "field_force_within_limit": "the reshaped field's largest force in the workspace stays "
+    "within the 40 N force limit",
     "patient_alone_fails": "the patient alone fails in every trial",
     "assisted_all_succeed": "every TNVIC-assisted trial passes both gaps and reaches B",
     "worst_case_total_wall_contacts_within_limit": (
@@ -274,6 +286,11 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "passivity_margin_J": "min over t of ∫ẋᵀ(F_pa + F_ext) − (V(t) − V(0)), V = kinetic "
     "energy + U + S (5.28)–(5.31)",
     "faults": "sensor samples the controllers flagged as faulty",
+    "commanded_force_sign_flip_fraction": "fraction of the steps at which the commanded "
+    "force's increment turns round (ΔF_k ΔF_k−1 < 0, both above 0.1 mN), the largest over its "
+    "components: ≈ 1 is a limit cycle at the step rate, a smooth force ≈ 0",
+    "human_force_sign_flip_fraction": "the same for the forces the patient and the therapist "
+    "put on the robot",
 }
 
 # Metrics measured against the learned path: undefined on a trial that never reached B.
@@ -297,7 +314,7 @@ def findings_for(result: RunResult) -> list[dict]:
             run = "—" if result.chosen_k is None else f"K = {result.chosen_k}"
         else:
             checked = {**criteria, **result.observations}
-            held = [v for k, v in checked.items() if k.startswith(finding.criterion)]
+            held = [v for k, v in checked.items() if k.startswith(finding.prefixes)]
             run = ("holds" if all(held) else "does not hold") if held else "not checked"
         over, sweep = measured.get(finding.criterion, ("not measured", ""))
         rows.append(

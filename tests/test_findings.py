@@ -77,3 +77,29 @@ def test_every_finding_has_its_value_over_seeds():
         for finding in findings:
             over, _ = OVER_SEEDS[experiment][finding.criterion]
             assert over and "not measured" not in over
+
+
+def test_every_metric_the_report_shows_and_every_fixed_criterion_has_words():
+    from lfd_drake.findings import METRIC_DEFINITIONS
+    from lfd_drake.report import _METRICS
+
+    assert {key for key, *_ in _METRICS} - {"success"} <= set(METRIC_DEFINITIONS) | {
+        "reached_b",
+        "wall_contacts",
+    }
+    for key in ("no_chatter", "field_force_within_limit", "transparency_force", "no_faults"):
+        assert criterion_words(key) != key
+
+
+def test_a_finding_holds_only_when_every_criterion_it_covers_holds():
+    result = ch3_result()
+    result["criteria"] |= {
+        "T<N: larger S, less normal deviation": True,
+        "N<T: larger S, less tangential deviation": False,
+        "transparency_position_error": True,
+        "transparency_force": False,
+    }
+    rows = {row["finding"]: row for row in findings_for(RunResult.from_json(result))}
+    larger = next(row for text, row in rows.items() if text.startswith("A larger S"))
+    transparent = next(row for text, row in rows.items() if "transparent" in text)
+    assert larger["this_run"] == transparent["this_run"] == "does not hold"

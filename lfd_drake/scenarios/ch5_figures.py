@@ -10,6 +10,18 @@ from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.scenarios.plotting import draw_fields, figure, save
 from lfd_drake.scenarios.velocity_tracking import progress
 
+# The thesis numbers a generic figure only in the experiment it shows; elsewhere it has
+# the plain name (exp. 2's fields are fig. 5.11, exp. 3's tank is fig. 5.18).
+THESIS_NUMBER = {
+    ("ch5_exp1_reaching", "fields"): "fig5_8_",
+    ("ch5_exp1_reaching", "velocity_and_forces"): "fig5_9_",
+    ("ch5_exp3_tens", "tank_and_passivity"): "fig5_18_",
+}
+
+
+def _name(config, figure_name: str) -> str:
+    return THESIS_NUMBER.get((config.experiment, figure_name), "") + figure_name + ".png"
+
 
 def write_figures(result, config, out_dir: Path) -> list[str]:
     names = []
@@ -22,7 +34,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
         ax.plot(*log.position.T, lw=1, label=name)
     ax.legend(fontsize=7)
     ax.set_title("Learned potential field, velocity field and assisted trials")
-    names.append(save(fig, out_dir / "fig5_8_fields.png"))
+    names.append(save(fig, out_dir / _name(config, "fields")))
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]
@@ -38,7 +50,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     c.set(
         title="(c) potential-field force F_pot,1 (red: demonstrated)", xlabel="x₁ (m)", ylabel="N"
     )
-    names.append(save(fig, out_dir / "fig5_9_velocity_and_forces.png"))
+    names.append(save(fig, out_dir / _name(config, "velocity_and_forces")))
 
     fig, axes = figure(2)
     (a, b) = axes[0]
@@ -48,7 +60,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     a.legend(fontsize=7)
     a.set(title="Energy tank S along x₁", xlabel="x₁ (m)", ylabel="S (J)")
     b.set(title="Passivity margin ∫ẋᵀ(F_pa+F_ext) − ΔV", xlabel="t (s)", ylabel="J")
-    names.append(save(fig, out_dir / "fig5_18_tank_and_passivity.png"))
+    names.append(save(fig, out_dir / _name(config, "tank_and_passivity")))
     if config.experiment == "ch5_exp2_wire_loop":
         names += _wire_loop_figures(result, config, out_dir)
     if config.experiment == "ch5_exp3_tens":

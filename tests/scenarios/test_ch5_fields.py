@@ -58,6 +58,7 @@ def test_experiment_1_every_release_point_converges_to_b(tmp_path_factory):
     assert off["name"] == on["name"] == "release_A" and off["reached_goal"]
     assert off["speed_ratio_third_3"] != on["speed_ratio_third_3"]  # friction is on the robot
     assert "friction_on_off.png" in result["figures"]
+    assert {"fig5_8_fields.png", "fig5_9_velocity_and_forces.png"} <= set(result["figures"])
 
 
 def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
@@ -79,6 +80,11 @@ def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
         assert trial["speed_ratio_third_1"] > 1.1 and trial["velocity_force_along_third_1_N"] < 0
         assert abs(trial["speed_ratio_third_2"] - 1.0) < 0.05
     assert "friction_on_off.png" in result["figures"]
+    # Thesis numbers only on the experiment's own figures (figs. 5.8, 5.9 are exp. 1's).
+    assert {"fig5_11_wire_fields.png", "fields.png", "velocity_and_forces.png"} <= set(
+        result["figures"]
+    )
+    assert not any(name.startswith(("fig5_8", "fig5_9", "fig5_18")) for name in result["figures"])
 
 
 def test_experiment_3_stiffer_field_keeps_the_tremor_off_the_wire(tmp_path_factory):
@@ -89,6 +95,7 @@ def test_experiment_3_stiffer_field_keeps_the_tremor_off_the_wire(tmp_path_facto
     assert stiff["wall_contacts"] == 0 and stiff["max_wire_distance_m"] < 0.015
     assert result["criteria"]["tank_fills_in_section_1"]
     assert result["criteria"]["tank_drains_in_section_2"]
+    assert "fig5_18_tank_and_passivity.png" in result["figures"]
 
 
 def test_tank_rise_and_drop_when_a_trial_never_leaves_or_never_enters_section_1():
