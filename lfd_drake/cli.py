@@ -39,12 +39,13 @@ distributed (a LocalCluster of --workers processes on localhost, or the cluster 
 Each task's seed is derived from --seed, the combination and the seed index, so the results
 do not depend on scheduling or the number of workers. A failed task is a row with its error.
 Written into --out: sweep.csv (one row per task: parameters, seed, passed, error, the
-criteria and every trial's metrics) and sweep.png (pass rate per combination).
+criteria and every trial's metrics), criteria.csv (in how many tasks each criterion and
+observation held) and sweep.png (pass rate per combination).
 """
 
 
 def _sweep(args) -> int:
-    from lfd_drake.sweep import parse_grid, sweep
+    from lfd_drake.sweep import criterion_rates, parse_grid, sweep
 
     rows = sweep(
         args.config,
@@ -57,6 +58,8 @@ def _sweep(args) -> int:
     )
     failed = sum(1 for row in rows if row["error"])
     passed = sum(1 for row in rows if row["passed"])
+    for name, (held, total) in criterion_rates(rows).items():
+        print(f"{name}: held in {held} of {total}")
     print(
         f"{len(rows)} tasks: {passed} passed, {failed} failed; results in {args.out / 'sweep.csv'}"
     )

@@ -122,6 +122,8 @@ def run_task(data: dict, task: Task) -> dict:
         row["chosen_k"] = result.chosen_k
     for name, value in result.criteria.items():
         row[f"criteria.{name}"] = value
+    for name, value in result.observations.items():
+        row[f"observations.{name}"] = value
     for trial in result.trials:
         for key, value in trial.numbers().items():
             row[f"{trial.name}.{key}"] = value
@@ -176,8 +178,24 @@ def sweep(
     rows.sort(key=lambda row: row["task"])
     out_dir.mkdir(parents=True, exist_ok=True)
     write_rows(out_dir / "sweep.csv", rows)
+    write_rows(
+        out_dir / "criteria.csv",
+        [
+            {"criterion": name, "held": held, "tasks": total}
+            for name, (held, total) in criterion_rates(rows).items()
+        ],
+    )
     summary_figure(out_dir / "sweep.png", rows, list(grid))
     return rows
+
+
+def criterion_rates(rows: list[dict]) -> dict[str, tuple[int, int]]:
+    """Per criterion and observation: in how many of the tasks it held, of all tasks (a task
+    that failed, or whose run did not check it, counts as not held)."""
+    names = dict.fromkeys(
+        key for row in rows for key in row if key.startswith(("criteria.", "observations."))
+    )
+    return {name: (sum(row.get(name) is True for row in rows), len(rows)) for name in names}
 
 
 def write_rows(path: Path, rows: list[dict]) -> None:

@@ -81,6 +81,12 @@ def test_results_do_not_depend_on_the_number_of_workers(small_experiment, tmp_pa
     assert len(one) == 4 and one == two
     assert all(row["passed"] == "True" and row["error"] == "" for row in one)
     assert (tmp_path / "w2" / "sweep.png").read_bytes().startswith(b"\x89PNG")
+    rates = {
+        row["criterion"]: (row["held"], row["tasks"])
+        for row in read(tmp_path / "w1" / "criteria.csv")
+    }
+    assert rates["criteria.passive"] == ("4", "4")
+    assert "observations.slower_then_faster" in rates  # observations are rows too
     # The c_T = 40 tasks track the desired velocity better than the c_T = 0 ones.
     error = {
         row["trials.0.tangential_damping"]: float(row["c_T_0.velocity_tracking_error_mps"])
@@ -107,3 +113,18 @@ def test_a_failed_task_is_a_row_not_the_end(small_experiment, tmp_path):
     rows = read(tmp_path / "sweep.csv")
     assert code == 1 and len(rows) == 2
     assert rows[0]["error"] == "" and "outside the robot's reach" in rows[1]["error"]
+
+
+def test_criterion_rates_count_failed_and_unchecked_tasks_as_not_held():
+    from lfd_drake.sweep import criterion_rates
+
+    rows = [
+        {"passed": True, "criteria.a": True, "observations.o": False},
+        {"passed": False, "criteria.a": False, "criteria.b": True},
+        {"passed": None, "error": "boom"},
+    ]
+    assert criterion_rates(rows) == {
+        "criteria.a": (1, 3),
+        "observations.o": (0, 3),
+        "criteria.b": (1, 3),
+    }
