@@ -52,14 +52,17 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     )
     names.append(save(fig, out_dir / _name(config, "velocity_and_forces")))
 
-    fig, axes = figure(2)
-    (a, b) = axes[0]
+    split = config.patient.tremor.active_below_x1
+    fig, axes = figure(2 if split is None else 3)
+    (a, b) = axes[0][:2]
     for name, log in result.logs.items():
         a.plot(log.position[:, 0], log.series["tank"][:, 0], lw=1, label=name)
         b.plot(log.times, log.series["energy"][:, 2], lw=1, label=name)
     a.legend(fontsize=7)
     a.set(title="Energy tank S along x₁", xlabel="x₁ (m)", ylabel="S (J)")
     b.set(title="Passivity margin ∫ẋᵀ(F_pa+F_ext) − ΔV", xlabel="t (s)", ylabel="J")
+    if split is not None:
+        _section_2_drain(axes[0][2], result, split)
     names.append(save(fig, out_dir / _name(config, "tank_and_passivity")))
     if config.experiment == "ch5_exp2_wire_loop":
         names += _wire_loop_figures(result, config, out_dir)
@@ -68,6 +71,22 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     if result.without_friction:
         names.append(_friction_figure(result, out_dir))
     return names
+
+
+def _section_2_drain(ax, result, split: float) -> None:
+    """The tank in section 2 (x₁ ≥ ``split``, tremor off) against its section-1 peak, in mJ:
+    the drain is tens of mJ beside a rise of about a joule, too small to see on panel (a)."""
+    for name, log in result.logs.items():
+        x1, tank = log.position[:, 0], log.series["tank"][:, 0]
+        first, second = x1 < split, x1 >= split
+        if first.any() and second.any():
+            peak = tank[first].max()
+            ax.plot(x1[second], 1000.0 * (tank[second] - peak), lw=1, label=name)
+    ax.set(
+        title="(c) section 2: S − its section-1 peak",
+        xlabel="x₁ (m)",
+        ylabel="mJ",
+    )
 
 
 def _friction_figure(result, out_dir: Path) -> str:
