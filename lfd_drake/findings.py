@@ -152,10 +152,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
 }
 
 # What the criteria gave over seeds: experiment -> finding criterion -> (words, the runs).
-_CH4_RUNS = (
-    "lfd-drake run diagrams/ch4_tnvic_gaps.yaml --seed S on the 20 task seeds of "
-    "lfd-drake sweep --seeds 20 (1.5–3.5 min each)"
-)
+_CH4_RUNS = "lfd-drake sweep diagrams/ch4_tnvic_gaps.yaml --seeds 20 --workers 2 (17 min)"
 _CH3_RUNS = "lfd-drake sweep diagrams/ch3_pick_and_place.yaml --seeds 20 --workers 1 (27 min)"
 _CH5_RUNS = "lfd-drake sweep diagrams/ch5_exp3_tens.yaml --seeds 20 --workers 1 (9 min)"
 _NO_SEED = (
