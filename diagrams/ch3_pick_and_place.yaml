@@ -93,3 +93,4 @@ criteria:
   max_transparency_position_error_m: 0.0001
   max_transparency_force_error_N: 0.05
   max_force_sign_flip_fraction: 0.05   # increments of commanded and human forces
+  max_k: 8                   # BIC's K near the thesis's 5 (not checked on a user's model)

@@ -94,3 +94,4 @@ criteria:                # what "passed" in result.json means
   # seed has 3 or 4 contacts with probability 5 %, so a seed passes with at most 2.
   worst_case_max_total_wall_contacts: 2
   max_force_sign_flip_fraction: 0.05   # chatter of commanded and human forces
+  max_k: 8                   # BIC's K near the thesis's 7 (not checked on a user's model)

@@ -177,7 +177,7 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
         ),
         "S=": ("holds in 20 of 20 seeds at S = 1, 2 and 4 (by ×1.88 or more)", _CH3_RUNS),
         "transparency_position_error": ("holds in 20 of 20 seeds", _CH3_RUNS),
-        "gmm_k": ("K = 5 in 17, K = 8 in 2, K = 10 in 1", _CH3_RUNS),
+        "gmm_k": ("K = 5 in 17, K = 8 in 2, K = 10 in 1 (K ≤ 8: 19 of 20)", _CH3_RUNS),
     },
     "ch4_tnvic_gaps": {
         "patient_alone_fails": ("holds in 20 of 20 seeds", _CH4_RUNS),
@@ -188,7 +188,7 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
             "(+,+) 10, (+,−) 0, (−,+) 0, (−,−) 7 of 20; at most 2 contacts in a seed in 20 of 20",
             _CH4_RUNS,
         ),
-        "gmm_k": ("K = 6 in 2, K = 7 in 14, K = 8 in 4", _CH4_RUNS),
+        "gmm_k": ("K = 6 in 2, K = 7 in 14, K = 8 in 4 (K ≤ 8: 20 of 20)", _CH4_RUNS),
     },
     "ch5_exp1_reaching": {
         "all_reach_goal": _NO_SEED,
@@ -226,6 +226,8 @@ CRITERIA_WORDS: dict[str, str] = {
     "transparency_position_error": "DFR in contact: steady master–slave position error small",
     "transparency_force": "DFR in contact: reflected force equals the slave's contact force",
     "no_faults": "no sensor fault was flagged in any trial",
+    "k_at_most_max_k": "BIC's K is at most criteria.max_k (the thesis's neighbourhood; "
+    "checked when the run learns from its own simulated demonstrations)",
     "no_chatter": "in every trial the commanded and the human forces change sign in fewer "
     "than criteria.max_force_sign_flip_fraction of the steps (no chatter)",
     "field_force_within_limit": "the reshaped field's largest force in the workspace stays "

@@ -109,6 +109,7 @@ def test_gmr_from_a_spreadsheet_log_runs_the_gap_game(tmp_path):
     result = json.loads((out / "result.json").read_text())
     assert [t["kind"] for t in result["trials"]].count("demonstration") == 0
     assert result["learned_from"] == [str(logs)] and 1 <= result["chosen_k"] <= 4
+    assert "k_at_most_max_k" not in result["criteria"]  # a user's K is not the thesis's
     # The stability check of the same experiment and model, written beside the run.
     assert main(["check", str(config), "--model", str(model), "--out", str(out)]) == 0
     stability = json.loads((out / "stability.json").read_text())

@@ -87,6 +87,7 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("learning.sample_period", Range(1e-4, 1.0, "s")),
     ("learning.k_min", Range(1, 50)),
     ("learning.k_max", Range(1, 50)),
+    ("criteria.max_k", Range(1, 50)),
     ("learning.samples", Range(2, 10_000)),
     ("learning.sigma", positive(1.0, "m")),
     ("learning.lim", positive(1.0, "m")),

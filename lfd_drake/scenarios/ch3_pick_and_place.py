@@ -119,6 +119,7 @@ class CriteriaConfig:
     max_transparency_position_error_m: float = 1e-4
     max_transparency_force_error_N: float = 0.05
     max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
+    max_k: int | None = None  # BIC's K at most this (learning from the simulated demos only)
 
 
 @dataclass(frozen=True)
@@ -320,7 +321,8 @@ def run(
         return logs[name]
 
     trial("child_alone", "child_alone")
-    if model is None:
+    simulated = model is None  # learning from this run's own demonstrations
+    if simulated:
         demos = [
             trial(
                 f"demonstration_{j + 1}",
@@ -386,6 +388,8 @@ def run(
         "trials": trials,
     }
     summary["criteria"] = _criteria(config.criteria, trials, transparency_result)
+    if config.criteria.max_k is not None and simulated:
+        summary["criteria"]["k_at_most_max_k"] = gmm.n_components <= config.criteria.max_k
     summary["passed"] = all(summary["criteria"].values())
     return Ch3Result(summary, logs, gmm, gmr, time_range, config)
 

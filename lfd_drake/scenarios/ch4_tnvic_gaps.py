@@ -86,6 +86,7 @@ class CriteriaConfig:
     assisted_all_succeed: bool = True
     worst_case_max_total_wall_contacts: int = 1
     max_force_sign_flip_fraction: float = 0.05  # chatter: see common.sign_flip_fraction
+    max_k: int | None = None  # BIC's K at most this (learning from the simulated demos only)
 
 
 @dataclass(frozen=True)
@@ -279,7 +280,8 @@ def run(
     trial("patient_alone", "patient_alone")
     for j, seed in enumerate(alone_seeds):
         trial(f"patient_alone_{j + 2}", "patient_alone", seed=seed)
-    if model is None:
+    simulated = model is None  # learning from this run's own demonstrations
+    if simulated:
         demos = []
         for j in range(config.demonstrations):
             reference_rng = np.random.default_rng(next(seeds))
@@ -334,6 +336,8 @@ def run(
     )
     checks["no_faults"] = all(t["faults"] == 0 for t in trials)
     checks["no_chatter"] = no_chatter(trials, criteria.max_force_sign_flip_fraction)
+    if criteria.max_k is not None and simulated:
+        checks["k_at_most_max_k"] = gmm.n_components <= criteria.max_k
     summary = {
         "experiment": config.experiment,
         "seed": config.seed,

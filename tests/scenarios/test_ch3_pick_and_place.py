@@ -120,3 +120,8 @@ def test_a_trial_is_identical_for_a_seed(cli_run):
     np.testing.assert_array_equal(logs[0].position, logs[1].position)
     (first,) = [t for t in cli_run[2]["trials"] if t["name"] == "demonstration_1"]
     assert logs[0].outcome["time_to_b_s"] == first["time_to_b_s"]
+
+
+def test_bics_k_is_within_the_thesiss_neighbourhood(cli_run):
+    result = cli_run[2]
+    assert result["criteria"]["k_at_most_max_k"] and result["chosen_k"] <= 8  # thesis: 5

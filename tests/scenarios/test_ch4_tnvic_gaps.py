@@ -46,6 +46,7 @@ def test_run_writes_the_result_file_and_figures(cli_run):
         assert trial["commanded_force_sign_flip_fraction"] < 0.05  # no chatter
         assert trial["human_force_sign_flip_fraction"] < 0.05
     assert result["criteria"]["no_chatter"] is True
+    assert result["criteria"]["k_at_most_max_k"] and result["chosen_k"] <= 8
     for name in result["figures"]:
         data = (out / name).read_bytes()
         assert data.startswith(b"\x89PNG") and len(data) > 20_000
