@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.learning import Gmm, Gmr, fit_gmm
-from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
+from lfd_drake.learning.arc_length import Demonstration, arc_length, resample_by_arc_length
 from lfd_drake.learning.potential_field import (
     PotentialField,
     PotentialFieldParameters,
@@ -135,9 +135,7 @@ class FieldModel:
         path: what the field would reproduce where the robot is released at A (docs §6.1,
         the pull at the path's start)."""
         first = self.demonstrations[0].demonstration
-        steps = np.linalg.norm(np.diff(first.positions, axis=0), axis=1)
-        arc = np.concatenate([[0.0], np.cumsum(steps)])
-        near = arc <= self.potential.sigma
+        near = arc_length(first.positions) <= self.potential.sigma
         return float(np.max(np.linalg.norm(first.forces[near], axis=1)))
 
     @cached_property

@@ -41,6 +41,12 @@ class Demonstration:
         return float(np.sum(np.linalg.norm(np.diff(self.positions, axis=0), axis=1)))
 
 
+def arc_length(points: ArrayLike) -> NDArray[np.float64]:
+    """Cumulative arc length (m) along the polyline ``points (N, n)``, 0 at the first."""
+    steps = np.linalg.norm(np.diff(np.asarray(points, dtype=float), axis=0), axis=1)
+    return np.concatenate([[0.0], np.cumsum(steps)])
+
+
 def resample_by_arc_length(demonstration: Demonstration, samples: int) -> Demonstration:
     """``samples`` points evenly spaced in arc length, with velocity and force interpolated.
 

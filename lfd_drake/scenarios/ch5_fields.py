@@ -57,7 +57,7 @@ from lfd_drake.scenarios.kept_diagrams import run_trial
 from lfd_drake.scenarios.live_tuning import field_tunables
 from lfd_drake.scenarios.quanser_rig import QuanserRig
 from lfd_drake.scenarios.reference_path import SmoothPath, walk
-from lfd_drake.scenarios.velocity_tracking import STRETCHES, stretch_tracking, within
+from lfd_drake.scenarios.velocity_tracking import STRETCHES, progress, stretch_tracking, within
 from lfd_drake.scenarios.velocity_tracking import metrics as tracking_metrics
 from lfd_drake.scenarios.visualization import TrialVisualizer
 from lfd_drake.systems.environment import EnvironmentDamping
@@ -349,14 +349,9 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
     """The per-trial keys of ``result.json``."""
     path = fields.resampled.positions
     distance_to_path = distance_to_polyline(log.position, path)
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
-
-    def progress(points):
-        return arc[np.argmin(np.linalg.norm(points[:, None] - path[None], axis=2), axis=1)]
-
     step = 10  # 100 Hz is plenty for the along-path comparison
     demo_index = np.minimum(np.searchsorted(demo.times, log.times[::step]), len(demo.times) - 1)
-    along = np.abs(progress(log.position[::step]) - progress(demo.position[demo_index]))
+    along = np.abs(progress(path, log.position[::step]) - progress(path, demo.position[demo_index]))
     margin = float(log.series["energy"][:, 2].min())
     tank = log.series["tank"][:, 0]
     moving = np.linalg.norm(log.series["desired_velocity"], axis=1) > 1e-3

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from lfd_drake.learning.arc_length import arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.scenarios.plotting import draw_fields, figure, save
 from lfd_drake.scenarios.velocity_tracking import progress
@@ -161,9 +162,7 @@ def _tens_figures(result, out_dir: Path) -> list[str]:
     resampled = by_scale[0][1].resampled
     frames = tangent_normal_bases(np.gradient(resampled.positions, axis=0))
     force_tn = np.einsum("mij,mi->mj", frames, resampled.forces)  # [F_T, F_N] per sample
-    arc = np.concatenate(
-        [[0.0], np.cumsum(np.linalg.norm(np.diff(resampled.positions, axis=0), axis=1))]
-    )
+    arc = arc_length(resampled.positions)
     fig, axes = figure(2)
     a, b = axes[0]
     a.plot(arc, force_tn[:, 0], color="tab:red")

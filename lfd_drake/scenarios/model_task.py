@@ -26,6 +26,8 @@ from dataclasses import replace
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake.learning.arc_length import arc_length
+
 AGREE = 0.005  # m: a file and a model whose start and goal are this close agree
 WAYPOINTS = 12  # points of the model's path written into the configuration
 MARGIN = 0.03  # m kept between the path and a workspace limit
@@ -69,9 +71,7 @@ class Polyline:
         self.points = points[keep]
         if len(self.points) < 2:
             raise ValueError("the model's path has no length: its start and goal coincide")
-        self.arc = np.concatenate(
-            [[0.0], np.cumsum(np.linalg.norm(np.diff(self.points, axis=0), axis=1))]
-        )
+        self.arc = arc_length(self.points)
 
     @property
     def length(self) -> float:

@@ -11,6 +11,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.interpolate import CubicSpline
 
+from lfd_drake.learning.arc_length import arc_length
+
 _SAMPLES = 4001
 
 
@@ -27,15 +29,13 @@ class SmoothPath:
         waypoints = np.asarray(waypoints, dtype=float)
         if waypoints.ndim != 2 or waypoints.shape[1] != 2 or len(waypoints) < 2:
             raise ValueError(f"waypoints must be (W ≥ 2, 2), got shape {waypoints.shape}")
-        chord = np.concatenate(
-            [[0.0], np.cumsum(np.linalg.norm(np.diff(waypoints, axis=0), axis=1))]
-        )
+        chord = arc_length(waypoints)
         if np.any(np.diff(chord) <= 0.0):
             raise ValueError("waypoints must not repeat")
         spline = CubicSpline(chord, waypoints, bc_type="natural")
         fine = np.linspace(0.0, chord[-1], _SAMPLES)
         dense = spline(fine)
-        length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(dense, axis=0), axis=1))])
+        length = arc_length(dense)
         even = np.linspace(0.0, length[-1], _SAMPLES)
         points = np.column_stack([np.interp(even, length, dense[:, i]) for i in range(2)])
         tangents = np.gradient(points, even, axis=0)

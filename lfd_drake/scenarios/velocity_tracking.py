@@ -19,12 +19,14 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake.learning.arc_length import arc_length
+
 STRETCHES = 3  # thirds of the reach
 
 
 def progress(path: NDArray[np.float64], points: NDArray[np.float64]) -> NDArray[np.float64]:
     """Arc length (m) along ``path (M, n)`` of the path sample nearest to each point."""
-    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    arc = arc_length(path)
     nearest = np.argmin(np.linalg.norm(points[:, None] - path[None], axis=2), axis=1)
     return arc[nearest]
 
