@@ -395,17 +395,24 @@ def lyapunov_report(storages: list[lyapunov.StorageRun]) -> tuple[str, bool]:
     return "\n".join(lines), ok
 
 
+RESULT_FILES = ("stability.json", "lyapunov_storage.png")
+
+
 def write_results(out, verdicts, storages, margin: float, ok: bool) -> list[str]:
     """``stability.json`` (every point and storage run) and the Lyapunov figure in ``out``,
     beside a run's ``result.json`` (the report shows them); returns the files written."""
     import json
+    import tempfile
     from pathlib import Path
 
-    from lfd_drake.files.atomic import write_atomically
+    from lfd_drake.files.output_folder import write_into_result
 
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    figure = lyapunov.write_figure(storages, out / "lyapunov_storage.png") if storages else None
+    files = {}
+    figure = None
+    if storages:
+        with tempfile.TemporaryDirectory() as scratch:
+            figure = lyapunov.write_figure(storages, Path(scratch) / RESULT_FILES[1])
+            files[figure] = (Path(scratch) / figure).read_bytes()
     document = {
         "stable": ok,
         "margin": margin,
@@ -413,5 +420,6 @@ def write_results(out, verdicts, storages, margin: float, ok: bool) -> list[str]
         "lyapunov": lyapunov.summary(storages),
         "figure": figure,
     }
-    write_atomically(out / "stability.json", json.dumps(document, indent=2, default=float))
-    return ["stability.json", *([figure] if figure else [])]
+    files[RESULT_FILES[0]] = json.dumps(document, indent=2, default=float).encode("utf-8")
+    write_into_result(Path(out), files)
+    return list(files)

@@ -180,6 +180,10 @@ def _check(args) -> int:
     from lfd_drake import check
 
     config, model = check.load(args.config, args.model)
+    if args.out is not None:  # before the long check: a folder it may write into
+        from lfd_drake.files.output_folder import check_result_folder
+
+        check_result_folder(args.out, list(check.RESULT_FILES))
     modes, storages = check.check_experiment(config, model)
     verdicts = [check.verdict(m, args.margin) for m in modes]
     text, linear_ok = check.report(verdicts, args.margin)
@@ -564,8 +568,8 @@ def _run(args) -> int:
     from lfd_drake.results import RunResult
     from lfd_drake.scenarios import load_experiment
 
-    check_output_folder(args.out)
     config, run_and_write = load_experiment(args.config, seed=args.seed, model=args.model)
+    check_output_folder(args.out, "run", config.experiment)
     meshcat = None
     if args.meshcat:
         from lfd_drake.scenarios.visualization import start_meshcat
@@ -604,7 +608,7 @@ def _run(args) -> int:
             raise ValueError("--trials: give at least one trial name")
     options = RunOptions(trials=trials, patient_forces=patient_forces, logs=args.logs)
     try:
-        with output_folder(args.out) as folder:
+        with output_folder(args.out, "run", config.experiment) as folder:
             summary = run_and_write(
                 config,
                 folder,

@@ -17,6 +17,7 @@ import re
 from pathlib import Path
 
 from lfd_drake.files.atomic import write_atomically
+from lfd_drake.files.output_folder import read_manifest, write_into_result
 from lfd_drake.findings import METRIC_DEFINITIONS, PATH_METRICS, criterion_words, findings_for
 from lfd_drake.results import ResultError, RunResult
 
@@ -58,6 +59,9 @@ _METRICS = [
 ]
 
 
+GENERATOR = "lfd-drake report"
+
+
 class ReportError(ValueError):
     """A folder that holds no run to report on."""
 
@@ -78,6 +82,7 @@ def write_report(folder: str | Path) -> Path:
                 f"{folder}: no result.json here or in its sub-folders (write one with "
                 "`lfd-drake run CONFIG --out DIR`)"
             )
+        _check_index_is_ours(folder / "index.html")
         unreadable = {}
         for run in runs:
             try:
@@ -86,8 +91,20 @@ def write_report(folder: str | Path) -> Path:
                 unreadable[run] = str(error)
         page = _index_page(folder, runs, unreadable)
     index = folder / "index.html"
-    write_atomically(index, page)
+    if read_manifest(folder) is not None:  # a run's folder: its manifest lists the page
+        write_into_result(folder, {"index.html": page.encode("utf-8")})
+    else:
+        write_atomically(index, page)
     return index
+
+
+def _check_index_is_ours(index: Path) -> None:
+    """A folder of runs is not one of ours: write over its page only if the report wrote it."""
+    if index.exists() and GENERATOR not in index.read_text(errors="replace")[:2000]:
+        raise ReportError(
+            f"{index}: exists and was not written by `lfd-drake report`; nothing was written "
+            "(move it away first)"
+        )
 
 
 def _read_result(folder: Path) -> RunResult:
@@ -353,6 +370,7 @@ def _index_page(folder: Path, runs: list[Path], unreadable: dict) -> str:
 def _page(title: str, body: str) -> str:
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
+        f'<meta name="generator" content="{GENERATOR}">'
         f"<title>{html.escape(title)}</title><style>{_STYLE}</style></head>"
         f"<body>{body}</body></html>\n"
     )

@@ -152,6 +152,10 @@ def sweep(
         raise ConfigError(f"{config_path}: {error}") from None
     if workers < 1 and scheduler is None:
         raise ValueError(f"--workers must be ≥ 1, got {workers}")
+    from lfd_drake.files.output_folder import check_output_folder, output_folder
+
+    experiment = data.get("experiment")
+    check_output_folder(out_dir, "sweep", experiment)  # before any task runs
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(
@@ -176,16 +180,16 @@ def sweep(
         if cluster is not None:
             cluster.close()
     rows.sort(key=lambda row: row["task"])
-    out_dir.mkdir(parents=True, exist_ok=True)
-    write_rows(out_dir / "sweep.csv", rows)
-    write_rows(
-        out_dir / "criteria.csv",
-        [
-            {"criterion": name, "held": held, "tasks": total}
-            for name, (held, total) in criterion_rates(rows).items()
-        ],
-    )
-    summary_figure(out_dir / "sweep.png", rows, list(grid))
+    with output_folder(out_dir, "sweep", experiment) as folder:
+        write_rows(folder / "sweep.csv", rows)
+        write_rows(
+            folder / "criteria.csv",
+            [
+                {"criterion": name, "held": held, "tasks": total}
+                for name, (held, total) in criterion_rates(rows).items()
+            ],
+        )
+        summary_figure(folder / "sweep.png", rows, list(grid))
     return rows
 
 

@@ -178,8 +178,8 @@ def test_a_mm_log_declared_as_such_learns_the_same_model(tmp_path, capsys):
 
 def test_a_failed_run_leaves_the_previous_results_and_a_good_one_replaces_them(tmp_path):
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "result.json").write_text("previous")
+    with output_folder(out) as folder:
+        (folder / "result.json").write_text("previous")
     with pytest.raises(RuntimeError), output_folder(out) as folder:
         (folder / "result.json").write_text("half")
         raise RuntimeError("crash")
@@ -194,8 +194,8 @@ def test_a_failed_run_leaves_the_previous_results_and_a_good_one_replaces_them(t
 
 def test_a_killed_run_leaves_the_previous_results_intact(tmp_path):
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "result.json").write_text("previous")
+    with output_folder(out, "run", "ch5_exp1_reaching") as folder:
+        (folder / "result.json").write_text("previous")
     command = [
         sys.executable,
         "-m",
@@ -218,10 +218,10 @@ def test_a_killed_run_leaves_the_previous_results_intact(tmp_path):
         if process.poll() is None:
             process.kill()
     assert process.returncode == -signal.SIGKILL
-    assert [p.name for p in out.iterdir()] == ["result.json"]
+    assert sorted(p.name for p in out.iterdir()) == [".lfd-drake.json", "result.json"]
     assert (out / "result.json").read_text() == "previous"
     # the next run tidies what the killed one left, and the lock was released by the kill
-    with output_folder(out) as folder:
+    with output_folder(out, "run", "ch5_exp1_reaching") as folder:
         assert not [p for p in tmp_path.glob(".out.*.partial") if p != folder]
         (folder / "result.json").write_text("new")
     assert (out / "result.json").read_text() == "new"
@@ -229,9 +229,11 @@ def test_a_killed_run_leaves_the_previous_results_intact(tmp_path):
 
 def test_results_moved_aside_by_a_killed_run_are_put_back(tmp_path):
     out = tmp_path / "out"
+    with output_folder(out) as folder:
+        (folder / "result.json").write_text("previous")
     aside = tmp_path / ".out.abc.previous" / "previous"
-    aside.mkdir(parents=True)
-    (aside / "result.json").write_text("previous")
+    aside.parent.mkdir()
+    out.rename(aside)  # where a run killed between its two renames leaves them
     with pytest.raises(RuntimeError), output_folder(out):
         raise RuntimeError("crash")
     assert (out / "result.json").read_text() == "previous"
