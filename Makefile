@@ -15,11 +15,11 @@ $(VENV)/.installed: pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[test]"
 	touch $@
 
-EXPERIMENTS := ch3_pick_and_place ch4_tnvic_gaps ch5_exp1_reaching ch5_exp2_wire_loop ch5_exp3_tens
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 demo: $(VENV)/.installed
-	@set -- $(EXPERIMENTS); i=0; start=$$(date +%s); for name in $(EXPERIMENTS); do \
+	@names=$$($(BIN)/lfd-drake list | cut -d' ' -f1); set -- $$names; i=0; start=$$(date +%s); \
+	for name in $$names; do \
 	  i=$$((i + 1)); \
 	  echo "== experiment $$i of $$#: $$name ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
 	  $(BIN)/lfd-drake run diagrams/$$name.yaml --out results/$$name --meshcat || exit $$?; \

@@ -1,6 +1,6 @@
 import pytest
 
-from lfd_drake.campaign import curved_reach
+from lfd_drake.analysis.campaign import curved_reach
 
 
 @pytest.fixture(scope="session")

@@ -8,14 +8,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fixtures.synthetic import straight_reach_gmr
 from pydrake.systems.analysis import Simulator
-from systems.synthetic import straight_reach_gmr
 
-from lfd_drake import check
-from lfd_drake.scenarios import ch4_tnvic_gaps as ch4
-from lfd_drake.scenarios import ch5_fields as ch5
-from lfd_drake.scenarios.field_assistance import bounded_field
-from lfd_drake.stability import get_state
+from lfd_drake.analysis import check
+from lfd_drake.analysis.stability import get_state
+from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
+from lfd_drake.experiments.ch5_fields import run as ch5
+from lfd_drake.station.field_assistance import bounded_field
 
 DIAGRAMS = Path(__file__).resolve().parents[1] / "diagrams"
 STEPS = 400  # 0.4 s at 1 kHz

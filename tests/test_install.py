@@ -18,8 +18,8 @@ from pathlib import Path
 from pydrake.multibody.plant import MultibodyPlant
 
 import lfd_drake
-from lfd_drake.resources import add_package, model_url
-from lfd_drake.robots import QuanserRehabRobot
+from lfd_drake.station.resources import add_package, model_url
+from lfd_drake.station.robots import QuanserRehabRobot
 from pydrake.multibody.parsing import PackageMap
 
 installed = Path(lfd_drake.__file__).parent

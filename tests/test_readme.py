@@ -43,7 +43,7 @@ def test_readme_python_example_runs_on_an_own_robot(tmp_path):
     text = README.read_text()
     (own,) = re.findall(r"`(rig = QuanserRig\.add_to\(builder, robot=.*?\)\))`", text)
     (shipped,) = re.findall(r"^rig = QuanserRig\.add_to\(builder\).*$", python_example(), re.M)
-    (imported,) = re.findall(r"`(from lfd_drake\.robots import RobotDescription)`", text)
+    (imported,) = re.findall(r"`(from lfd_drake\.station import RobotDescription)`", text)
     shutil.copy(README.parent / "tests" / "table_arm.urdf", tmp_path / "my_arm.urdf")
     run_example(tmp_path, f"{imported}\n" + python_example().replace(shipped, own))
 
@@ -67,3 +67,26 @@ def test_readme_station_example_runs_on_an_own_robot(tmp_path):
     assert done.returncode == 0, done.stderr
     position = [float(v) for v in re.findall(r"-?\d+\.\d+(?:e-?\d+)?", done.stdout)]
     assert abs(position[0] - 0.05) < 1e-3 and abs(position[1] + 0.02) < 1e-3
+
+
+def _layout_tree() -> list[Path]:
+    """The folders the README's layout tree names, as paths from the repository's root."""
+    text = README.read_text()
+    block = re.search(r"## Layout\n.*?```\n(.*?)```", text, flags=re.S).group(1)
+    folders, stack = [], []
+    for line in block.splitlines():
+        name = line.strip().split()[0]
+        depth = (len(line) - len(line.lstrip())) // 2
+        stack[depth:] = [name.rstrip("/")]
+        folders.append(Path(*stack))
+    return folders
+
+
+def test_readme_layout_tree_matches_the_code():
+    root = README.parent
+    named = _layout_tree()
+    assert [p for p in named if not (root / p).is_dir()] == []
+    packages = {p.parent.relative_to(root) for p in (root / "lfd_drake").rglob("__init__.py")} - {
+        Path("lfd_drake")
+    }
+    assert sorted(packages - set(named)) == []

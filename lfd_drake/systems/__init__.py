@@ -4,17 +4,52 @@ Systems that support scalar conversion have their template too (``Tnvic_[AutoDif
 plain name (``Tnvic``) is the ``float`` one.
 """
 
-from lfd_drake.systems.environment import (
+from lfd_drake.systems.adversarial_patient import AdversarialForce, AdversarialPatient
+from lfd_drake.systems.controllers.gmr_trajectory_source import (
+    GmrTrajectorySource,
+    GmrTrajectorySource_,
+)
+from lfd_drake.systems.controllers.position_controller import PidGains, TaskSpacePositionController
+from lfd_drake.systems.controllers.potential_field_force import (
+    PotentialFieldForce,
+    PotentialFieldForce_,
+)
+from lfd_drake.systems.controllers.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+    TangentialNormalImpedance_,
+)
+from lfd_drake.systems.controllers.teleoperation import (
+    DirectForceReflection,
+    DirectForceReflection_,
+    MasterToSlave,
+    MasterToSlave_,
+)
+from lfd_drake.systems.controllers.tnvic import Tnvic, Tnvic_
+from lfd_drake.systems.controllers.velocity_field_controller import (
+    TankParameters,
+    VelocityFieldController,
+    VelocityFieldController_,
+)
+from lfd_drake.systems.environment.friction import (
+    FrictionParameters,
+    JointFriction,
+    JointFriction_,
+)
+from lfd_drake.systems.environment.gap_game import Gap, GapGame, GapGameMonitor
+from lfd_drake.systems.environment.pick_and_place import (
+    Box,
+    PickAndPlaceMonitor,
+    PickAndPlaceMonitor_,
+)
+from lfd_drake.systems.environment.walls import (
     EnvironmentDamping,
     StiffWall,
     StiffWall_,
     ViscousEnvironment,
     ViscousEnvironment_,
 )
-from lfd_drake.systems.fault_injection import FaultInjection, FaultInjection_, SignalFault
-from lfd_drake.systems.friction import FrictionParameters, JointFriction, JointFriction_
-from lfd_drake.systems.gap_game import Gap, GapGame, GapGameMonitor
-from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource, GmrTrajectorySource_
+from lfd_drake.systems.environment.wire_loop import WireLoopMonitor, WireLoopMonitor_
 from lfd_drake.systems.humans import (
     Spring,
     SpringArrayPatient,
@@ -30,16 +65,17 @@ from lfd_drake.systems.humans import (
     WorstCasePatient_,
     recorded_patient,
 )
-from lfd_drake.systems.passivity_monitor import PassivityMonitor, PassivityMonitor_
-from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor, PickAndPlaceMonitor_
-from lfd_drake.systems.plausibility import PlausibleReading, PlausibleReading_, ReadingBounds
-from lfd_drake.systems.position_controller import PidGains, TaskSpacePositionController
-from lfd_drake.systems.potential_field_force import PotentialFieldForce, PotentialFieldForce_
-from lfd_drake.systems.safety import ForceLimit, SafetyLimits, WorkspaceBox
-from lfd_drake.systems.tangential_normal_impedance import (
-    ImpedanceParameters,
-    TangentialNormalImpedance,
-    TangentialNormalImpedance_,
+from lfd_drake.systems.safety.fault_injection import (
+    FaultInjection,
+    FaultInjection_,
+    SignalFault,
+)
+from lfd_drake.systems.safety.limits import ForceLimit, SafetyLimits, WorkspaceBox
+from lfd_drake.systems.safety.passivity_monitor import PassivityMonitor, PassivityMonitor_
+from lfd_drake.systems.safety.plausibility import (
+    PlausibleReading,
+    PlausibleReading_,
+    ReadingBounds,
 )
 from lfd_drake.systems.task_space import (
     CartesianForceToJointTorque,
@@ -48,21 +84,10 @@ from lfd_drake.systems.task_space import (
     EndEffectorState_,
     FrameKinematics,
 )
-from lfd_drake.systems.teleoperation import (
-    DirectForceReflection,
-    DirectForceReflection_,
-    MasterToSlave,
-    MasterToSlave_,
-)
-from lfd_drake.systems.tnvic import Tnvic, Tnvic_
-from lfd_drake.systems.velocity_field_controller import (
-    TankParameters,
-    VelocityFieldController,
-    VelocityFieldController_,
-)
-from lfd_drake.systems.wire_loop import WireLoopMonitor, WireLoopMonitor_
 
 __all__ = [
+    "AdversarialForce",
+    "AdversarialPatient",
     "Box",
     "CartesianForceToJointTorque",
     "CartesianForceToJointTorque_",

@@ -16,7 +16,7 @@ from pydrake.systems.framework import LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.safety import ForceLimit, is_finite
+from lfd_drake.systems.safety.limits import ForceLimit, is_finite
 
 PLANE = (0, 1)
 

@@ -17,8 +17,8 @@ def defined_in(value, module: str) -> bool:
 
 def test_every_public_system_is_exported_from_the_package():
     defined = {}
-    for info in pkgutil.iter_modules(lfd_drake.systems.__path__):
-        module = importlib.import_module(f"lfd_drake.systems.{info.name}")
+    for info in pkgutil.walk_packages(lfd_drake.systems.__path__, "lfd_drake.systems."):
+        module = importlib.import_module(info.name)  # the role folders' modules too
         defined |= {
             name: value
             for name, value in vars(module).items()

@@ -4,16 +4,27 @@ finite differences of the float system; the float copy gives the same values."""
 
 import numpy as np
 import pytest
+from fixtures.synthetic import straight_reach_gmr
 from pydrake.autodiffutils import AutoDiffXd, ExtractGradient, ExtractValue, InitializeAutoDiff
 from pydrake.systems.framework import PortDataType
-from synthetic import straight_reach_gmr
 
-from lfd_drake.campaign import learned_fields
+from lfd_drake.analysis.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
-from lfd_drake.systems.environment import StiffWall, ViscousEnvironment
-from lfd_drake.systems.fault_injection import FaultInjection, SignalFault
-from lfd_drake.systems.friction import FrictionParameters, JointFriction
-from lfd_drake.systems.gmr_trajectory_source import GmrTrajectorySource
+from lfd_drake.systems.controllers.gmr_trajectory_source import GmrTrajectorySource
+from lfd_drake.systems.controllers.potential_field_force import PotentialFieldForce
+from lfd_drake.systems.controllers.tangential_normal_impedance import (
+    ImpedanceParameters,
+    TangentialNormalImpedance,
+)
+from lfd_drake.systems.controllers.teleoperation import DirectForceReflection, MasterToSlave
+from lfd_drake.systems.controllers.tnvic import Tnvic
+from lfd_drake.systems.controllers.velocity_field_controller import (
+    TankParameters,
+    VelocityFieldController,
+)
+from lfd_drake.systems.environment.friction import FrictionParameters, JointFriction
+from lfd_drake.systems.environment.pick_and_place import Box, PickAndPlaceMonitor
+from lfd_drake.systems.environment.walls import StiffWall, ViscousEnvironment
 from lfd_drake.systems.humans import (
     SampledReference,
     Spring,
@@ -23,18 +34,10 @@ from lfd_drake.systems.humans import (
     Tremor,
     WorstCasePatient,
 )
-from lfd_drake.systems.pick_and_place import Box, PickAndPlaceMonitor
-from lfd_drake.systems.plausibility import PlausibleReading, ReadingBounds
-from lfd_drake.systems.potential_field_force import PotentialFieldForce
-from lfd_drake.systems.safety import ForceLimit
-from lfd_drake.systems.tangential_normal_impedance import (
-    ImpedanceParameters,
-    TangentialNormalImpedance,
-)
+from lfd_drake.systems.safety.fault_injection import FaultInjection, SignalFault
+from lfd_drake.systems.safety.limits import ForceLimit
+from lfd_drake.systems.safety.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
-from lfd_drake.systems.teleoperation import DirectForceReflection, MasterToSlave
-from lfd_drake.systems.tnvic import Tnvic
-from lfd_drake.systems.velocity_field_controller import TankParameters, VelocityFieldController
 
 NEVER = -1e9
 

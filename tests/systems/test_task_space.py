@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
-from conftest import forward_kinematics
+from fixtures.kinematics import forward_kinematics
 
-from lfd_drake.systems.safety import ForceLimit
+from lfd_drake.systems.safety.limits import ForceLimit
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 
 

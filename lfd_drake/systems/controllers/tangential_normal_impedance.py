@@ -1,0 +1,174 @@
+"""Tangential–normal impedance: a virtual mass–spring–damper per T–N axis (thesis 3.23–3.29).
+
+``m_ς ẍ̃_ς + c_ς ẋ̃_ς + k_ς x̃_ς = F_pa,ς`` with F_pa the force the patient applies to the robot
+in T–N (docs §4 uses this sign), and ``x_des = μ̂ + Rᵀ x̃`` (3.29). Each axis is discretised
+exactly (zero-order hold on the force) at the update period.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+from scipy.linalg import expm
+
+from lfd_drake.scalar import SCALARS, value
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
+from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
+
+
+@dataclass(frozen=True)
+class ImpedanceParameters:
+    """Virtual mass (kg), damping (N·s/m) and stiffness (N/m), each as (T, N)."""
+
+    mass: tuple[float, float]
+    damping: tuple[float, float]
+    stiffness: tuple[float, float]
+
+    def __post_init__(self) -> None:
+        for name in ("mass", "damping", "stiffness"):
+            value = np.asarray(getattr(self, name), dtype=float)
+            if value.shape != (2,) or not np.all(np.isfinite(value)) or not np.all(value > 0):
+                raise ValueError(f"ImpedanceParameters.{name} must be two positive numbers (T, N)")
+
+    @classmethod
+    def table_3_1(cls, ordering: str, scale: float) -> ImpedanceParameters:
+        """Table 3.1: "T<N" (stiffer normal) or "N<T" (stiffer tangent), scale S."""
+        soft, stiff = (50.0, 140.0, 200.0), (100.0, 280.0, 400.0)
+        if ordering == "T<N":
+            tangential, normal = soft, stiff
+        elif ordering == "N<T":
+            tangential, normal = stiff, soft
+        else:
+            raise ValueError(f"ordering must be 'T<N' or 'N<T', got {ordering!r}")
+        return cls(*((scale * t, scale * n) for t, n in zip(tangential, normal, strict=True)))
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        """ζ = c / (2√(m k)) (3.31)."""
+        return np.asarray(self.damping) / (2.0 * np.sqrt(np.multiply(self.mass, self.stiffness)))
+
+    @property
+    def natural_frequency(self) -> np.ndarray:
+        """ω_n = √(k / m) (docs §4 fixes the typo in 3.32)."""
+        return np.sqrt(np.divide(self.stiffness, self.mass))
+
+
+def _zero_order_hold(mass: float, damping: float, stiffness: float, period: float):
+    """Exact discretisation of one axis: [x̃, ẋ̃]⁺ = A [x̃, ẋ̃] + B F."""
+    continuous = np.array([[0.0, 1.0], [-stiffness / mass, -damping / mass]])
+    discrete = expm(continuous * period)
+    input_gain = np.linalg.solve(continuous, (discrete - np.eye(2)) @ np.array([0.0, 1.0 / mass]))
+    return discrete, input_gain
+
+
+@TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS)
+def TangentialNormalImpedance_(T):
+    class Impl(TunedSystem, LeafSystem_[T]):
+        """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ];
+        outputs ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4),
+        ``deviation`` x̃_TN (2) and ``fault`` (1).
+
+        A patient-force reading outside ±``force_range`` (N per axis) or a non-finite input
+        holds the last good desired position (zero desired velocity, the deviation frozen)
+        and sets ``fault`` until ``hold_time`` after the last bad reading; the desired
+        position is clamped to ``workspace``.
+        """
+
+        def _construct(
+            self,
+            parameters: ImpedanceParameters,
+            period: float = 1e-3,
+            workspace: WorkspaceBox = WorkspaceBox(),
+            force_range: float = 200.0,
+            hold_time: float = 0.05,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            if not period > 0.0:
+                raise ValueError(f"period must be > 0, got {period}")
+            self.period, self.force_range, self.hold_time = period, force_range, hold_time
+            self.workspace = workspace
+            # m, c, k per axis in the Context; each axis's exact discretisation derived from them.
+            self._tuned = ContextParameters(self, parameters, self._discretised)
+            self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
+            self.target_port = self.DeclareVectorInputPort("target", 2)
+            self.frame_port = self.DeclareVectorInputPort("frame", 2)
+            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault, last bad
+            # time, and whether the deviation is still to be set from a start position.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(9), [NEVER, 0.0]]))
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            for name, indices in (
+                ("desired_position", slice(4, 6)),
+                ("desired_state", slice(4, 8)),
+                ("deviation", slice(0, 4, 2)),
+                ("fault", slice(8, 9)),
+            ):
+                port = declare_state_slice_output(self, name, self._state, indices)
+                setattr(self, f"{name}_port", port)
+
+        def _discretised(self, parameters: ImpedanceParameters) -> list:
+            return [
+                _zero_order_hold(m, c, k, self.period)
+                for m, c, k in zip(
+                    parameters.mass, parameters.damping, parameters.stiffness, strict=True
+                )
+            ]
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self,
+                other.parameters,
+                other.period,
+                other.workspace,
+                other.force_range,
+                other.hold_time,
+                converter,
+            )
+
+        def set_initial_position(self, context, position) -> None:
+            """Start with the desired position at ``position``: the first step sets the
+            deviation x̃ = R (position − μ̂) at rest, so a start away from the target is
+            approached along the virtual mass–spring–damper instead of snapped to."""
+            state = np.zeros(11)
+            state[4:6] = position
+            state[9], state[10] = NEVER, 1.0
+            context.SetDiscreteState(self._state, state)
+
+        def _update(self, context, discrete_state):
+            force = self.patient_force_port.Eval(context)
+            target = self.target_port.Eval(context)
+            cos, sin = self.frame_port.Eval(context)
+            state = context.get_discrete_state(self._state).CopyToVector()
+            new = state.copy()
+            bad = not (
+                is_finite(force)
+                and all(abs(value(f)) <= self.force_range for f in force)
+                and is_finite(target)
+                and is_finite([cos, sin])
+            )
+            faulted, new[9] = held_fault(bad, context.get_time(), state[9], self.hold_time)
+            if faulted:
+                new[6:8] = 0.0
+                new[8] = 1.0
+                discrete_state.set_value(self._state, new)
+                return
+            if value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
+                state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
+            new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
+            force_tn = to_tangential_normal(force, cos, sin)
+            for i, (a, b) in enumerate(self._tuned.derived(context)):
+                new[2 * i : 2 * i + 2] = a @ state[2 * i : 2 * i + 2] + b * force_tn[i]
+            new[4:6] = self.workspace.clamp(target + to_world(new[[0, 2]], cos, sin))
+            new[6:8] = (new[4:6] - state[4:6]) / self.period
+            new[8] = 0.0
+            discrete_state.set_value(self._state, new)
+
+    return Impl
+
+
+TangentialNormalImpedance = TangentialNormalImpedance_[None]

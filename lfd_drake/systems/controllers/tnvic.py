@@ -1,0 +1,152 @@
+"""Tangential–normal varying impedance controller, TNVIC (thesis 4.5–4.13; docs §5).
+
+Per T–N axis a spring–damper ``c_ς(t) ẋ̃_ς + k_ς(t) x̃_ς = F_pa,ς`` (first order: docs §5 fixes
+the ``c ẍ̃`` typo of 4.5–4.6), with k_ς(t), c_ς(t) from the GMR covariance by
+:func:`~lfd_drake.learning.tnvic_schedule`; ``x_des = μ̂ + Rᵀ x̃`` (4.13). Each step is the exact
+zero-order-hold solution, x̃⁺ = a x̃ + (1 − a) F/k with a = exp(−Δt k/c).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from lfd_drake.learning import TnvicParameters
+from lfd_drake.learning.tnvic_schedule import one_schedule_values
+from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.ports import StateGroups, declare_state_slice_output
+from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
+
+
+@TemplateSystem.define("Tnvic_", T_list=SCALARS)
+def Tnvic_(T):
+    class Impl(TunedSystem, LeafSystem_[T]):
+        """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
+        ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
+        [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
+        ``stiffness`` k_TN (2) and ``fault`` (1). Scalar-convertible (float, AutoDiffXd).
+
+        A patient-force reading outside ±``force_range`` (N per axis, the sensor's range) or
+        any non-finite input holds the last good desired position (zero desired velocity,
+        the deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad
+        reading; the desired position is clamped to ``workspace``.
+        """
+
+        def _construct(
+            self,
+            parameters: TnvicParameters = TnvicParameters(),
+            period: float = 1e-3,
+            workspace: WorkspaceBox = WorkspaceBox(),
+            force_range: float = 200.0,
+            hold_time: float = 0.05,
+            converter=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            if not period > 0.0:
+                raise ValueError(f"period must be > 0, got {period}")
+            self.period, self.force_range, self.hold_time = period, force_range, hold_time
+            self._tuned = ContextParameters(self, parameters)  # k_max, F_P,max, τ
+            self.workspace = workspace
+            self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
+            self.target_port = self.DeclareVectorInputPort("target", 2)
+            self.frame_port = self.DeclareVectorInputPort("frame", 2)
+            self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
+            # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
+            # time, and whether the deviation is still to be set from a start position; in
+            # groups, each output's a state output port.
+            outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
+            self._state = StateGroups(
+                self,
+                (
+                    *((name, size) for name, size in zip(outputs, (2, 4, 2, 2, 1), strict=True)),
+                    ("bookkeeping", 2),
+                ),
+                np.concatenate([np.zeros(11), [NEVER, 0.0]]),
+                outputs,
+            )
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            for name in outputs:
+                setattr(self, f"{name}_port", self._state.ports[name])
+            self.desired_position_port = declare_state_slice_output(  # x_des alone
+                self, "desired_position", self._state.index["desired_state"], slice(0, 2)
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(
+                self,
+                other.parameters,
+                other.period,
+                other.workspace,
+                other.force_range,
+                other.hold_time,
+                converter,
+            )
+
+        def set_initial_position(self, context, position) -> None:
+            """Start with the desired position at ``position``: the first step sets the
+            deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
+            the target is approached gently instead of snapped to."""
+            state = np.zeros(13)
+            state[2:4] = position
+            state[11], state[12] = NEVER, 1.0
+            self._state.set(context, state)
+
+        def _update(self, context, discrete_state) -> None:
+            # Scalar arithmetic throughout: at 1 kHz, numpy's per-call cost on 2-vectors
+            # dominates.
+            f0, f1 = self.patient_force_port.Eval(context).tolist()
+            target = self.target_port.Eval(context).tolist()
+            cos, sin = self.frame_port.Eval(context).tolist()
+            covariance = self.covariance_port.Eval(context).tolist()
+            state = self._state.read(context)
+            finite = (
+                all(map(math.isfinite, [cos, sin, *target, *covariance]))
+                if T is float
+                else is_finite([cos, sin, *target, *covariance])
+            )
+            # NaN fails the comparison: implausible as well.
+            bad = not (abs(f0) <= self.force_range and abs(f1) <= self.force_range and finite)
+            faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
+            if faulted:
+                state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
+                state[10] = 1.0
+                self._state.write(discrete_state, state)
+                return
+            parameters = self._tuned.get(context)
+            sigma, stiffness, _ = one_schedule_values(covariance, [cos, sin, -sin, cos], parameters)
+            force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
+            if state[12] != 0.0:
+                d0, d1 = state[2] - target[0], state[3] - target[1]
+                state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
+            # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
+            decay = math.exp(-self.period / parameters.time_constant)
+            deviation = [
+                decay * previous + (1.0 - decay) * force / k
+                for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
+            ]
+            d0, d1 = deviation
+            desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
+                min(max(value, low), high)
+                for value, low, high in zip(
+                    (target[0] + cos * d0 - sin * d1, target[1] + sin * d0 + cos * d1),
+                    self.workspace.lower,
+                    self.workspace.upper,
+                    strict=True,
+                )
+            ]
+            velocity = [
+                (new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)
+            ]
+            self._state.write(
+                discrete_state,
+                [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
+            )
+
+    return Impl
+
+
+Tnvic = Tnvic_[None]

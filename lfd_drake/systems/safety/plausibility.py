@@ -1,0 +1,155 @@
+"""Plausible readings only: a measured signal checked against stated physical bounds
+(docs/passivity_and_safety.md, "Sensor faults").
+
+A reading outside its bounds (or not finite) is a fault: the output holds a safe value
+(per component, the last plausible reading or zero), ``fault`` = 1 while any component is
+implausible and for ``hold_time`` after the last implausible sample, and then the system
+recovers by itself. The controllers downstream read ``fault`` and hold their safe output.
+Nothing implausible ever reaches a controller's state.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.scalar_conversion import TemplateSystem
+
+from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.safety.limits import NEVER, held_fault
+
+
+@dataclass(frozen=True)
+class ReadingBounds:
+    """Per component: ``lower`` ≤ reading ≤ ``upper``; ``zero_when_implausible`` selects the
+    components whose safe value is 0 (a velocity or a force) instead of the last plausible
+    reading (a position)."""
+
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    zero_when_implausible: tuple[bool, ...]
+
+    def __post_init__(self) -> None:
+        lower, upper = np.asarray(self.lower, float), np.asarray(self.upper, float)
+        if not (lower.shape == upper.shape == (len(self.zero_when_implausible),)):
+            raise ValueError("ReadingBounds: lower, upper and zero_when_implausible differ in size")
+        if not (
+            np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)
+        ):
+            raise ValueError(f"ReadingBounds needs finite lower < upper, got {lower}, {upper}")
+
+    @classmethod
+    def end_effector_state(cls, lower, upper, max_speed: float) -> ReadingBounds:
+        """[x; ẋ]: the position in the box [lower, upper] (m), each velocity component within
+        ±``max_speed`` (m/s)."""
+        n = len(lower)
+        return cls(
+            tuple(lower) + (-max_speed,) * n,
+            tuple(upper) + (max_speed,) * n,
+            (False,) * n + (True,) * n,
+        )
+
+    @classmethod
+    def force(cls, sensor_range: float, dimension: int = 2) -> ReadingBounds:
+        """A force sensor reading within ±``sensor_range`` (N) per axis."""
+        return cls((-sensor_range,) * dimension, (sensor_range,) * dimension, (True,) * dimension)
+
+
+@TemplateSystem.define("PlausibleReading_", T_list=SCALARS)
+def PlausibleReading_(T):
+    class Impl(LeafSystem_[T]):
+        """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
+        ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
+        state, updated every ``period``: the last plausible reading and the time of the last
+        implausible one. Scalar-convertible: a plausible reading passes with its derivative.
+        """
+
+        def _construct(
+            self,
+            bounds: ReadingBounds,
+            hold_time: float = 0.05,
+            period: float = 1e-3,
+            converter=None,
+        ):
+            LeafSystem_[T].__init__(self, converter)
+            if not (math.isfinite(hold_time) and hold_time >= 0.0):
+                raise ValueError(f"hold_time must be a finite number ≥ 0 s, got {hold_time}")
+            self.bounds, self.hold_time, self.period = bounds, float(hold_time), period
+            n = len(bounds.lower)
+            self._n = n
+            self._checks = list(
+                zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
+            )
+            self.measured_port = self.DeclareVectorInputPort("measured", n)
+            # State: last plausible reading (n), time of the last implausible sample.
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
+            self.DeclareInitializationDiscreteUpdateEvent(self._start)
+            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
+            inputs = {self.measured_port.ticket(), self.xd_ticket()}
+            self.reading_port = self.DeclareVectorOutputPort(
+                "reading", n, self._calc_reading, prerequisites_of_calc=inputs
+            )
+            self.fault_port = self.DeclareVectorOutputPort(
+                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs | {self.time_ticket()}
+            )
+            self.implausible_port = self.DeclareVectorOutputPort(
+                "implausible",
+                n,
+                lambda context, output: output.SetFromVector(
+                    [0.0 if ok else 1.0 for ok in self._plausible(self.measured_port.Eval(context))]
+                ),
+                prerequisites_of_calc={self.measured_port.ticket()},
+            )
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, other.bounds, other.hold_time, other.period, converter=converter)
+
+        def _plausible(self, values) -> list[bool]:
+            # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
+            return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+
+        def _safe(self, values, plausible, last) -> list[float]:
+            return [
+                v if ok else (0.0 if zero else held)
+                for v, ok, held, (_, _, zero) in zip(
+                    values, plausible, last, self._checks, strict=True
+                )
+            ]
+
+        def _start(self, context, discrete_state) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            plausible = self._plausible(values)
+            state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
+            discrete_state.set_value(
+                self._state, [*state, NEVER if all(plausible) else context.get_time()]
+            )
+
+        def _update(self, context, discrete_state) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            state = context.get_discrete_state(self._state).CopyToVector().tolist()
+            plausible = self._plausible(values)
+            _, last_bad = held_fault(
+                not all(plausible), context.get_time(), state[-1], self.hold_time
+            )
+            held = self._safe(values, plausible, state[: self._n])
+            discrete_state.set_value(self._state, [*held, last_bad])
+
+        def _calc_reading(self, context, output) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            last = context.get_discrete_state(self._state).CopyToVector().tolist()[: self._n]
+            output.SetFromVector(self._safe(values, self._plausible(values), last))
+
+        def _calc_fault(self, context, output) -> None:
+            values = self.measured_port.Eval(context).tolist()
+            last_bad = context.get_discrete_state(self._state).GetAtIndex(self._n)
+            faulted, _ = held_fault(
+                not all(self._plausible(values)), context.get_time(), last_bad, self.hold_time
+            )
+            output.SetAtIndex(0, 1.0 if faulted else 0.0)
+
+    return Impl
+
+
+PlausibleReading = PlausibleReading_[None]

@@ -1,0 +1,79 @@
+"""A campaign of seeded adversarial patients on the chapter 5 loop (the Quanser robot, the
+bounded potential field, the velocity field and its tank), at 0.5, 1 and 2 ms.
+
+The energy is booked here, independently of the monitor: from the logged plant state and the
+logged force of the humans and the environment, W_k = (J(q_k)ᵀ F_k)ᵀ (q_k+1 − q_k), and
+V_k = kinetic energy (the plant's) + U_b(x_k) + S_k. Passivity is Σ W ≥ V_k − V_0 up to the
+first step at which a reading left its stated bounds (a fault: from then on the loop holds its
+safe output, and the claim is safety, checked separately: finite states, bounded speed).
+"""
+
+import numpy as np
+import pytest
+
+from lfd_drake.analysis.campaign import (
+    independent_margin,
+    learned_fields,
+    run_case,
+    time_indexed_case,
+)
+
+STEPS = (5e-4, 1e-3, 2e-3)
+CASES_PER_STEP = 100
+ROUNDING = 1e-9  # J: the bookkeeping is exact; what is left is floating-point rounding
+
+
+@pytest.fixture(scope="module")
+def loop_fields():
+    return learned_fields()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("time_step", STEPS)
+def test_campaign_of_adversarial_patients(loop_fields, time_step):
+    worst, tank_range = [], [np.inf, -np.inf]
+    for case in range(CASES_PER_STEP):
+        seed = int(1000 * time_step * 1e3) + case
+        kind, rig, data, tank = run_case(loop_fields, seed, time_step)
+        assert np.all(np.isfinite(data["tank"])) and np.all(np.isfinite(data["monitor"]))
+        level = data["tank"][:, 0]
+        tank_range = [min(tank_range[0], level.min()), max(tank_range[1], level.max())]
+        assert level.min() >= -1e-9 and level.max() <= tank.capacity + 1e-9, (kind, seed)
+        margin, _ = independent_margin(rig, loop_fields[0], data)
+        worst.append((margin, kind, seed))
+        assert margin >= -ROUNDING, (kind, seed, margin)
+        # The delivered assistance stays within the 40 N limit without the last clamp.
+        assistance = data["potential_force"] + data["velocity_force"]
+        assert np.linalg.norm(assistance, axis=1).max() <= 40.0 + 1e-9, (kind, seed)
+    assert min(worst)[0] >= -ROUNDING
+    assert tank_range[1] > tank_range[0]  # the tank did move: the campaign exercised it
+
+
+@pytest.fixture(scope="module")
+def tnvic_setup():
+    from dataclasses import replace
+
+    from lfd_drake.experiments import DIAGRAMS, load_experiment
+    from lfd_drake.experiments.reference_path import SmoothPath, walk
+    from lfd_drake.learning.learned_models import learn_gmr_model
+
+    config, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
+    path = SmoothPath.through(config.game.path_waypoints)
+    times, s = walk(path.length, lambda _: 0.06, 0.01)
+    rng = np.random.default_rng(0)
+    trials = [(times, path.at(s, 0.004 * rng.standard_normal() * np.sin(s))) for _ in range(3)]
+    model = learn_gmr_model(trials, range(1, 4))
+    return replace(config, faults=()), (model.gmr, model.time_range)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", ["tnvic", "impedance"])
+def test_time_indexed_loops_stay_bounded_under_adversarial_patients(tnvic_setup, controller):
+    results = [time_indexed_case(tnvic_setup, seed, controller, duration=1.0) for seed in range(24)]
+    assert all(np.isfinite(r.peak_speed_mps) for r in results)  # no NaN or inf anywhere
+    # Within the controller's 40 N authority the robot stays slow (measured ≤ 0.55 m/s);
+    # a start 8 cm from the target is approached with the TNVIC's τ, not snapped to
+    # (measured 0.48 m/s; 1.74 m/s when the deviation started at zero).
+    within = [r for r in results if r.peak_patient_force_N <= 40.0]
+    assert len(within) >= 12
+    assert max(r.peak_speed_mps for r in within) < 0.6
