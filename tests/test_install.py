@@ -103,3 +103,16 @@ def test_a_non_editable_install_runs_a_shipped_experiment_from_another_folder(tm
     assert ran.returncode == 0, ran.stderr
     result = json.loads((elsewhere / "result" / "result.json").read_text())
     assert [trial["name"] for trial in result["trials"]] == ["release_A"]
+
+
+def test_every_package_folder_is_listed_for_setuptools():
+    import tomllib
+
+    listed = set(
+        tomllib.loads((REPOSITORY / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"]
+    )
+    folders = {
+        ".".join(p.parent.relative_to(REPOSITORY).parts)
+        for p in (REPOSITORY / "lfd_drake").rglob("__init__.py")
+    }
+    assert sorted(folders - listed) == []
