@@ -3,35 +3,26 @@ MultibodyPlant for any robots, with named exported ports), the rigs built on it 
 robot with its assistance, master–slave teleoperation), the robots as data, the shipped
 resources, Meshcat visualisation and live tuning."""
 
-from lfd_drake.station.field_assistance import FieldAssistance, add_field_assistance, bounded_field
-from lfd_drake.station.live_tuning import LiveTuning, StoppedFromMeshcat
-from lfd_drake.station.quanser_rig import ImpedanceAssistance, QuanserRig, TnvicAssistance
-from lfd_drake.station.robots import (
-    EndEffectorRobot,
-    PhantomPremium,
-    QuanserRehabRobot,
-    RobotDescription,
-)
-from lfd_drake.station.station import Station, StationRig
-from lfd_drake.station.teleoperation_rig import TeleoperationRig
-from lfd_drake.station.visualization import TrialVisualizer, start_meshcat
+from lfd_drake.lazy import lazy_exports
 
-__all__ = [
-    "EndEffectorRobot",
-    "FieldAssistance",
-    "ImpedanceAssistance",
-    "LiveTuning",
-    "PhantomPremium",
-    "QuanserRehabRobot",
-    "QuanserRig",
-    "RobotDescription",
-    "Station",
-    "StationRig",
-    "StoppedFromMeshcat",
-    "TeleoperationRig",
-    "TnvicAssistance",
-    "TrialVisualizer",
-    "add_field_assistance",
-    "bounded_field",
-    "start_meshcat",
-]
+_EXPORTS = {
+    "EndEffectorRobot": "lfd_drake.station.robots",
+    "FieldAssistance": "lfd_drake.station.field_assistance",
+    "ImpedanceAssistance": "lfd_drake.station.quanser_rig",
+    "LiveTuning": "lfd_drake.station.live_tuning",
+    "PhantomPremium": "lfd_drake.station.robots",
+    "QuanserRehabRobot": "lfd_drake.station.robots",
+    "QuanserRig": "lfd_drake.station.quanser_rig",
+    "RobotDescription": "lfd_drake.station.robots",
+    "Station": "lfd_drake.station.station",
+    "StationRig": "lfd_drake.station.station",
+    "StoppedFromMeshcat": "lfd_drake.station.live_tuning",
+    "TeleoperationRig": "lfd_drake.station.teleoperation_rig",
+    "TnvicAssistance": "lfd_drake.station.quanser_rig",
+    "TrialVisualizer": "lfd_drake.station.visualization",
+    "add_field_assistance": "lfd_drake.station.field_assistance",
+    "bounded_field": "lfd_drake.station.field_assistance",
+    "start_meshcat": "lfd_drake.station.visualization",
+}
+__all__ = sorted(_EXPORTS)
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)

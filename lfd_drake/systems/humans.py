@@ -6,6 +6,7 @@ Each outputs ``force`` (2, world): the force the human applies to the robot.
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
@@ -22,6 +23,7 @@ from lfd_drake import scalar
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_to_force
 from lfd_drake.systems.tangential_normal import to_world
+from lfd_drake.systems.templates import float_system
 
 
 def _saturate(force, max_norm: float):
@@ -41,7 +43,7 @@ def _human(name: str, law: type):
     ``set_human(context, *args, **kwargs)`` gives one Context another human of the kind;
     ``parameters`` is the default law."""
 
-    @TemplateSystem.define(name + "_", T_list=scalar.SCALARS)
+    @TemplateSystem.define(name + "_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
     def template(T):
         class Impl(TunedSystem, LeafSystem_[T]):
             def _construct(self, *args, converter=None, **kwargs):
@@ -96,7 +98,7 @@ class Tremor:
         return self.amplitude * np.sin(phase) * direction
 
 
-@TemplateSystem.define("TremorForce_", T_list=scalar.SCALARS)
+@TemplateSystem.define("TremorForce_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def TremorForce_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """A tremor alone (thesis §5.4.2: TENS in section 1 of experiment 3): the
@@ -120,7 +122,7 @@ def TremorForce_(T):
     return Impl
 
 
-TremorForce = TremorForce_[None]
+TremorForce = float_system(TremorForce_)
 
 
 class _TensPatientLaw:
@@ -164,7 +166,7 @@ class _TensPatientLaw:
 
 
 TensPatient_ = _human("TensPatient", _TensPatientLaw)
-TensPatient = TensPatient_[None]
+TensPatient = float_system(TensPatient_)
 
 
 class _TherapistLaw:
@@ -196,7 +198,7 @@ class _TherapistLaw:
 
 
 Therapist_ = _human("Therapist", _TherapistLaw)
-Therapist = Therapist_[None]
+Therapist = float_system(Therapist_)
 
 
 def _finite_pair(force) -> NDArray[np.float64]:
@@ -206,7 +208,7 @@ def _finite_pair(force) -> NDArray[np.float64]:
     return force
 
 
-@TemplateSystem.define("WorstCasePatient_", T_list=scalar.SCALARS)
+@TemplateSystem.define("WorstCasePatient_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def WorstCasePatient_(T):
     class Impl(LeafSystem_[T]):
         """A constant force fixed in the moving T–N frame (thesis fig. 4.10).
@@ -242,7 +244,7 @@ def WorstCasePatient_(T):
     return Impl
 
 
-WorstCasePatient = WorstCasePatient_[None]
+WorstCasePatient = float_system(WorstCasePatient_)
 
 
 class SampledReference:
@@ -275,7 +277,7 @@ class Spring:
     rest_length: float = 0.0
 
 
-@TemplateSystem.define("SpringArrayPatient_", T_list=scalar.SCALARS)
+@TemplateSystem.define("SpringArrayPatient_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def SpringArrayPatient_(T):
     class Impl(LeafSystem_[T]):
         """A child with muscle stiffness and poor coordination as a passive spring array
@@ -341,7 +343,7 @@ def SpringArrayPatient_(T):
     return Impl
 
 
-SpringArrayPatient = SpringArrayPatient_[None]
+SpringArrayPatient = float_system(SpringArrayPatient_)
 
 
 def recorded_patient(times, forces) -> TrajectorySource:

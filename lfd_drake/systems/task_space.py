@@ -8,6 +8,8 @@ task-space force on those axes to joint torque by τ = Jᵀ F. Both are scalar-c
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
@@ -17,6 +19,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.templates import float_system
 
 PLANE = (0, 1)
 
@@ -149,7 +152,7 @@ def _plant_kinematics(system, plant, frame, axes, kinematics, converted_from, mo
         system.kinematics_port = system._kinematics.port
 
 
-@TemplateSystem.define("EndEffectorState_", T_list=SCALARS)
+@TemplateSystem.define("EndEffectorState_", T_list=SCALARS, scope=sys.modules[__name__])
 def EndEffectorState_(T):
     class Impl(LeafSystem_[T]):
         """Output ``state`` = [p; ṗ] of ``frame``'s origin on ``axes`` (default x₁, x₂), and
@@ -184,10 +187,10 @@ def EndEffectorState_(T):
     return Impl
 
 
-EndEffectorState = EndEffectorState_[None]
+EndEffectorState = float_system(EndEffectorState_)
 
 
-@TemplateSystem.define("CartesianForceToJointTorque_", T_list=SCALARS)
+@TemplateSystem.define("CartesianForceToJointTorque_", T_list=SCALARS, scope=sys.modules[__name__])
 def CartesianForceToJointTorque_(T):
     class Impl(LeafSystem_[T]):
         """τ = Jᵀ F for a task-space ``force`` on ``axes`` applied at ``frame``.
@@ -272,4 +275,4 @@ def CartesianForceToJointTorque_(T):
     return Impl
 
 
-CartesianForceToJointTorque = CartesianForceToJointTorque_[None]
+CartesianForceToJointTorque = float_system(CartesianForceToJointTorque_)

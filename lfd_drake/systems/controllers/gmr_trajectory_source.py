@@ -6,6 +6,8 @@ mean path is at rest the frame is held (docs §3).
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -15,6 +17,7 @@ from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.ports import StateGroups
+from lfd_drake.systems.templates import float_system
 
 _GRID_POINTS = 2001
 _MAX_TABLE_ROWS = 200_000  # the update times tabulated up front (200 s at 1 kHz)
@@ -108,7 +111,7 @@ class GmrTarget:
         return self.values(self.time_range[0], self.initial_angle)
 
 
-@TemplateSystem.define("GmrTrajectorySource_", T_list=scalar.SCALARS)
+@TemplateSystem.define("GmrTrajectorySource_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def GmrTrajectorySource_(T):
     class Impl(LeafSystem_[T]):
         """Outputs ``target`` (2), ``target_derivative`` (2), ``covariance`` (4, row-major)
@@ -173,4 +176,4 @@ def GmrTrajectorySource_(T):
     return Impl
 
 
-GmrTrajectorySource = GmrTrajectorySource_[None]
+GmrTrajectorySource = float_system(GmrTrajectorySource_)

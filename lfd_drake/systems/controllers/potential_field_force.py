@@ -8,6 +8,8 @@ resort, and the tank pays for whatever it removes.
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem_
@@ -17,9 +19,10 @@ from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.templates import float_system
 
 
-@TemplateSystem.define("PotentialFieldForce_", T_list=SCALARS)
+@TemplateSystem.define("PotentialFieldForce_", T_list=SCALARS, scope=sys.modules[__name__])
 def PotentialFieldForce_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs
@@ -133,4 +136,4 @@ def PotentialFieldForce_(T):
     return Impl
 
 
-PotentialFieldForce = PotentialFieldForce_[None]
+PotentialFieldForce = float_system(PotentialFieldForce_)

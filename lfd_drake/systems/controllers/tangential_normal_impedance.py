@@ -7,6 +7,7 @@ exactly (zero-order hold on the force) at the update period.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +20,7 @@ from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_slice_output
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
+from lfd_drake.systems.templates import float_system
 
 
 @dataclass(frozen=True)
@@ -66,7 +68,7 @@ def _zero_order_hold(mass: float, damping: float, stiffness: float, period: floa
     return discrete, input_gain
 
 
-@TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS)
+@TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS, scope=sys.modules[__name__])
 def TangentialNormalImpedance_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ];
@@ -171,4 +173,4 @@ def TangentialNormalImpedance_(T):
     return Impl
 
 
-TangentialNormalImpedance = TangentialNormalImpedance_[None]
+TangentialNormalImpedance = float_system(TangentialNormalImpedance_)

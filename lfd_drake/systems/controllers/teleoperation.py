@@ -10,15 +10,18 @@ systems are scalar-convertible (float, AutoDiffXd).
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.templates import float_system
 
 
-@TemplateSystem.define("MasterToSlave_", T_list=SCALARS)
+@TemplateSystem.define("MasterToSlave_", T_list=SCALARS, scope=sys.modules[__name__])
 def MasterToSlave_(T):
     class Impl(LeafSystem_[T]):
         """Input ``master_state`` [x_m; ẋ_m] (4); output ``slave_desired_state`` (6):
@@ -48,10 +51,10 @@ def MasterToSlave_(T):
     return Impl
 
 
-MasterToSlave = MasterToSlave_[None]
+MasterToSlave = float_system(MasterToSlave_)
 
 
-@TemplateSystem.define("DirectForceReflection_", T_list=SCALARS)
+@TemplateSystem.define("DirectForceReflection_", T_list=SCALARS, scope=sys.modules[__name__])
 def DirectForceReflection_(T):
     class Impl(LeafSystem_[T]):
         """Input ``slave_force`` (2): the force the therapist and the environment apply to
@@ -92,4 +95,4 @@ def DirectForceReflection_(T):
     return Impl
 
 
-DirectForceReflection = DirectForceReflection_[None]
+DirectForceReflection = float_system(DirectForceReflection_)

@@ -9,6 +9,7 @@ zero-order-hold solution, x̃⁺ = a x̃ + (1 − a) F/k with a = exp(−Δt k/c
 from __future__ import annotations
 
 import math
+import sys
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
@@ -20,9 +21,10 @@ from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import StateGroups, declare_state_slice_output
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
+from lfd_drake.systems.templates import float_system
 
 
-@TemplateSystem.define("Tnvic_", T_list=SCALARS)
+@TemplateSystem.define("Tnvic_", T_list=SCALARS, scope=sys.modules[__name__])
 def Tnvic_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
@@ -149,4 +151,4 @@ def Tnvic_(T):
     return Impl
 
 
-Tnvic = Tnvic_[None]
+Tnvic = float_system(Tnvic_)

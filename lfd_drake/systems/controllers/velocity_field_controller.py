@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import operator
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,7 @@ from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.templates import float_system
 
 
 @dataclass(frozen=True)
@@ -93,7 +95,9 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
     return alpha, beta, gamma
 
 
-@TemplateSystem.define("VelocityFieldController_", T_list=scalar.SCALARS)
+@TemplateSystem.define(
+    "VelocityFieldController_", T_list=scalar.SCALARS, scope=sys.modules[__name__]
+)
 def VelocityFieldController_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
@@ -310,4 +314,4 @@ def VelocityFieldController_(T):
     return Impl
 
 
-VelocityFieldController = VelocityFieldController_[None]
+VelocityFieldController = float_system(VelocityFieldController_)

@@ -13,6 +13,7 @@ speed below which the sign is smoothed (so that the discrete plant does not chat
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,6 +22,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.templates import float_system
 
 
 @dataclass(frozen=True)
@@ -59,7 +61,7 @@ class FrictionParameters:
         return -level * np.tanh(speed / self.smoothing_speed) - self.viscous * speed
 
 
-@TemplateSystem.define("JointFriction_", T_list=SCALARS)
+@TemplateSystem.define("JointFriction_", T_list=SCALARS, scope=sys.modules[__name__])
 def JointFriction_(T):
     class Impl(LeafSystem_[T]):
         """Input ``plant_state`` [q; q̇] of a plant with ``nq`` positions and ``nv`` velocities;
@@ -109,4 +111,4 @@ def JointFriction_(T):
     return Impl
 
 
-JointFriction = JointFriction_[None]
+JointFriction = float_system(JointFriction_)

@@ -3,6 +3,7 @@ the slave's electromagnet, drop it in box B. Success only when the token lands i
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -11,6 +12,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, as_vector, value
 from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.templates import float_system
 
 
 @dataclass(frozen=True)
@@ -34,7 +36,7 @@ class Box:
         return float(np.min(np.max(offsets, axis=1)) - self.half_size)
 
 
-@TemplateSystem.define("PickAndPlaceMonitor_", T_list=SCALARS)
+@TemplateSystem.define("PickAndPlaceMonitor_", T_list=SCALARS, scope=sys.modules[__name__])
 def PickAndPlaceMonitor_(T):
     class Impl(LeafSystem_[T]):
         """The coil's logic at every update, from ``slave_state`` [x; ẋ] (4, play plane).
@@ -85,4 +87,4 @@ def PickAndPlaceMonitor_(T):
     return Impl
 
 
-PickAndPlaceMonitor = PickAndPlaceMonitor_[None]
+PickAndPlaceMonitor = float_system(PickAndPlaceMonitor_)

@@ -3,6 +3,7 @@ float and AutoDiffXd)."""
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -12,9 +13,10 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_to_force
+from lfd_drake.systems.templates import float_system
 
 
-@TemplateSystem.define("StiffWall_", T_list=SCALARS)
+@TemplateSystem.define("StiffWall_", T_list=SCALARS, scope=sys.modules[__name__])
 def StiffWall_(T):
     class Impl(LeafSystem_[T]):
         """A wall in the play plane, ``n · x ≤ offset`` free: past it a spring–damper pushes
@@ -57,7 +59,7 @@ def StiffWall_(T):
     return Impl
 
 
-StiffWall = StiffWall_[None]
+StiffWall = float_system(StiffWall_)
 
 
 @dataclass(frozen=True)
@@ -75,7 +77,7 @@ class EnvironmentDamping:
             )
 
 
-@TemplateSystem.define("ViscousEnvironment_", T_list=SCALARS)
+@TemplateSystem.define("ViscousEnvironment_", T_list=SCALARS, scope=sys.modules[__name__])
 def ViscousEnvironment_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1);
@@ -119,4 +121,4 @@ def ViscousEnvironment_(T):
     return Impl
 
 
-ViscousEnvironment = ViscousEnvironment_[None]
+ViscousEnvironment = float_system(ViscousEnvironment_)

@@ -3,6 +3,8 @@ end-effector travels along a wire from A to B; the wire touching the loop is fai
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from numpy.typing import NDArray
 from pydrake.systems.framework import LeafSystem_
@@ -12,6 +14,7 @@ from lfd_drake.scalar import SCALARS, as_vector, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.geometry import Segments, distance_to_segments
 from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.templates import float_system
 
 
 def distance_to_polyline(points, polyline) -> NDArray[np.float64]:
@@ -29,7 +32,7 @@ def _checked_wire(wire) -> NDArray[np.float64]:
     return wire
 
 
-@TemplateSystem.define("WireLoopMonitor_", T_list=SCALARS)
+@TemplateSystem.define("WireLoopMonitor_", T_list=SCALARS, scope=sys.modules[__name__])
 def WireLoopMonitor_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Counts touches (the wire reaching the loop's ring: distance ≥ radius) from
@@ -88,4 +91,4 @@ def WireLoopMonitor_(T):
     return Impl
 
 
-WireLoopMonitor = WireLoopMonitor_[None]
+WireLoopMonitor = float_system(WireLoopMonitor_)

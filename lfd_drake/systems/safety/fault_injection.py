@@ -8,6 +8,7 @@ Each :class:`SignalFault` replaces a measured signal's reading by ``value`` (a n
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 from pydrake.systems.framework import LeafSystem_
@@ -15,6 +16,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
 from lfd_drake.scalar import value as value_of
+from lfd_drake.systems.templates import float_system
 
 SIGNALS = ("end_effector_position", "end_effector_velocity", "patient_force")
 
@@ -38,7 +40,7 @@ class SignalFault:
             raise ValueError(f"duration must be a finite time > 0 s, got {self.duration}")
 
 
-@TemplateSystem.define("FaultInjection_", T_list=SCALARS)
+@TemplateSystem.define("FaultInjection_", T_list=SCALARS, scope=sys.modules[__name__])
 def FaultInjection_(T):
     class Impl(LeafSystem_[T]):
         """Input ``true`` (n); output ``measured`` (n): the true signal, with each fault's
@@ -75,7 +77,7 @@ def FaultInjection_(T):
     return Impl
 
 
-FaultInjection = FaultInjection_[None]
+FaultInjection = float_system(FaultInjection_)
 
 
 def faulted_reading(builder, true_port, faults, components: dict[str, slice], name: str):

@@ -11,6 +11,8 @@ same instant as the positions the work is measured between. Passivity is ``Σ W 
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
@@ -20,11 +22,12 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.scalar import SCALARS, as_vector, value
 from lfd_drake.systems.ports import StateGroups
 from lfd_drake.systems.task_space import ContextKinematics, FrameKinematics
+from lfd_drake.systems.templates import float_system
 
 _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 
 
-@TemplateSystem.define("PassivityMonitor_", T_list=SCALARS)
+@TemplateSystem.define("PassivityMonitor_", T_list=SCALARS, scope=sys.modules[__name__])
 def PassivityMonitor_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``plant_state`` [q; v], ``kinematics`` (abstract: the robot's
@@ -152,4 +155,4 @@ def PassivityMonitor_(T):
     return Impl
 
 
-PassivityMonitor = PassivityMonitor_[None]
+PassivityMonitor = float_system(PassivityMonitor_)

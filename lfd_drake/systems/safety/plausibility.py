@@ -11,6 +11,7 @@ Nothing implausible ever reaches a controller's state.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,6 +20,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety.limits import NEVER, held_fault
+from lfd_drake.systems.templates import float_system
 
 
 @dataclass(frozen=True)
@@ -57,7 +59,7 @@ class ReadingBounds:
         return cls((-sensor_range,) * dimension, (sensor_range,) * dimension, (True,) * dimension)
 
 
-@TemplateSystem.define("PlausibleReading_", T_list=SCALARS)
+@TemplateSystem.define("PlausibleReading_", T_list=SCALARS, scope=sys.modules[__name__])
 def PlausibleReading_(T):
     class Impl(LeafSystem_[T]):
         """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
@@ -152,4 +154,4 @@ def PlausibleReading_(T):
     return Impl
 
 
-PlausibleReading = PlausibleReading_[None]
+PlausibleReading = float_system(PlausibleReading_)
