@@ -28,7 +28,8 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector_, LeafSystem_, ValueProducer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
@@ -138,7 +139,8 @@ def VelocityFieldController_(T):
             # The last step: x_k, F_D, F_γ, F_pot (n each), U_k, S_k, α_k, valid.
             self._step = self.DeclareDiscreteState(4 * n + 4)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._record_step)
-            # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time.
+            # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time;
+            # a private cache entry that the outputs read.
             inputs = {
                 self.end_effector_state_port.ticket(),
                 self.sensor_fault_port.ticket(),
@@ -146,10 +148,15 @@ def VelocityFieldController_(T):
                 self.xc_ticket(),
                 self.all_parameters_ticket(),
             }
-            self._terms_port = self.DeclareVectorOutputPort(
-                "terms", 4 * n + 1, self._calc_terms, prerequisites_of_calc=inputs
+            self._terms_cache = self.DeclareCacheEntry(
+                "F_vel, F_D, F_γ, ẋ_d and the fault",
+                ValueProducer(
+                    allocate=lambda: AbstractValue.Make(np.zeros(4 * n + 1)),
+                    calc=lambda context, value: value.set_value(self._calc_terms(context)),
+                ),
+                inputs,
             )
-            terms = {self._terms_port.cache_entry().ticket()}
+            terms = {self._terms_cache.ticket()}
             self.force_port = self.DeclareVectorOutputPort(
                 "force",
                 n,
@@ -210,9 +217,9 @@ def VelocityFieldController_(T):
             return context.get_continuous_state_vector().GetAtIndex(0)
 
         def _terms(self, context):
-            return self._terms_port.Eval(context)
+            return self._terms_cache.Eval(context)
 
-        def _calc_terms(self, context, output) -> None:
+        def _calc_terms(self, context):
             n, p = self._n, self._tuned.get(context)
             state = self.end_effector_state_port.Eval(context)
             faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
@@ -220,16 +227,13 @@ def VelocityFieldController_(T):
                 velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
                 damping = -p.normal_damping * velocity
                 damping *= self._budget_scale(damping, context)
-                output.SetFromVector(np.concatenate([damping, damping, np.zeros(2 * n), [1.0]]))
-                return
+                return np.concatenate([damping, damping, np.zeros(2 * n), [1.0]])
             damped, tracking, desired = self._nominal(
                 state, self._level(context), p, self._field.get(context)
             )
             scale = self._budget_scale(damped + tracking, context)
             damped, tracking = scale * damped, scale * tracking
-            output.SetFromVector(
-                np.concatenate([damped + tracking, damped, tracking, desired, [0.0]])
-            )
+            return np.concatenate([damped + tracking, damped, tracking, desired, [0.0]])
 
         def _budget_scale(self, force, context) -> float:
             """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit −
