@@ -103,15 +103,15 @@ def main(args) -> int:
     return 0
 
 
-LEARN_BOUNDS = {  # option: (low, high), both allowed
-    "min_components": (1, 50),
-    "max_components": (1, 50),
-    "sample_period": (1e-4, 1.0),
-    "min_stiffness": (1e-3, 1e5),
-    "max_stiffness": (1e-3, 1e5),
-    "sigma": (1e-4, 1.0),
-    "lim": (1e-4, 1.0),
-    "samples": (2, 10_000),
+LEARN_OPTIONS = {  # option: the experiment file's key it stands for, bounded there
+    "min_components": "learning.k_min",
+    "max_components": "learning.k_max",
+    "sample_period": "learning.sample_period",
+    "min_stiffness": "learning.min_stiffness",
+    "max_stiffness": "learning.max_stiffness",
+    "sigma": "learning.sigma",
+    "lim": "learning.lim",
+    "samples": "learning.samples",
 }
 
 
@@ -119,11 +119,15 @@ def _check_learn_options(args) -> None:
     """Every numeric option finite and within its range; the pairs in order."""
     import math
 
-    for name, (low, high) in LEARN_BOUNDS.items():
+    from lfd_drake.experiments.bounds import rule
+
+    for name, key in LEARN_OPTIONS.items():
         value = getattr(args, name, None)
-        if value is not None and not (math.isfinite(value) and low <= value <= high):
+        bound = rule(key)
+        if value is not None and not (math.isfinite(value) and bound.holds(value)):
             raise ValueError(
-                f"--{name.replace('_', '-')}: {value:g} is outside [{low:g}, {high:g}]"
+                f"--{name.replace('_', '-')}: {value:g} is outside the allowed range {bound} "
+                f"(as {key} in an experiment file)"
             )
     for low, high in (("min_components", "max_components"), ("min_stiffness", "max_stiffness")):
         if hasattr(args, low) and getattr(args, low) > getattr(args, high):

@@ -89,8 +89,9 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("learning.k_max", Range(1, 50)),
     ("criteria.max_k", Range(1, 50)),
     ("learning.samples", Range(2, 10_000)),
-    ("learning.sigma", positive(1.0, "m")),
-    ("learning.lim", positive(1.0, "m")),
+    ("learning.sigma", Range(1e-4, 1.0, "m")),  # below 0.1 mm a kernel resolves nothing
+    ("learning.lim", Range(1e-4, 1.0, "m")),
+    ("learning.*_stiffness", Range(1e-3, 1e5, "N/m")),
     ("*muscle_stiffness", non_negative(1e5, "N/m")),
     ("*stiffness_scale", positive(100.0)),
     ("*stiffness", positive(1e5, "N/m")),
@@ -136,7 +137,8 @@ RULES: tuple[tuple[str, Range | None], ...] = (
 )
 
 
-def _rule(path: str) -> Range | None:
+def rule(path: str) -> Range | None:
+    """The range of the value at dotted ``path`` (None: taken as it is)."""
     generic = re.sub(r"\[\d+\]", "[]", path)
     return next(rule for pattern, rule in RULES if fnmatchcase(generic, pattern))
 
@@ -169,13 +171,13 @@ def check_bounds(config) -> None:
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             continue
-        rule = _rule(path)
-        if rule is ANY:
+        bound = rule(path)
+        if bound is ANY:
             continue
         if not math.isfinite(value):
             raise ValueError(f"{path}: {value} is not a finite number")
-        if not rule.holds(value):
-            raise ValueError(f"{path}: {value:g} is outside the allowed range {rule}")
+        if not bound.holds(value):
+            raise ValueError(f"{path}: {value:g} is outside the allowed range {bound}")
     _check_names(config, "")
     _check_pairs(config)
 
