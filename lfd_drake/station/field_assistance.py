@@ -70,9 +70,11 @@ def add_field_assistance(
         safety.checked_lower[:n], safety.checked_upper[:n], safety.max_speed
     )
     reading = builder.AddNamedSystem(
-        "end_effector_reading", PlausibleReading(bounds, safety.hold_time, rig.time_step)
+        "end_effector_reading",
+        PlausibleReading(bounds, safety.hold_time, rig.time_step, fallback=True),
     )
     builder.Connect(measured, reading.measured_port)
+    builder.Connect(rig.state_port, reading.fallback_port)  # J q̇ from the joints, un-faulted
     potential = builder.AddNamedSystem("potential_field", PotentialFieldForce(field, limit))
     velocity = builder.AddNamedSystem(
         "velocity_field", VelocityFieldController(velocity_field, tank, limit, rig.time_step)

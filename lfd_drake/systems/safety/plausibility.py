@@ -2,7 +2,9 @@
 (docs/passivity_and_safety.md, "Sensor faults").
 
 A reading outside its bounds (or not finite) is a fault: the output holds a safe value
-(per component, the last plausible reading or zero), ``fault`` = 1 while any component is
+(per component, the last plausible reading, or for a velocity or force the ``fallback``
+reading when one is connected and finite — the plant's own joint path, J q̇ — and zero
+otherwise), ``fault`` = 1 while any component is
 implausible and for ``hold_time`` after the last implausible sample, and then the system
 recovers by itself. The controllers downstream read ``fault`` and hold their safe output.
 Nothing implausible ever reaches a controller's state.
@@ -18,6 +20,7 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
+from lfd_drake import scalar
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.safety.limits import NEVER, held_fault
 from lfd_drake.systems.templates import float_system
@@ -62,7 +65,9 @@ class ReadingBounds:
 @TemplateSystem.define("PlausibleReading_", T_list=SCALARS, scope=sys.modules[__name__])
 def PlausibleReading_(T):
     class Impl(LeafSystem_[T]):
-        """Input ``measured`` (n); outputs ``reading`` (n, the measured value or its safe value),
+        """Input ``measured`` (n), and with ``fallback=True`` the input ``fallback`` (n: an
+        independent reading of the same signal); outputs ``reading`` (n, the measured value or
+        its safe value),
         ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
         state, updated every ``period``: the last plausible reading and the time of the last
         implausible one. Scalar-convertible: a plausible reading passes with its derivative.
@@ -73,23 +78,30 @@ def PlausibleReading_(T):
             bounds: ReadingBounds,
             hold_time: float = 0.05,
             period: float = 1e-3,
+            fallback: bool = False,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(hold_time) and hold_time >= 0.0):
                 raise ValueError(f"hold_time must be a finite number ≥ 0 s, got {hold_time}")
             self.bounds, self.hold_time, self.period = bounds, float(hold_time), period
+            self.fallback = fallback
             n = len(bounds.lower)
             self._n = n
             self._checks = list(
                 zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
             )
             self.measured_port = self.DeclareVectorInputPort("measured", n)
+            # Where a zero safe value would switch damping off exactly when it matters (a
+            # robot pushed past the speed bound), the independent reading stands in.
+            self.fallback_port = self.DeclareVectorInputPort("fallback", n) if fallback else None
             # State: last plausible reading (n), time of the last implausible sample.
             self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
             inputs = {self.measured_port.ticket(), self.xd_ticket()}
+            if fallback:
+                inputs.add(self.fallback_port.ticket())
             self.reading_port = self.DeclareVectorOutputPort(
                 "reading", n, self._calc_reading, prerequisites_of_calc=inputs
             )
@@ -106,17 +118,25 @@ def PlausibleReading_(T):
             )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.bounds, other.hold_time, other.period, converter=converter)
+            Impl._construct(
+                self, other.bounds, other.hold_time, other.period, other.fallback, converter
+            )
 
         def _plausible(self, values) -> list[bool]:
             # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
             return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
 
-        def _safe(self, values, plausible, last) -> list[float]:
+        def _safe(self, context, values, plausible, last) -> list[float]:
+            stand_in = [0.0] * self._n
+            if self.fallback and not all(plausible):
+                stand_in = [
+                    v if math.isfinite(scalar.value(v)) else 0.0
+                    for v in self.fallback_port.Eval(context).tolist()
+                ]
             return [
-                v if ok else (0.0 if zero else held)
-                for v, ok, held, (_, _, zero) in zip(
-                    values, plausible, last, self._checks, strict=True
+                v if ok else (other if zero else held)
+                for v, ok, held, other, (_, _, zero) in zip(
+                    values, plausible, last, stand_in, self._checks, strict=True
                 )
             ]
 
@@ -135,13 +155,13 @@ def PlausibleReading_(T):
             _, last_bad = held_fault(
                 not all(plausible), context.get_time(), state[-1], self.hold_time
             )
-            held = self._safe(values, plausible, state[: self._n])
+            held = self._safe(context, values, plausible, state[: self._n])
             discrete_state.set_value(self._state, [*held, last_bad])
 
         def _calc_reading(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
             last = context.get_discrete_state(self._state).CopyToVector().tolist()[: self._n]
-            output.SetFromVector(self._safe(values, self._plausible(values), last))
+            output.SetFromVector(self._safe(context, values, self._plausible(values), last))
 
         def _calc_fault(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
