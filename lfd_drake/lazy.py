@@ -4,12 +4,16 @@ scikit-learn, cvxpy or the Drake systems are imported."""
 
 from __future__ import annotations
 
-import importlib
-
 
 def lazy_exports(package: str, exports: dict[str, str]):
     """``__getattr__`` and ``__dir__`` for ``package``, whose name ``n`` is ``exports[n]``'s
-    attribute ``n`` (``exports``: name → module)."""
+    attribute ``n`` (``exports``: name → module). A name that is also one of the package's
+    modules is refused: once that module is imported, the module would stand in its place."""
+    import importlib.util
+
+    shadowed = [name for name in exports if importlib.util.find_spec(f"{package}.{name}")]
+    if shadowed:
+        raise ValueError(f"{package}: {shadowed} are module names too; import them eagerly")
 
     def __getattr__(name: str):  # noqa: N807
         if name not in exports:

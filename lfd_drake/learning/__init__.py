@@ -1,17 +1,26 @@
 """The mathematics of learning from demonstration: numpy, scipy, scikit-learn, no Drake."""
 
 from lfd_drake.lazy import lazy_exports
+from lfd_drake.learning.frames import hold_tangent_angle, rotation, tangent_angles
 
-_EXPORTS = {
+# tnvic_schedule() shares its module's name, so it is imported now (the module is light): a
+# lazy name would be shadowed by the module once anything imports it.
+from lfd_drake.learning.tnvic_schedule import TnvicParameters, TnvicSchedule, tnvic_schedule
+
+_EXPORTS = {  # scikit-learn's import is the cost put off
     "Gmm": "lfd_drake.learning.gmm",
     "Gmr": "lfd_drake.learning.gmr",
-    "TnvicParameters": "lfd_drake.learning.tnvic_schedule",
-    "TnvicSchedule": "lfd_drake.learning.tnvic_schedule",
     "fit_gmm": "lfd_drake.learning.gmm",
-    "hold_tangent_angle": "lfd_drake.learning.frames",
-    "rotation": "lfd_drake.learning.frames",
-    "tangent_angles": "lfd_drake.learning.frames",
-    "tnvic_schedule": "lfd_drake.learning.tnvic_schedule",
 }
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "Gmm",
+    "Gmr",
+    "TnvicParameters",
+    "TnvicSchedule",
+    "fit_gmm",
+    "hold_tangent_angle",
+    "rotation",
+    "tangent_angles",
+    "tnvic_schedule",
+]
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
