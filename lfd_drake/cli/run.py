@@ -50,7 +50,15 @@ def main(args) -> int:
         raise ValueError("--realtime-rate needs --meshcat")
     start = time.monotonic()
 
-    trial_names = [trial.name for trial in getattr(config, "trials", ())]
+    trials = None
+    if args.trials is not None:
+        trials = tuple(name.strip() for name in args.trials.split(",") if name.strip())
+        if not trials:
+            raise ValueError("--trials: give at least one trial name")
+    # The trials this run runs, in the experiment's order: "trial k of n" counts these.
+    trial_names = [
+        t.name for t in getattr(config, "trials", ()) if trials is None or t.name in trials
+    ]
 
     def progress(message: str) -> None:
         if message in trial_names:  # the experiment's own list of trials: say where it is
@@ -69,11 +77,6 @@ def main(args) -> int:
         from lfd_drake.io.force_profile import load_force_profile
 
         patient_forces = load_force_profile(args.patient_forces, 2)
-    trials = None
-    if args.trials is not None:
-        trials = tuple(name.strip() for name in args.trials.split(",") if name.strip())
-        if not trials:
-            raise ValueError("--trials: give at least one trial name")
     options = RunOptions(trials=trials, patient_forces=patient_forces, logs=args.logs)
     try:
         with output_folder(args.out, "run", config.experiment) as folder:

@@ -14,7 +14,8 @@ def describe(model: GmrModel | FieldModel) -> str:
     """A few lines: the kind, what it was learned from and with, and its main numbers."""
     p = model.parameters
     lines = [
-        f"kind: {kind_name(model.kind)} (format version {FORMAT_VERSION}), {model.dimension}-D",
+        f"kind: {model.kind}{_made_by(model.kind)} (format version {FORMAT_VERSION}), "
+        f"{model.dimension}-D",
         f"learned from: {', '.join(map(str, p.get('sources', []))) or '(not recorded)'}"
         f" — {p.get('demonstrations', '?')} demonstration(s)",
     ]
@@ -69,3 +70,9 @@ def plot_model(model: GmrModel | FieldModel, path: str | Path) -> Path:
     ax.legend(fontsize=7)
     save(fig, path)
     return path
+
+
+def _made_by(kind: str) -> str:
+    """The command that makes ``kind``, where its name differs (a field: ``learn potential``)."""
+    name = kind_name(kind)
+    return "" if name == kind else f", from `lfd-drake learn {name}`"

@@ -62,12 +62,13 @@ def test_trials_patient_forces_and_logs(tmp_path):
 
 
 @pytest.mark.slow
-def test_a_faults_section_is_injected_counted_and_named(tmp_path):
+def test_a_faults_section_is_injected_counted_and_named(tmp_path, capsys):
     fault = {"signal": "end_effector_velocity", "start": 0.3, "duration": 0.005, "value": "NAN"}
     config = short_reaching(tmp_path, faults=[fault])
     config.write_text(config.read_text().replace("value: NAN", "value: .nan"))
     out = tmp_path / "out"
     assert main(["run", str(config), "--out", str(out), "--trials", "release_A"]) == 1
+    assert "trial 1 of 1: release_A" in capsys.readouterr().err  # of the trials run
     summary = strict(out / "result.json")
     (trial,) = summary["trials"]
     assert trial["faults"] > 0 and summary["faults"] == trial["faults"]

@@ -29,7 +29,7 @@ def test_describe_names_the_kind_sources_and_numbers(models):
     assert f"K = {gmr.gmm.n_components} by BIC over K = 1..3" in text and "0–2 s" in text
     text = describe(field)
     assert (
-        "kind: potential" in text
+        "kind: field, from `lfd-drake learn potential` (format version 1)" in text
         and "M = 50 samples" in text
         and "K_min/K_max = 200.0/600.0" in text
     )
