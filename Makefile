@@ -34,7 +34,7 @@ browser:
 
 test: $(VENV)/.installed browser
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest
+	$(BIN)/python -m pytest --durations=10
 
 clean:
 	rm -rf $(VENV) results

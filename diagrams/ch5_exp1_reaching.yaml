@@ -11,8 +11,8 @@ demonstration_environment_damping: 0.0
 simulation:
   trial_duration: 20.0
   plant_config: {time_step: 0.001}   # Drake's MultibodyPlantConfig: plant and controllers at 1 kHz
-  simulator_config:          # Drake's SimulatorConfig: the tank S and the monitor's port work
-    integration_scheme: runge_kutta2
+  simulator_config:          # Drake's SimulatorConfig: the tank S, whose rate is held over each
+    integration_scheme: explicit_euler  # step: Euler integrates it exactly, as RK2 would
     max_step_size: 0.001
     publish_every_time_step: false
   visualization_config:      # Drake's VisualizationConfig: what --meshcat shows

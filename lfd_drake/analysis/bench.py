@@ -219,6 +219,42 @@ def closed_loop(repeats: int) -> list[Figure]:
     return figures
 
 
+def controller_tick(repeats: int) -> list[Figure]:
+    """The assistance systems alone at 1 kHz, driven by a recorded trial
+    (:mod:`~lfd_drake.analysis.controller_tick`): tick percentiles in µs, for both frameworks;
+    target: the 99.9th percentile ≤ 250 µs (a 1 kHz loop with a 4× margin)."""
+    from lfd_drake.analysis.controller_tick import field_ticks, percentiles, tnvic_ticks
+    from lfd_drake.experiments import DIAGRAMS, load_experiment
+    from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
+    from lfd_drake.experiments.ch5_fields import run as ch5
+    from lfd_drake.experiments.common import learn
+
+    duration = 10.0
+    config4, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
+    config4 = replace(config4, demonstrations=3)
+    result = ch4.run(replace(config4, assisted_trials=0, worst_case_force=0.0))
+    model = learn(
+        [log for log in result.logs.values() if log.kind == "demonstration"], config4.learning, 0
+    )
+    config5, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
+    fields = ch5.learn_fields(ch5.demonstrate(config5, np.random.default_rng(0)), config5)
+    runs = {
+        "TNVIC controller tick": lambda: tnvic_ticks(
+            config4, (model.gmr, model.time_range), duration
+        ),
+        "chapter 5 field controller tick": lambda: field_ticks(config5, fields, duration),
+    }
+    figures = []
+    for name, run in runs.items():
+        ticks = np.concatenate([run()[0] for _ in range(max(1, repeats // 2))])
+        for label, value in percentiles(ticks).items():
+            if label == "99.9th percentile":
+                figures.append(Figure.at_most(f"{name}, {label}", value, "µs", 250.0))
+            else:
+                figures.append(Figure.report(f"{name}, {label}", value, "µs"))
+    return figures
+
+
 def gmr_queries(repeats: int) -> list[Figure]:
     from gmr import GMM
 
@@ -391,7 +427,13 @@ def memory() -> list[Figure]:
     ]
 
 
-GROUPS = {"closed_loop": closed_loop, "gmr": gmr_queries, "fields": fields, "learning": learning}
+GROUPS = {
+    "closed_loop": closed_loop,
+    "tick": controller_tick,
+    "gmr": gmr_queries,
+    "fields": fields,
+    "learning": learning,
+}
 
 
 def run(repeats: int = 5, groups=None, progress=None) -> list[Figure]:

@@ -82,12 +82,14 @@ class LoopModes:
 
 def _state_names(diagram) -> list[str]:
     """A name per numeric state, in the order of :func:`get_state`: ``system:x[i]`` for a
-    continuous state, ``system:d<group>[i]`` for a discrete one."""
+    continuous state, ``system:d<group>[i]`` for a discrete one; ``system`` is the path below
+    the root (``tnvic/law`` for a law inside the ``tnvic`` Diagram)."""
     context = diagram.CreateDefaultContext()
     continuous, discrete = [], []
+    root = diagram.GetSystemPathname()
     for system in _leaf_systems(diagram):
         sub = system.GetMyContextFromRoot(context)
-        name = system.get_name()
+        name = system.GetSystemPathname()[len(root) :].strip(":").replace("::", "/")
         continuous += [f"{name}:x[{i}]" for i in range(sub.num_continuous_states())]
         for g in range(sub.num_discrete_state_groups()):
             size = sub.get_discrete_state(g).size()

@@ -10,7 +10,9 @@ Measure the figures the project targets and print a table (or, with --json, one 
 for every figure its value, unit, target and met). Times are medians over --repeats, and
 every comparison is measured side by side in this process: closed-loop simulation cost
 against the bare plant (the same MultibodyPlant with a constant zero input, same simulator
-settings) and the least one Python output port adds to a step, GMR queries against the gmr
+settings) and the least one Python output port adds to a step, the controller tick (the
+assistance systems alone at 1 kHz, driven by a recorded trial: median, 99th and 99.9th
+percentile and maximum, in µs, with the garbage collector enabled), GMR queries against the gmr
 package, field queries, learning time (BIC on a LASA shape, potential fields for
 M = 100 … 2000), peak RSS and RSS growth over 100 Diagram rebuilds. Takes a few minutes;
 run it on a quiet machine. Exit code 0 when every target is met, 1 otherwise.
@@ -43,6 +45,6 @@ def add_parser(commands) -> None:
     parser.add_argument(
         "--only",
         nargs="+",
-        choices=["closed_loop", "gmr", "fields", "learning", "memory"],
+        choices=["closed_loop", "tick", "gmr", "fields", "learning", "memory"],
         help="run only these groups",
     )

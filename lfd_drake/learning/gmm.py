@@ -29,7 +29,6 @@ from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from sklearn.mixture import GaussianMixture
 from threadpoolctl import threadpool_limits
 
 from lfd_drake.learning.validation import as_finite_array
@@ -151,6 +150,8 @@ def fit_gmm(
         tau = max(1.0, correlation_length(samples))
     effective = n_samples / tau
     parameters_per_component = 1 + n_dims + n_dims * (n_dims + 1) // 2
+
+    from sklearn.mixture import GaussianMixture  # here, not at import: 0.5 s
 
     def fit(k: int) -> GaussianMixture:
         start = _time_based_start(standardised, k) if init == "time" else {}

@@ -12,8 +12,8 @@ from __future__ import annotations
 import operator
 import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import cvxpy as cp
 import numpy as np
 import scipy.sparse as sparse
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +21,9 @@ from numpy.typing import ArrayLike, NDArray
 from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
 from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights, weights_any_scalar
+
+if TYPE_CHECKING:
+    import cvxpy
 
 
 @dataclass(frozen=True)
@@ -245,6 +248,8 @@ def learn_potential_field(
 
     Raises ValueError for bad demonstrations and when the solver finds no solution.
     """
+    import cvxpy as cp  # here, not at import: cvxpy takes 0.6 s to import
+
     if not demonstrations:
         raise ValueError("give at least one demonstration")
     dimension = demonstrations[0].positions.shape[1]
@@ -337,7 +342,9 @@ def _knot_interpolation(samples: int, knots: int) -> sparse.csr_matrix:
     return sparse.csr_matrix((values, (rows, cols)), shape=(samples, knots))
 
 
-def _solve(problem: cp.Problem, stage: str) -> None:
+def _solve(problem: cvxpy.Problem, stage: str) -> None:
+    import cvxpy as cp
+
     try:
         problem.solve(solver=cp.CLARABEL)
     except cp.error.SolverError as error:

@@ -25,7 +25,7 @@ from lfd_drake.systems.safety.plausibility import PlausibleReading, ReadingBound
 class FieldAssistance:
     potential: PotentialFieldForce
     velocity: VelocityFieldController
-    monitor: PassivityMonitor
+    monitor: PassivityMonitor | None  # None: built without one (a controller alone)
     reading: PlausibleReading
     command: object  # the task-space force → joint torque adapter
 
@@ -50,13 +50,15 @@ def add_field_assistance(
     limit: ForceLimit = ForceLimit(),
     safety: SafetyLimits = SafetyLimits(),
     faults: tuple[SignalFault, ...] = (),
+    monitor: bool = True,
 ) -> FieldAssistance:
-    """Potential and velocity fields on ``rig`` (with ``state_port``, ``kinematics_port``,
+    """Potential and velocity fields on ``rig`` (with ``state_port``,
     ``plant_state_port``, ``end_effector``, ``plant``, ``time_step`` and ``command_force``,
     as a :class:`~lfd_drake.station.quanser_rig.QuanserRig` has them), reading the
     end-effector state through a plausibility check (after any injected ``faults`` of its
-    position or velocity), and the passivity monitor fed the humans' and environment's
-    force ``port_force``."""
+    position or velocity), and (unless ``monitor`` is false: the controller alone, as a robot
+    would run it) the passivity monitor fed the humans' and environment's force
+    ``port_force``."""
     n = velocity_field.dimension
     field = bounded_field(potential_field, safety)
     measured = faulted_reading(
@@ -88,6 +90,8 @@ def add_field_assistance(
     builder.Connect(potential.force_port, total.get_input_port(0))
     builder.Connect(velocity.force_port, total.get_input_port(1))
     command = rig.command_force(builder, total.get_output_port(), limit)
+    if not monitor:
+        return FieldAssistance(potential, velocity, None, reading, command)
     monitor = builder.AddNamedSystem(
         "passivity_monitor",
         PassivityMonitor(
@@ -97,7 +101,6 @@ def add_field_assistance(
         ),
     )
     builder.Connect(rig.plant_state_port, monitor.plant_state_port)
-    builder.Connect(rig.kinematics_port, monitor.kinematics_port)
     builder.Connect(port_force, monitor.port_force_port)
     builder.Connect(velocity.tank_level_port, monitor.tank_level_port)
     builder.Connect(potential.field_port, monitor.field_port)

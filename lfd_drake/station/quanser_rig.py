@@ -135,15 +135,10 @@ class QuanserRig(StationRig):
         command = builder.AddNamedSystem(
             "command_torque",
             CartesianForceToJointTorque(
-                self.plant,
-                self.robot.end_effector,
-                limit,
-                kinematics=self.kinematics,
-                shared_kinematics=True,
+                self.plant, self.robot.end_effector, limit, kinematics=self.kinematics
             ),
         )
         builder.Connect(self.plant_state_port, command.plant_state_port)
-        builder.Connect(self.kinematics_port, command.kinematics_port)
         builder.Connect(force_port, command.force_port)
         builder.Connect(command.torque_port, self.actuation_port)
         return command
@@ -220,7 +215,7 @@ class QuanserRig(StationRig):
             ),
         )
         builder.Connect(self.state_port, controller.GetInputPort("end_effector_state"))
-        builder.Connect(self.kinematics_port, controller.GetInputPort("kinematics"))
+        builder.Connect(self.plant_state_port, controller.GetInputPort("plant_state"))
         builder.Connect(
             impedance.GetOutputPort("desired_state"), controller.GetInputPort("desired_state")
         )

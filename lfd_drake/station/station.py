@@ -27,6 +27,7 @@ from lfd_drake.station.robots import EndEffectorRobot, RobotDescription
 from lfd_drake.systems.environment.friction import FrictionParameters, JointFriction
 from lfd_drake.systems.task_space import (
     CartesianForceToJointTorque,
+    EndEffectorKinematics,
     EndEffectorState,
     FrameKinematics,
 )
@@ -119,19 +120,19 @@ class Station:
                 names.get(name, f"{name}_state"),
                 EndEffectorState(plant, frame, kinematics=kinematics),
             )
-            inner.Connect(plant.get_state_output_port(), state.plant_state_port)
+            at_state = inner.AddNamedSystem(
+                f"{name}_kinematics", EndEffectorKinematics(plant, frame, kinematics=kinematics)
+            )
             torque = inner.AddNamedSystem(
                 f"{name}_applied_torque",
-                CartesianForceToJointTorque(
-                    plant, frame, limit=None, kinematics=kinematics, shared_kinematics=True
-                ),
+                CartesianForceToJointTorque(plant, frame, limit=None, kinematics=kinematics),
             )
-            inner.Connect(plant.get_state_output_port(), torque.plant_state_port)
-            inner.Connect(state.kinematics_port, torque.kinematics_port)
+            for system in (state, at_state, torque):
+                inner.Connect(plant.get_state_output_port(), system.plant_state_port)
             inner.ExportInput(plant.get_actuation_input_port(robot.model), f"{name}.actuation")
             inner.ExportInput(torque.force_port, f"{name}.applied_force")
             inner.ExportOutput(state.state_port, f"{name}.end_effector_state")
-            inner.ExportOutput(state.kinematics_port, f"{name}.end_effector_kinematics")
+            inner.ExportOutput(at_state.kinematics_port, f"{name}.end_effector_kinematics")
             inner.ExportOutput(plant.get_state_output_port(robot.model), f"{name}.joint_state")
             states[name] = state
             torques.append(torque.torque_port)

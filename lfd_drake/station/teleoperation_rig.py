@@ -134,13 +134,9 @@ class TeleoperationRig(StationRig):
                 self.master.end_effector,
                 limit,
                 model_instance=self.master.model,
-                shared_kinematics=True,
             ),
         )
         builder.Connect(self.plant_state_port, torque.plant_state_port)
-        builder.Connect(
-            self.station.output("master.end_effector_kinematics"), torque.kinematics_port
-        )
         builder.Connect(reflection.master_force_port, torque.force_port)
         builder.Connect(torque.torque_port, self.station.input("master.actuation"))
         return reflection
@@ -159,10 +155,7 @@ class TeleoperationRig(StationRig):
             ),
         )
         builder.Connect(self.master_state_port, controller.GetInputPort("end_effector_state"))
-        builder.Connect(
-            self.station.output("master.end_effector_kinematics"),
-            controller.GetInputPort("kinematics"),
-        )
+        builder.Connect(self.plant_state_port, controller.GetInputPort("plant_state"))
         builder.Connect(desired_state_port, controller.GetInputPort("desired_state"))
         builder.Connect(
             controller.GetOutputPort("actuation"), self.station.input("master.actuation")

@@ -6,6 +6,7 @@ plain name (``Tnvic``) is the ``float`` one.
 
 from lfd_drake.systems.adversarial_patient import AdversarialForce, AdversarialPatient
 from lfd_drake.systems.controllers.gmr_trajectory_source import (
+    GmrTargetLaw,
     GmrTrajectorySource,
     GmrTrajectorySource_,
 )
@@ -25,7 +26,7 @@ from lfd_drake.systems.controllers.teleoperation import (
     MasterToSlave,
     MasterToSlave_,
 )
-from lfd_drake.systems.controllers.tnvic import Tnvic, Tnvic_
+from lfd_drake.systems.controllers.tnvic import Tnvic, Tnvic_, TnvicLaw
 from lfd_drake.systems.controllers.velocity_field_controller import (
     TankParameters,
     VelocityFieldController,
@@ -65,13 +66,18 @@ from lfd_drake.systems.humans import (
     WorstCasePatient_,
     recorded_patient,
 )
+from lfd_drake.systems.ports import StateOutputs
 from lfd_drake.systems.safety.fault_injection import (
     FaultInjection,
     FaultInjection_,
     SignalFault,
 )
 from lfd_drake.systems.safety.limits import ForceLimit, SafetyLimits, WorkspaceBox
-from lfd_drake.systems.safety.passivity_monitor import PassivityMonitor, PassivityMonitor_
+from lfd_drake.systems.safety.passivity_monitor import (
+    PassivityMonitor,
+    PassivityMonitor_,
+    PassivityMonitorLaw,
+)
 from lfd_drake.systems.safety.plausibility import (
     PlausibleReading,
     PlausibleReading_,
@@ -79,7 +85,8 @@ from lfd_drake.systems.safety.plausibility import (
 )
 from lfd_drake.systems.task_space import (
     CartesianForceToJointTorque,
-    CartesianForceToJointTorque_,
+    EndEffectorKinematics,
+    EndEffectorKinematics_,
     EndEffectorState,
     EndEffectorState_,
     FrameKinematics,
@@ -90,9 +97,10 @@ __all__ = [
     "AdversarialPatient",
     "Box",
     "CartesianForceToJointTorque",
-    "CartesianForceToJointTorque_",
     "DirectForceReflection",
     "DirectForceReflection_",
+    "EndEffectorKinematics",
+    "EndEffectorKinematics_",
     "EndEffectorState",
     "EndEffectorState_",
     "EnvironmentDamping",
@@ -104,6 +112,7 @@ __all__ = [
     "Gap",
     "GapGame",
     "GapGameMonitor",
+    "GmrTargetLaw",
     "GmrTrajectorySource",
     "GmrTrajectorySource_",
     "ImpedanceParameters",
@@ -113,6 +122,7 @@ __all__ = [
     "MasterToSlave_",
     "PassivityMonitor",
     "PassivityMonitor_",
+    "PassivityMonitorLaw",
     "PickAndPlaceMonitor",
     "PickAndPlaceMonitor_",
     "PidGains",
@@ -136,8 +146,10 @@ __all__ = [
     "TensPatient_",
     "Therapist",
     "Therapist_",
+    "StateOutputs",
     "Tnvic",
     "Tnvic_",
+    "TnvicLaw",
     "Tremor",
     "TremorForce",
     "TremorForce_",

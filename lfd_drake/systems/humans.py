@@ -17,7 +17,6 @@ from pydrake.systems.framework import BasicVector_, LeafSystem_
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial
-from scipy.optimize import fsolve
 
 from lfd_drake import scalar
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
@@ -338,6 +337,8 @@ def SpringArrayPatient_(T):
         def equilibrium(self) -> NDArray[np.float64]:
             """Where the springs balance (solved from the weighted mean of the anchors)."""
             guess = self.stiffness @ self.anchors / self.stiffness.sum()
+            from scipy.optimize import fsolve  # here, not at import: 0.2 s
+
             return fsolve(lambda x: self.force(0.0, x, np.zeros(2)), guess, xtol=1e-12)
 
     return Impl

@@ -2,8 +2,14 @@
 
 ``EndEffectorState`` reads [p; ṗ] of a frame out of the plant state, on chosen world axes
 (x–y for a planar robot, x–y–z for the Phantom); ``CartesianForceToJointTorque`` maps a
-task-space force on those axes to joint torque by τ = Jᵀ F. Both are scalar-convertible
-(float, AutoDiffXd): a converted copy computes its kinematics on a converted copy of the plant.
+task-space force on those axes to joint torque by τ = Jᵀ F. Both run in Drake's C++: p(q) and
+J(q) are taken once, as symbolic expressions, from the plant's own symbolic copy
+(``ToSymbolic``), and evaluated by a ``SymbolicVectorSystem`` each step: no Python call, no
+length written in Python, any robot the plant holds; float and AutoDiffXd. The state is one
+Python call per step (a ``SymbolicVectorSystem`` output depends on time, so every Python
+system downstream of it would be evaluated again at each integrator stage).
+``EndEffectorKinematics`` offers (p, J, v) as an abstract output for Python systems that need
+J itself (evaluated in Python, only when a system reads it).
 """
 
 from __future__ import annotations
@@ -14,11 +20,13 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, ModelInstanceIndex
-from pydrake.systems.framework import LeafSystem_, ValueProducer
+from pydrake.symbolic import Expression, MakeVectorVariable, Variable, if_then_else
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem_, ValueProducer
+from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, SymbolicVectorSystem
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.safety.limits import ForceLimit
 from lfd_drake.systems.templates import float_system
 
 PLANE = (0, 1)
@@ -35,6 +43,7 @@ class FrameKinematics:
             raise ValueError(f"axes must be distinct world axes among 0, 1, 2, got {axes}")
         self.plant, self.frame, self.axes = plant, frame, tuple(axes)
         self._rows, self._origin, self._world = list(axes), np.zeros(3), plant.world_frame()
+        self._symbolic = None
 
     def converted(self, plant) -> FrameKinematics:
         """The same frame and axes on ``plant``, a scalar-converted copy of this one's."""
@@ -50,6 +59,66 @@ class FrameKinematics:
             plant_context, JacobianWrtVariable.kV, self.frame, origin, world, world
         )[axes]
         return position[axes, 0], jacobian, plant.GetVelocities(plant_context)
+
+    def symbolic(self) -> tuple:
+        """(plant, x, v, p(q), J(q)): the plant's symbolic copy, its state's variables
+        x = [q; v] and v, and the frame's position and translational Jacobian on ``axes`` as
+        Drake expressions of q (taken once, on first use)."""
+        if self._symbolic is None:
+            plant = self.plant.ToSymbolic()
+            context = plant.CreateDefaultContext()
+            q = MakeVectorVariable(plant.num_positions(), "q")
+            v = MakeVectorVariable(plant.num_velocities(), "v")
+            plant.SetPositions(context, q)
+            plant.SetVelocities(context, v)
+            frame, world = plant.get_frame(self.frame.index()), plant.world_frame()
+            p = plant.CalcPointsPositions(context, frame, self._origin, world)[self._rows, 0]
+            jacobian = plant.CalcJacobianTranslationalVelocity(
+                context, JacobianWrtVariable.kV, frame, self._origin, world, world
+            )[self._rows]
+            self._symbolic = (plant, np.concatenate([q, v]), v, p, jacobian)
+        return self._symbolic
+
+
+def expression_product(matrix, vector) -> np.ndarray:
+    """``matrix`` · ``vector`` of Drake expressions (numpy's object matmul warns)."""
+    return np.array([sum(a * b for a, b in zip(row, vector, strict=True)) for row in matrix])
+
+
+def expression_system(inputs, outputs) -> SymbolicVectorSystem:
+    """Drake's ``SymbolicVectorSystem`` evaluating ``outputs``, expressions of the variables
+    ``inputs`` (its one input port), in C++. It holds one continuous state, constant (ẋ = 0)
+    and read by nothing: Drake 1.51's stateless ``SymbolicVectorSystem`` fails when a Diagram
+    with continuous states asks for its derivatives (symbolic_vector_system.cc:353, "condition
+    'dynamics_.size() > 0' failed"); a constant state feeds no other state, so the step map's
+    loop states (:func:`~lfd_drake.analysis.stability.loop_states`) leave it out."""
+    return SymbolicVectorSystem(
+        state=[Variable("held")], dynamics=[Expression(0.0)], input=inputs, output=outputs
+    )
+
+
+def kinematics_for(plant, frame, axes, kinematics: FrameKinematics | None) -> FrameKinematics:
+    """``kinematics`` when it is of ``plant``, ``frame`` and ``axes`` (so several systems of
+    one robot share its symbolic expressions), new ones without it."""
+    if kinematics is None:
+        return FrameKinematics(plant, frame, axes)
+    if (kinematics.plant, kinematics.frame.index(), kinematics.axes) != (
+        plant,
+        frame.index(),
+        tuple(axes),
+    ):
+        raise ValueError("kinematics must be of the same plant, frame and axes")
+    return kinematics
+
+
+def _own_kinematics(plant, frame, axes, kinematics, converted_from):
+    """(plant, kinematics) of a task-space system: ``kinematics`` of ``plant``, ``frame`` and
+    ``axes`` (new ones without it), or for a scalar-converted copy (``converted_from``) the
+    same frame and axes on a converted copy of that system's plant."""
+    if converted_from is not None:
+        plant = converted_from._plant.ToAutoDiffXd()
+        return plant, converted_from.kinematics.converted(plant)
+    return plant, kinematics_for(plant, frame, axes, kinematics)
 
 
 class _Evaluated:
@@ -130,33 +199,12 @@ class ContextKinematics:
         return self._holder.Eval(context).plant_context
 
 
-def _plant_kinematics(system, plant, frame, axes, kinematics, converted_from, mode):
-    """Shared set-up: the plant-state input and the frame's kinematics at it. A converted
-    copy (``converted_from``) gets its own kinematics on a converted copy of the plant."""
-    if converted_from is not None:
-        plant = converted_from._plant.ToAutoDiffXd()
-        kinematics = converted_from.kinematics.converted(plant)
-    elif kinematics is None:
-        kinematics = FrameKinematics(plant, frame, axes)
-    elif (kinematics.plant, kinematics.frame.index(), kinematics.axes) != (
-        plant,
-        frame.index(),
-        tuple(axes),
-    ):
-        raise ValueError("kinematics must be of the same plant, frame and axes")
-    system._plant, system._frame, system._axes = plant, kinematics.frame, tuple(axes)
-    system.kinematics = kinematics  # which frame and axes (it holds no values)
-    system._kinematics = ContextKinematics(system, kinematics, mode)
-    system.plant_state_port = system._kinematics.plant_state_port
-    if mode != "entry":
-        system.kinematics_port = system._kinematics.port
-
-
-@TemplateSystem.define("EndEffectorState_", T_list=SCALARS, scope=sys.modules[__name__])
-def EndEffectorState_(T):
+@TemplateSystem.define("EndEffectorKinematics_", T_list=SCALARS, scope=sys.modules[__name__])
+def EndEffectorKinematics_(T):
     class Impl(LeafSystem_[T]):
-        """Output ``state`` = [p; ṗ] of ``frame``'s origin on ``axes`` (default x₁, x₂), and
-        ``kinematics`` (abstract: p, J, v) for the adapters of the same robot to share."""
+        """Output ``kinematics`` (abstract: p, J, v of ``frame``'s origin on ``axes``) at the
+        ``plant_state`` input, for Python systems that need J (a Drake cache, per Context:
+        computed in Python when, and only when, a connected system reads it)."""
 
         def _construct(
             self,
@@ -168,21 +216,72 @@ def EndEffectorState_(T):
             _converted_from=None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
-            # (p, J, v) as the abstract output ``kinematics``, for the robot's other adapters.
-            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from, "output")
+            plant, kinematics = _own_kinematics(plant, frame, axes, kinematics, _converted_from)
+            self._plant, self.kinematics = plant, kinematics
+            self._kinematics = ContextKinematics(self, kinematics, "output")
+            self.plant_state_port = self._kinematics.plant_state_port
+            self.kinematics_port = self._kinematics.port
+
+        def _construct_copy(self, other, converter=None):
+            Impl._construct(self, None, None, other.kinematics.axes, None, converter, other)
+
+    return Impl
+
+
+EndEffectorKinematics = float_system(EndEffectorKinematics_)
+
+
+@TemplateSystem.define("EndEffectorState_", T_list=SCALARS, scope=sys.modules[__name__])
+def EndEffectorState_(T):
+    class Impl(LeafSystem_[T]):
+        """Input ``plant_state`` [q; v]; output ``state`` = [p; ṗ] of ``frame``'s origin on
+        ``axes`` (default x₁, x₂), from the plant: one Python call per plant step, however
+        many systems read it, and none more at an integrator's stages (it depends on the
+        plant state alone, not on time). The plant Context it computes on is its own
+        Context's scratch (a cache entry that is never invalidated, allocated once per
+        Context), so Contexts never share an evaluation."""
+
+        def _construct(
+            self,
+            plant: MultibodyPlant,
+            frame: Frame,
+            axes: tuple[int, ...] = PLANE,
+            kinematics: FrameKinematics | None = None,
+            converter=None,
+            _converted_from=None,
+        ) -> None:
+            LeafSystem_[T].__init__(self, converter)
+            plant, kinematics = _own_kinematics(plant, frame, axes, kinematics, _converted_from)
+            self._plant, self.kinematics = plant, kinematics
+            self._frame, self._rows = kinematics.frame, list(kinematics.axes)
+            self.plant_state_port = self.DeclareVectorInputPort(
+                "plant_state", plant.num_multibody_states()
+            )
+            self._scratch = self.DeclareCacheEntry(
+                "scratch plant Context",
+                ValueProducer(
+                    allocate=lambda: AbstractValue.Make(_Evaluated(plant.CreateDefaultContext())),
+                    calc=lambda context, value: None,
+                ),
+                {self.nothing_ticket()},
+            )
             self.state_port = self.DeclareVectorOutputPort(
                 "state",
-                2 * len(axes),
+                2 * len(kinematics.axes),
                 self._calc_state,
-                prerequisites_of_calc=self._kinematics.tickets(),
+                prerequisites_of_calc={self.plant_state_port.ticket()},
             )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, None, None, other._axes, None, converter, other)
+            Impl._construct(self, None, None, other.kinematics.axes, None, converter, other)
 
         def _calc_state(self, context, output) -> None:
-            position, jacobian, velocity = self._kinematics.at(context)
-            output.SetFromVector(np.concatenate([position, jacobian @ velocity]))
+            scratch = self._scratch.Eval(context).plant_context
+            self._plant.SetPositionsAndVelocities(scratch, self.plant_state_port.Eval(context))
+            frame, rows = self._frame, self._rows
+            position = frame.CalcPoseInWorld(scratch).translation()[rows]
+            velocity = frame.CalcSpatialVelocityInWorld(scratch).translational()[rows]
+            output.SetFromVector(np.concatenate([position, velocity]))
 
     return Impl
 
@@ -190,89 +289,56 @@ def EndEffectorState_(T):
 EndEffectorState = float_system(EndEffectorState_)
 
 
-@TemplateSystem.define("CartesianForceToJointTorque_", T_list=SCALARS, scope=sys.modules[__name__])
-def CartesianForceToJointTorque_(T):
-    class Impl(LeafSystem_[T]):
-        """τ = Jᵀ F for a task-space ``force`` on ``axes`` applied at ``frame``.
+class CartesianForceToJointTorque(Diagram):
+    """τ = Jᵀ F for a task-space ``force`` on ``axes`` applied at ``frame``, at the
+    ``plant_state`` input, in C++ (the module's ``SymbolicVectorSystem``).
 
-        The output has every velocity of the plant (for ``applied_generalized_force``), or
-        only those of ``model_instance`` (for that instance's actuation port). With a
-        ``limit`` (on by default) it is a command path: the force norm is clamped and a
-        non-finite force gives zero torque and ``fault`` = 1. With ``limit=None`` it maps a
-        physical force (a human's). With ``shared_kinematics``, J comes from its
-        ``kinematics`` input, to be connected to the robot's :class:`EndEffectorState` output
-        of that name (one evaluation per step for the robot; ``plant_state`` is then not
-        read); otherwise from ``plant_state``.
-        """
+    The output has every velocity of the plant (for ``applied_generalized_force``), or only
+    those of ``model_instance`` (for that instance's actuation port). With a ``limit`` (on by
+    default) it is a command path: the force is clamped by :meth:`ForceLimit.clamp_expression`
+    (a non-finite force gives zero torque), and ``fault`` = 1 while the force is not finite.
+    With ``limit=None`` it maps a physical force (a human's); ``fault`` is then 0."""
 
-        def _construct(
-            self,
-            plant: MultibodyPlant,
-            frame: Frame,
-            limit: ForceLimit | None = ForceLimit(),
-            axes: tuple[int, ...] = PLANE,
-            model_instance: ModelInstanceIndex | None = None,
-            kinematics: FrameKinematics | None = None,
-            converter=None,
-            _converted_from=None,
-            *,
-            shared_kinematics: bool = False,
-        ) -> None:
-            LeafSystem_[T].__init__(self, converter)
-            mode = "shared" if shared_kinematics else "entry"
-            _plant_kinematics(self, plant, frame, axes, kinematics, _converted_from, mode)
-            self._shared = shared_kinematics
-            self._limit = limit
-            self._model_instance = model_instance
-            plant = self._plant
-            size = (
-                plant.num_velocities()
-                if model_instance is None
-                else plant.num_velocities(model_instance)
+    def __init__(
+        self,
+        plant: MultibodyPlant,
+        frame: Frame,
+        limit: ForceLimit | None = ForceLimit(),
+        axes: tuple[int, ...] = PLANE,
+        model_instance: ModelInstanceIndex | None = None,
+        kinematics: FrameKinematics | None = None,
+    ) -> None:
+        super().__init__()
+        self.kinematics = kinematics_for(plant, frame, axes, kinematics)
+        symbolic_plant, x, _, _, jacobian = self.kinematics.symbolic()
+        force = MakeVectorVariable(len(axes), "F")
+        applied = force if limit is None else limit.clamp_expression(force)
+        torque = expression_product(jacobian.T, applied)
+        if model_instance is not None:
+            torque = symbolic_plant.GetVelocitiesFromArray(model_instance, torque)
+        builder = DiagramBuilder()
+        inputs = builder.AddNamedSystem("state_and_force", Multiplexer([x.size, force.size]))
+        map_ = builder.AddNamedSystem(
+            "J_transpose_F",
+            expression_system(np.concatenate([x, force]), torque),
+        )
+        builder.Connect(inputs.get_output_port(), map_.get_input_port())
+        builder.ExportInput(inputs.get_input_port(0), "plant_state")
+        if limit is None:
+            builder.ExportInput(inputs.get_input_port(1), "force")
+            fault = builder.AddNamedSystem("no_fault", ConstantVectorSource([0.0]))
+        else:
+            norm_squared = expression_product([force], force)[0]
+            fault = builder.AddNamedSystem(
+                "non_finite_force",
+                expression_system(force, [if_then_else(norm_squared < np.inf, 0.0, 1.0)]),
             )
-            self.force_port = self.DeclareVectorInputPort("force", len(axes))
-            self.torque_port = self.DeclareVectorOutputPort(
-                "torque",
-                size,
-                self._calc_torque,
-                prerequisites_of_calc={self.force_port.ticket(), *self._kinematics.tickets()},
-            )
-            self.fault_port = self.DeclareVectorOutputPort(
-                "fault", 1, self._calc_fault, prerequisites_of_calc={self.force_port.ticket()}
-            )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(
-                self,
-                None,
-                None,
-                other._limit,
-                other._axes,
-                other._model_instance,
-                None,
-                converter,
-                other,
-                shared_kinematics=other._shared,
-            )
-
-        def _calc_torque(self, context, output) -> None:
-            force = self.force_port.Eval(context)
-            if self._limit is not None:
-                if not is_finite(force):
-                    output.SetFromVector(np.zeros(output.size()))
-                    return
-                force = self._limit.clamp(force)
-            jacobian = self._kinematics.at(context)[1]
-            torque = jacobian.T @ force
-            if self._model_instance is not None:
-                torque = self._plant.GetVelocitiesFromArray(self._model_instance, torque)
-            output.SetFromVector(torque)
-
-        def _calc_fault(self, context, output) -> None:
-            faulted = self._limit is not None and not is_finite(self.force_port.Eval(context))
-            output.SetAtIndex(0, 1.0 if faulted else 0.0)
-
-    return Impl
-
-
-CartesianForceToJointTorque = float_system(CartesianForceToJointTorque_)
+            builder.ExportInput(inputs.get_input_port(1), "force")
+            builder.ConnectInput("force", fault.get_input_port())
+        builder.ExportOutput(map_.get_output_port(), "torque")
+        builder.ExportOutput(fault.get_output_port(), "fault")
+        builder.BuildInto(self)
+        self.plant_state_port = self.GetInputPort("plant_state")
+        self.force_port = self.GetInputPort("force")
+        self.torque_port = self.GetOutputPort("torque")
+        self.fault_port = self.GetOutputPort("fault")

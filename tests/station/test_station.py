@@ -76,7 +76,10 @@ def test_the_station_exports_named_ports_that_act_on_the_plant():
     plant.SetPositions(plant_context, robot.joint_positions_for(np.array([0.0, -0.05])))
     own = station.diagram.GetMyContextFromRoot(context)
     p, jacobian, _ = station.output("child.end_effector_kinematics").Eval(own).result
-    np.testing.assert_allclose(station.output("child.end_effector_state").Eval(own)[:2], p)
+    # the C++ state and the Python kinematics are the same plant's, to rounding
+    np.testing.assert_allclose(
+        station.output("child.end_effector_state").Eval(own)[:2], p, rtol=0, atol=1e-15
+    )
     np.testing.assert_allclose(p, [0.0, -0.05], atol=1e-6)
     applied = plant.get_applied_generalized_force_input_port().Eval(plant_context)
     np.testing.assert_allclose(applied, jacobian.T @ force, atol=1e-12)

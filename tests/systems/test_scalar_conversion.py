@@ -159,6 +159,7 @@ def test_force_to_joint_torque(robot_plant, force):
     check_derivatives(
         CartesianForceToJointTorque(plant, robot.end_effector, ForceLimit(40.0)),
         {"plant_state": [0.3, 1.2, 0.1, -0.2], "force": force},
+        state=[0.0, 0.0],  # the torque's and the fault flag's constant held states
     )
 
 
@@ -268,7 +269,7 @@ def test_velocity_field_controller(fields, level):
 
 def test_plausible_reading_passes_a_plausible_reading_with_its_derivative():
     guard = PlausibleReading(ReadingBounds.end_effector_state((-0.3, -0.2), (0.3, 0.2), 2.0))
-    drake = check_derivatives(guard, {"measured": STATE}, [*STATE, NEVER])
+    drake = check_derivatives(guard, {"measured": STATE}, [*STATE, NEVER, 0.0])  # not holding
     np.testing.assert_array_equal(drake[:4, :4], np.eye(4))  # the held reading is this one
 
 

@@ -59,3 +59,27 @@ def test_command_force_is_clamped_and_nan_is_a_fault(robot_plant):
 def test_force_limit_must_be_positive():
     with pytest.raises(ValueError, match="max_norm"):
         ForceLimit(max_norm=0.0)
+
+
+@pytest.mark.parametrize(
+    "force",
+    [[3.0, 4.0], [30.0, 40.0], [-1e3, 2.0], [np.inf, 0.0], [1e200, 1e200], [np.nan, 1.0]],
+)
+def test_the_cpp_clamp_is_the_force_limits_clamp(robot_plant, force):
+    """The command path's C++ clamp (ForceLimit.clamp_expression) gives what ForceLimit.clamp
+    gives: unchanged within the limit, scaled onto it beyond, zero when not finite (fault)."""
+    plant, robot = robot_plant
+    limit = ForceLimit(max_norm=5.0)
+    limited = CartesianForceToJointTorque(plant, robot.end_effector, limit)
+    free = CartesianForceToJointTorque(plant, robot.end_effector, limit=None)
+    contexts = [s.CreateDefaultContext() for s in (limited, free)]
+    for system, context in zip((limited, free), contexts, strict=True):
+        system.plant_state_port.FixValue(context, [0.4, 1.1, 0.0, 0.0])
+    limited.force_port.FixValue(contexts[0], force)
+    with np.errstate(over="ignore"):  # 1e200² overflows: a norm that is not finite
+        free.force_port.FixValue(contexts[1], limit.clamp(np.array(force)))
+        finite = bool(np.isfinite(np.sqrt(np.dot(force, force))))
+    np.testing.assert_allclose(
+        limited.torque_port.Eval(contexts[0]), free.torque_port.Eval(contexts[1]), rtol=1e-15
+    )
+    assert limited.fault_port.Eval(contexts[0])[0] == (0.0 if finite else 1.0)

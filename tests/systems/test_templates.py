@@ -7,7 +7,7 @@ import sys
 
 from pydrake.common import cpp_template
 
-from lfd_drake.systems.controllers.tnvic import Tnvic, Tnvic_
+from lfd_drake.systems.controllers.tnvic import Tnvic, Tnvic_, TnvicLaw
 from lfd_drake.systems.templates import float_system
 
 NO_STACK_WALK = """
@@ -26,9 +26,10 @@ print("imported")
 
 
 def test_the_float_class_is_the_templates_own_with_its_scalar_methods():
-    assert Tnvic is Tnvic_[None] and float_system(Tnvic_) is Tnvic
-    assert Tnvic.__module__ == "lfd_drake.systems.controllers.tnvic"
-    assert Tnvic.ToScalarType._scope is sys.modules["pydrake.systems.scalar_conversion"]
+    assert TnvicLaw is Tnvic_[None] and float_system(Tnvic_) is TnvicLaw
+    assert TnvicLaw.__module__ == "lfd_drake.systems.controllers.tnvic"
+    assert TnvicLaw.ToScalarType._scope is sys.modules["pydrake.systems.scalar_conversion"]
+    assert isinstance(Tnvic().law, TnvicLaw)  # the system to wire: the law, outputs split in C++
     assert cpp_template._get_module_from_stack.__module__ == "pydrake.common.cpp_template"
 
 

@@ -19,7 +19,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from lfd_drake.experiments.ch3_pick_and_place import MODEL_KIND
-from lfd_drake.experiments.ch3_pick_and_place.figures import write_figures
 from lfd_drake.experiments.ch3_pick_and_place.trial_diagram import (
     PickAndPlaceDiagram,
     pick_and_place_diagram,
@@ -456,6 +455,8 @@ def sweep_table(trials: list[dict]) -> str:
 
 def run_and_write(config: Ch3Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, ``table_3_1.md``, figures and replays."""
+    from lfd_drake.experiments.ch3_pick_and_place.figures import write_figures  # matplotlib: 1 s
+
     result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
     write_atomically(out_dir / "table_3_1.md", sweep_table(result.summary["trials"]))
     return summary

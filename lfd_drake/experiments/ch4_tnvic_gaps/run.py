@@ -14,7 +14,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.experiments.ch4_tnvic_gaps import MODEL_KIND
-from lfd_drake.experiments.ch4_tnvic_gaps.figures import write_figures
 from lfd_drake.experiments.ch4_tnvic_gaps.trial_diagram import GapTrialDiagram, gap_trial_diagram
 from lfd_drake.experiments.common import (
     LearningConfig,
@@ -357,5 +356,7 @@ Config = Ch4Config
 
 def run_and_write(config: Ch4Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
+    from lfd_drake.experiments.ch4_tnvic_gaps.figures import write_figures  # matplotlib: 1 s
+
     result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
     return summary

@@ -28,7 +28,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from lfd_drake.experiments.ch5_fields import MODEL_KIND
-from lfd_drake.experiments.ch5_fields.figures import write_figures
 from lfd_drake.experiments.ch5_fields.trial_diagram import (
     AssistanceDiagram,
     add_environment,
@@ -618,5 +617,7 @@ def tank_rise_and_drop(tank, in_section_1) -> tuple[float, float]:
 
 def run_and_write(config: Ch5Config, out_dir: Path, **options) -> dict:
     """Run the experiment and write ``result.json``, the figures and any Meshcat replays."""
+    from lfd_drake.experiments.ch5_fields.figures import write_figures  # matplotlib: 1 s
+
     result, summary = run_and_write_experiment(run, write_figures, config, out_dir, **options)
     return summary

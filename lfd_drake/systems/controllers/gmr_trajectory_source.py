@@ -16,7 +16,7 @@ from lfd_drake import scalar
 from lfd_drake.learning import Gmr, hold_tangent_angle, tangent_angles
 from lfd_drake.learning.gmr import CovarianceMethod
 from lfd_drake.systems.context_parameters import ContextParameters
-from lfd_drake.systems.ports import StateGroups
+from lfd_drake.systems.ports import StateGroups, StateOutputs
 from lfd_drake.systems.templates import float_system
 
 _GRID_POINTS = 2001
@@ -114,8 +114,9 @@ class GmrTarget:
 @TemplateSystem.define("GmrTrajectorySource_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def GmrTrajectorySource_(T):
     class Impl(LeafSystem_[T]):
-        """Outputs ``target`` (2), ``target_derivative`` (2), ``covariance`` (4, row-major)
-        and ``frame`` = [cos θ, sin θ], refreshed by a periodic update (1 kHz by default).
+        """The GMR target's LeafSystem (:class:`GmrTrajectorySource` is the system to use:
+        this with its named outputs). Output ``state`` (11, in C++): μ̂ (2), dμ̂/dt (2), Σ̂ (4,
+        row-major), θ and [cos θ, sin θ], refreshed by a periodic update (1 kHz by default).
 
         ``rest_fraction`` sets the rest speed below which the frame is held, as a fraction
         of the mean path's peak speed over ``time_range``. The :class:`GmrTarget` is a
@@ -131,8 +132,7 @@ def GmrTrajectorySource_(T):
             target = _target or GmrTarget(*target, **named)
             period = target.period
             self._tuned = ContextParameters(self, target)
-            # State [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ] in groups, each output's a
-            # state output port.
+            # State [μ̂ (2), dμ̂/dt (2), Σ̂ (4), θ, cos θ, sin θ].
             self._state = StateGroups(
                 self,
                 (
@@ -145,7 +145,6 @@ def GmrTrajectorySource_(T):
                 target.initial_values(),
                 ("target", "target_derivative", "covariance", "frame"),
             )
-            self._angle = self._state.index["angle"]
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
         def _construct_copy(self, other, converter=None):
@@ -167,7 +166,8 @@ def GmrTrajectorySource_(T):
             self._state.set(context, scalar.as_vector(T, target.initial_values()))
 
         def _update(self, context, discrete_state) -> None:
-            previous_angle = context.get_discrete_state(self._angle).GetAtIndex(0)
+            angle = self._state.slices["angle"].start
+            previous_angle = context.get_discrete_state(self._state.index).GetAtIndex(angle)
             values = self._tuned.get(context).values(
                 scalar.value(context.get_time()), previous_angle
             )
@@ -176,4 +176,26 @@ def GmrTrajectorySource_(T):
     return Impl
 
 
-GmrTrajectorySource = float_system(GmrTrajectorySource_)
+GmrTargetLaw = float_system(GmrTrajectorySource_)
+
+
+class GmrTrajectorySource(StateOutputs):
+    """The GMR target as a system to wire: :class:`GmrTrajectorySource_` with its outputs
+    ``target`` (2), ``target_derivative`` (2), ``covariance`` (4, row-major) and ``frame`` =
+    [cos θ, sin θ], split off its state in C++. Arguments: :class:`GmrTarget`'s (gmr,
+    time_range, period, covariance_method, rest_fraction). Scalar-convertible."""
+
+    def __init__(self, *target, **named) -> None:
+        super().__init__(GmrTargetLaw(*target, **named))
+
+    @property
+    def time_range(self) -> tuple[float, float]:
+        return self.law.time_range
+
+    def get_target(self, context) -> GmrTarget:
+        """The target in ``context`` (this system's)."""
+        return self.law.get_target(self.GetSubsystemContext(self.law, context))
+
+    def set_target(self, context, gmr: Gmr, time_range: tuple[float, float]) -> None:
+        """See :meth:`GmrTrajectorySource_.set_target`."""
+        self.law.set_target(self.law_context(context), gmr, time_range)

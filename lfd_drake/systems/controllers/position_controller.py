@@ -43,9 +43,10 @@ class PidGains:
 class TaskSpacePositionController(Diagram):
     """Inputs ``plant_state``, ``desired_state`` [p_des; ṗ_des]; outputs ``actuation`` (the
     joints of ``model_instance``, or all), ``fault`` and ``force`` (the PID force before the
-    limit). With ``end_effector_inputs``, the inputs ``end_effector_state`` and ``kinematics``
-    (the robot's :class:`EndEffectorState` outputs) replace ``plant_state``, which remains
-    only with gravity compensation."""
+    limit). With ``end_effector_inputs``, the input ``end_effector_state`` (the robot's
+    :class:`EndEffectorState` output, evaluated once for all its systems) is the PID's
+    estimated state; ``plant_state`` then feeds only the Jacobian (and gravity compensation).
+    Everything inside is Drake's C++."""
 
     def __init__(
         self,
@@ -72,22 +73,19 @@ class TaskSpacePositionController(Diagram):
         )
         jacobian_transpose = builder.AddNamedSystem(
             "force_to_torque",
-            CartesianForceToJointTorque(
-                plant, frame, limit, axes, model_instance, kinematics, shared_kinematics=True
-            ),
+            CartesianForceToJointTorque(plant, frame, limit, axes, model_instance, kinematics),
         )
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)
+        plant_state = builder.ExportInput(jacobian_transpose.plant_state_port, "plant_state")
         if end_effector_inputs:  # the robot's own EndEffectorState, evaluated once for all
             builder.ExportInput(pid.get_input_port_estimated_state(), "end_effector_state")
-            builder.ExportInput(jacobian_transpose.kinematics_port, "kinematics")
-            plant_state = None
         else:
             end_effector = builder.AddNamedSystem(
-                "end_effector_state", EndEffectorState(plant, frame, axes, kinematics)
+                "end_effector_state",
+                EndEffectorState(plant, frame, axes, jacobian_transpose.kinematics),
             )
+            builder.ConnectInput(plant_state, end_effector.plant_state_port)
             builder.Connect(end_effector.state_port, pid.get_input_port_estimated_state())
-            builder.Connect(end_effector.kinematics_port, jacobian_transpose.kinematics_port)
-            plant_state = builder.ExportInput(end_effector.plant_state_port, "plant_state")
         builder.ExportInput(pid.get_input_port_desired_state(), "desired_state")
         actuation = jacobian_transpose.torque_port
         if gravity_compensation:
@@ -95,12 +93,7 @@ class TaskSpacePositionController(Diagram):
                 "gravity_compensation",
                 InverseDynamics(plant, InverseDynamics.InverseDynamicsMode.kGravityCompensation),
             )
-            if plant_state is None:
-                plant_state = builder.ExportInput(
-                    gravity.get_input_port_estimated_state(), "plant_state"
-                )
-            else:
-                builder.ConnectInput(plant_state, gravity.get_input_port_estimated_state())
+            builder.ConnectInput(plant_state, gravity.get_input_port_estimated_state())
             nv = plant.num_velocities()
             selection = (
                 np.eye(nv)

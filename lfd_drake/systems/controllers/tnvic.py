@@ -19,7 +19,7 @@ from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
-from lfd_drake.systems.ports import StateGroups, declare_state_slice_output
+from lfd_drake.systems.ports import StateGroups, StateOutputs
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.templates import float_system
 
@@ -27,15 +27,13 @@ from lfd_drake.systems.templates import float_system
 @TemplateSystem.define("Tnvic_", T_list=SCALARS, scope=sys.modules[__name__])
 def Tnvic_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
-        """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ],
-        ``covariance`` (4, row-major Σ̂); outputs ``desired_position`` (2), ``desired_state``
-        [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2), ``standard_deviation`` σ_TN (2),
-        ``stiffness`` k_TN (2) and ``fault`` (1). Scalar-convertible (float, AutoDiffXd).
+        """The TNVIC's LeafSystem (:class:`Tnvic` is the system to use: this with its named
+        outputs). Inputs ``patient_force`` (2, world), ``target`` (2), ``frame``
+        [cos θ, sin θ], ``covariance`` (4, row-major Σ̂); output ``state`` (13, in C++):
+        x̃_TN (2), [x_des; ẋ_des] (4), σ_TN (2), k_TN (2), fault (1) and two bookkeeping
+        values. Scalar-convertible (float, AutoDiffXd).
 
-        A patient-force reading outside ±``force_range`` (N per axis, the sensor's range) or
-        any non-finite input holds the last good desired position (zero desired velocity,
-        the deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad
-        reading; the desired position is clamped to ``workspace``.
+        Faults and the workspace clamp: see :class:`Tnvic`.
         """
 
         def _construct(
@@ -58,8 +56,7 @@ def Tnvic_(T):
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
             # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
-            # time, and whether the deviation is still to be set from a start position; in
-            # groups, each output's a state output port.
+            # time, and whether the deviation is still to be set from a start position.
             outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
             self._state = StateGroups(
                 self,
@@ -71,11 +68,6 @@ def Tnvic_(T):
                 outputs,
             )
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            for name in outputs:
-                setattr(self, f"{name}_port", self._state.ports[name])
-            self.desired_position_port = declare_state_slice_output(  # x_des alone
-                self, "desired_position", self._state.index["desired_state"], slice(0, 2)
-            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -151,4 +143,47 @@ def Tnvic_(T):
     return Impl
 
 
-Tnvic = float_system(Tnvic_)
+TnvicLaw = float_system(Tnvic_)
+
+
+class Tnvic(StateOutputs):
+    """The TNVIC as a system to wire: :class:`Tnvic_`'s law with its inputs
+    ``patient_force``, ``target``, ``frame``, ``covariance`` and its outputs
+    ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2),
+    ``standard_deviation`` σ_TN (2), ``stiffness`` k_TN (2) and ``fault`` (1), each split off
+    the law's state in C++. A patient-force reading outside ±``force_range`` (N per axis) or
+    any non-finite input holds the last good desired position (zero desired velocity, the
+    deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad reading; the
+    desired position is clamped to ``workspace``. Scalar-convertible (``ToAutoDiffXd``)."""
+
+    def __init__(
+        self,
+        parameters: TnvicParameters = TnvicParameters(),
+        period: float = 1e-3,
+        workspace: WorkspaceBox = WorkspaceBox(),
+        force_range: float = 200.0,
+        hold_time: float = 0.05,
+    ) -> None:
+        law = TnvicLaw(parameters, period, workspace, force_range, hold_time)
+        super().__init__(law, parts=(("desired_position", "desired_state", slice(0, 2)),))
+        self.period, self.workspace = law.period, law.workspace
+        self.force_range, self.hold_time = law.force_range, law.hold_time
+        for name in ("patient_force", "target", "frame", "covariance"):
+            setattr(self, f"{name}_port", self.GetInputPort(name))
+        for name in (*law._state.outputs, "desired_position"):
+            setattr(self, f"{name}_port", self.GetOutputPort(name))
+
+    @property
+    def parameters(self) -> TnvicParameters:
+        return self.law.parameters
+
+    def get_parameters(self, context) -> TnvicParameters:
+        """The parameters in ``context`` (this system's)."""
+        return self.law.get_parameters(self.GetSubsystemContext(self.law, context))
+
+    def set_parameters(self, context, parameters: TnvicParameters) -> None:
+        self.law.set_parameters(self.law_context(context), parameters)
+
+    def set_initial_position(self, context, position) -> None:
+        """See :meth:`Tnvic_.set_initial_position`."""
+        self.law.set_initial_position(self.law_context(context), position)

@@ -163,23 +163,28 @@ def VelocityFieldController_(T):
                 lambda c, o: o.SetFromVector(self._terms(c)[:n]),
                 prerequisites_of_calc=terms,
             )
-            self.tank_level_port = self.DeclareVectorOutputPort(
-                "tank_level",
-                1,
-                lambda context, output: output.SetAtIndex(0, self._level(context)),
-                prerequisites_of_calc={self.xc_ticket()},
-            )
-            self.tank_flows_port = self.DeclareVectorOutputPort(
-                "tank_flows",
-                2,
-                lambda c, o: o.SetFromVector(self._flows(c)[:2]),
-                prerequisites_of_calc={
+            self.tank_level_port = self.DeclareStateOutputPort("tank_level", self._tank)  # C++
+            # (α·harvested, spent, Ṡ) over the current step: not of time nor of S, so one
+            # evaluation serves every integrator stage, the derivative and the output.
+            self._flows_cache = self.DeclareCacheEntry(
+                "the tank's flows over the step",
+                ValueProducer(
+                    allocate=lambda: AbstractValue.Make((0.0, 0.0, 0.0)),
+                    calc=lambda context, value: value.set_value(self._flows(context)),
+                ),
+                {
                     self.xd_ticket(),
                     self.end_effector_state_port.ticket(),
                     self.sensor_fault_port.ticket(),
                     self.potential_port.ticket(),
                     self.all_parameters_ticket(),
                 },
+            )
+            self.tank_flows_port = self.DeclareVectorOutputPort(
+                "tank_flows",
+                2,
+                lambda c, o: o.SetFromVector(self._flows_cache.Eval(c)[:2]),
+                prerequisites_of_calc={self._flows_cache.ticket()},
             )
             self.desired_velocity_port = self.DeclareVectorOutputPort(
                 "desired_velocity",
@@ -313,7 +318,7 @@ def VelocityFieldController_(T):
             return alpha * gain / h, cost / h, change / h
 
         def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
-            derivatives.get_mutable_vector().SetAtIndex(0, self._flows(context)[2])
+            derivatives.get_mutable_vector().SetAtIndex(0, self._flows_cache.Eval(context)[2])
 
     return Impl
 

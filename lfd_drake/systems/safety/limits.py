@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+from pydrake.symbolic import if_then_else
+from pydrake.symbolic import sqrt as symbolic_sqrt
 
 from lfd_drake.scalar import sqrt, value
 
@@ -37,6 +39,23 @@ class ForceLimit:
         if not np.isfinite(norm):
             return np.zeros_like(force)
         return force * (self.max_norm / norm) if norm > self.max_norm else force
+
+    def clamp_expression(self, force: NDArray[np.object_]) -> NDArray[np.object_]:
+        """:meth:`clamp` as Drake symbolic expressions of ``force`` (variables), for a C++
+        system: kept within the limit, scaled onto it when longer, zero when not finite
+        (NaN fails both comparisons; an infinite norm fails the second)."""
+        squared = sum(f * f for f in force)
+        onto = self.max_norm / symbolic_sqrt(squared)
+        return np.array(
+            [
+                if_then_else(
+                    squared <= self.max_norm**2,
+                    f,
+                    if_then_else(squared < np.inf, f * onto, 0.0),  # not f · 0: NaN · 0 is NaN
+                )
+                for f in force
+            ]
+        )
 
 
 @dataclass(frozen=True)

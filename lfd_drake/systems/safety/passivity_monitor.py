@@ -20,7 +20,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, as_vector, value
-from lfd_drake.systems.ports import StateGroups
+from lfd_drake.systems.ports import StateGroups, StateOutputs
 from lfd_drake.systems.task_space import ContextKinematics, FrameKinematics
 from lfd_drake.systems.templates import float_system
 
@@ -30,10 +30,10 @@ _Q = 7  # where q_k starts in the state, after V, W, margin, V_0, KE, U, S
 @TemplateSystem.define("PassivityMonitor_", T_list=SCALARS, scope=sys.modules[__name__])
 def PassivityMonitor_(T):
     class Impl(LeafSystem_[T]):
-        """Inputs ``plant_state`` [q; v], ``kinematics`` (abstract: the robot's
-        :class:`EndEffectorState` output), ``port_force`` F_pa + F_ext (n, world, on the end
-        effector whose ``kinematics`` are given), ``tank_level`` S (1), ``field`` (abstract:
-        the potential field in use, anything with ``potential_and_force(x)``), whose U it
+        """Inputs ``plant_state`` [q; v], ``port_force`` F_pa + F_ext (n, world, on the end
+        effector whose ``kinematics`` are given: p, J and M(q) are evaluated here, inside the
+        update, on the monitor's own scratch plant Context), ``tank_level`` S (1), ``field``
+        (abstract: the potential field in use, anything with ``potential_and_force(x)``), whose U it
         books at the true end-effector position, and ``potential_at`` [x; U(x)] (n + 1, the
         potential-field system's): U is taken from there when x is the true position (the
         reading was true), computed otherwise. Outputs ``energy`` = [V, W, margin] and
@@ -53,21 +53,15 @@ def PassivityMonitor_(T):
             self._kinematics = kinematics
             nq, nv = plant.num_positions(), plant.num_velocities()
             self._nq = nq
-            # p, J at the plant state: the robot's EndEffectorState evaluation (its
-            # ``kinematics`` output into this ``kinematics`` input); a converted copy, which
-            # books floats, evaluates them itself on its own scratch (the input unused).
+            # p, J at the plant state, in a cache entry evaluated inside the update (no call
+            # from Drake of its own); a converted copy books the same float values.
             self._at_state = ContextKinematics(
                 self,
                 kinematics,
-                "shared" if T is float else "entry",
+                "entry",
                 read_state=lambda c: self._values(self.plant_state_port, c),
             )
             self.plant_state_port = self._at_state.plant_state_port
-            self.kinematics_port = (
-                self._at_state.port
-                if T is float
-                else self.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
-            )
             self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
             self.field_port = self.DeclareAbstractInputPort("field", AbstractValue.Make(None))
@@ -85,8 +79,6 @@ def PassivityMonitor_(T):
             )
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            self.energy_port = self._state.ports["energy"]
-            self.storage_terms_port = self._state.ports["storage_terms"]
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
@@ -155,4 +147,20 @@ def PassivityMonitor_(T):
     return Impl
 
 
-PassivityMonitor = float_system(PassivityMonitor_)
+PassivityMonitorLaw = float_system(PassivityMonitor_)
+
+
+class PassivityMonitor(StateOutputs):
+    """The passivity monitor as a system to wire: :class:`PassivityMonitor_` with its inputs
+    (``plant_state``, ``port_force``, ``tank_level``, ``field``, ``potential_at``) and its
+    outputs ``energy`` [V, W, margin] and ``storage_terms`` [kinetic energy, U, S], split off
+    its state in C++."""
+
+    def __init__(self, plant, kinematics, period: float) -> None:
+        super().__init__(PassivityMonitorLaw(plant, kinematics, period))
+        self.period = period
+        for i in range(self.num_input_ports()):
+            port = self.get_input_port(i)
+            setattr(self, f"{port.get_name()}_port", port)
+        self.energy_port = self.GetOutputPort("energy")
+        self.storage_terms_port = self.GetOutputPort("storage_terms")

@@ -69,8 +69,12 @@ def PlausibleReading_(T):
         independent reading of the same signal); outputs ``reading`` (n, the measured value or
         its safe value),
         ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
-        state, updated every ``period``: the last plausible reading and the time of the last
-        implausible one. Scalar-convertible: a plausible reading passes with its derivative.
+        state, updated every ``period``: the last plausible reading, the time of the last
+        implausible one and whether the hold covers the step that follows (judged at its end,
+        as the next updates see it). No output depends on time itself: within a step every
+        output is a function of the inputs and the state, so Drake evaluates it once for all
+        the integrator's stages. Scalar-convertible: a plausible reading passes with its
+        derivative.
         """
 
         def _construct(
@@ -95,8 +99,9 @@ def PlausibleReading_(T):
             # Where a zero safe value would switch damping off exactly when it matters (a
             # robot pushed past the speed bound), the independent reading stands in.
             self.fallback_port = self.DeclareVectorInputPort("fallback", n) if fallback else None
-            # State: last plausible reading (n), time of the last implausible sample.
-            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER]]))
+            # State: last plausible reading (n), time of the last implausible sample, and
+            # whether the hold still covers the step that follows (1) or not (0).
+            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER, 0.0]]))
             self.DeclareInitializationDiscreteUpdateEvent(self._start)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
             inputs = {self.measured_port.ticket(), self.xd_ticket()}
@@ -106,7 +111,7 @@ def PlausibleReading_(T):
                 "reading", n, self._calc_reading, prerequisites_of_calc=inputs
             )
             self.fault_port = self.DeclareVectorOutputPort(
-                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs | {self.time_ticket()}
+                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
             )
             self.implausible_port = self.DeclareVectorOutputPort(
                 "implausible",
@@ -144,19 +149,25 @@ def PlausibleReading_(T):
             values = self.measured_port.Eval(context).tolist()
             plausible = self._plausible(values)
             state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
+            last_bad = NEVER if all(plausible) else context.get_time()
             discrete_state.set_value(
-                self._state, [*state, NEVER if all(plausible) else context.get_time()]
+                self._state, [*state, last_bad, self._holds(context, last_bad)]
             )
+
+        def _holds(self, context, last_bad) -> float:
+            """1 when the hold after ``last_bad`` lasts to the end of the step from now."""
+            end = context.get_time() + self.period
+            return 1.0 if held_fault(False, end, last_bad, self.hold_time)[0] else 0.0
 
         def _update(self, context, discrete_state) -> None:
             values = self.measured_port.Eval(context).tolist()
             state = context.get_discrete_state(self._state).CopyToVector().tolist()
             plausible = self._plausible(values)
             _, last_bad = held_fault(
-                not all(plausible), context.get_time(), state[-1], self.hold_time
+                not all(plausible), context.get_time(), state[self._n], self.hold_time
             )
             held = self._safe(context, values, plausible, state[: self._n])
-            discrete_state.set_value(self._state, [*held, last_bad])
+            discrete_state.set_value(self._state, [*held, last_bad, self._holds(context, last_bad)])
 
         def _calc_reading(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
@@ -165,11 +176,8 @@ def PlausibleReading_(T):
 
         def _calc_fault(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
-            last_bad = context.get_discrete_state(self._state).GetAtIndex(self._n)
-            faulted, _ = held_fault(
-                not all(self._plausible(values)), context.get_time(), last_bad, self.hold_time
-            )
-            output.SetAtIndex(0, 1.0 if faulted else 0.0)
+            holds = context.get_discrete_state(self._state).GetAtIndex(self._n + 1) != 0.0
+            output.SetAtIndex(0, 1.0 if holds or not all(self._plausible(values)) else 0.0)
 
     return Impl
 

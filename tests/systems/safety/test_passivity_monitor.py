@@ -133,7 +133,6 @@ class PointMassRig:
         self.end_effector = builder.AddSystem(EndEffectorState(plant, self.frame, (0, 1, 2)))
         builder.Connect(plant.get_state_output_port(), self.end_effector.plant_state_port)
         self.state_port = self.end_effector.state_port
-        self.kinematics_port = self.end_effector.kinematics_port
         self.plant_state_port = plant.get_state_output_port()
 
     def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):

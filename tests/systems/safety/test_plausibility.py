@@ -84,3 +84,38 @@ def test_the_controller_keeps_damping_a_robot_pushed_past_the_speed_bound(guarde
     limit = ForceLimit().max_norm
     np.testing.assert_allclose(force, damping * min(1.0, limit / np.linalg.norm(damping)))
     assert force @ np.array(FAST[2:]) < -0.99 * limit * np.linalg.norm(FAST[2:])  # dissipates
+
+
+def test_the_hold_lasts_hold_time_after_the_last_bad_reading_and_not_a_step_more():
+    """One bad sample at t = 0 s, then plausible ones: at every plant step (the event times
+    the next updates read the fault at) the fault is held for 50 ms, to the step."""
+    guard = PlausibleReading(BOUNDS, hold_time=0.05, period=1e-3)
+    simulator = Simulator(guard)
+    context = simulator.get_mutable_context()
+    port = guard.measured_port.FixValue(context, FAST)
+    simulator.Initialize()
+    port.GetMutableData().set_value(np.array([0.05, 0.02, 0.3, -0.1]))  # plausible from now
+    faults = []
+    for step in range(1, 60):
+        simulator.AdvanceTo(step * 1e-3)
+        faults.append(guard.fault_port.Eval(context)[0])
+    assert faults == [1.0] * 49 + [0.0] * 10  # t = 1 … 49 ms held, released at 50 ms
+
+
+def test_within_a_step_the_fault_does_not_depend_on_time():
+    """The fault over a step is the state's (judged at the step's end, as the next updates see
+    it), so Drake evaluates it once for all of an integrator's stages: the step from 49 ms,
+    the hold's last, reads the same at every time in it (a time-dependent fault read 1 at its
+    start and 0 at its end)."""
+    guard = PlausibleReading(BOUNDS, hold_time=0.05, period=1e-3)
+    simulator = Simulator(guard)
+    context = simulator.get_mutable_context()
+    port = guard.measured_port.FixValue(context, FAST)
+    simulator.Initialize()
+    port.GetMutableData().set_value(np.array([0.05, 0.02, 0.3, -0.1]))
+    simulator.AdvanceTo(0.0495)  # the update at 49 ms has run
+    within = []
+    for t in (0.049, 0.0495, 0.05):
+        context.SetTime(t)
+        within.append(guard.fault_port.Eval(context)[0])
+    assert within == [0.0, 0.0, 0.0]
