@@ -27,6 +27,7 @@ INTEGRATORS = tuple(s for s in GetIntegrationSchemes() if s != "cenic")
 WORKSPACE = 2.0  # m: |coordinate| of any point of a rehabilitation workspace
 MIN_TIME_STEP, MAX_TIME_STEP = 1e-4, 1e-2  # s: the discrete plant and controllers' step
 MAX_DURATION = 600.0  # s: ten minutes per trial
+MAX_FAULTS = 100  # injected faults per experiment file: a fault campaign, not a load test
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,6 +61,9 @@ def non_negative(high: float, unit: str = "") -> Range:
 
 
 COORDINATE = Range(-WORKSPACE, WORKSPACE, "m")
+# Drake's target_realtime_rate: 0 runs as fast as it can; a pace is a tenth to ten times real
+# time (below a tenth a 20 s trial takes over three minutes of waiting; 1e-6 would never end).
+REALTIME_RATE = Range(0.1, 10.0, "× real time")
 FINITE = Range(-math.inf, math.inf)
 ANY = None  # a value taken as it is (a fault's reading may be NaN or ∞ on purpose)
 RULES: tuple[tuple[str, Range | None], ...] = (
@@ -77,7 +81,7 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("simulation.simulator_config.max_step_size", Range(1e-6, 1.0, "s")),
     ("simulation.simulator_config.accuracy", positive(1.0)),
     ("simulation.simulator_config.start_time", Range(0.0, 0.0, "s")),  # trials start at 0
-    ("simulation.simulator_config.target_realtime_rate", non_negative(1e3)),
+    ("simulation.simulator_config.target_realtime_rate", ANY),  # 0 or REALTIME_RATE (below)
     ("simulation.visualization_config.publish_period", Range(1e-3, 10.0, "s")),
     ("simulation.visualization_config.initial_proximity_alpha", Range(0.0, 1.0)),
     ("simulation.trial_duration", positive(MAX_DURATION, "s")),
@@ -171,6 +175,12 @@ def check_bounds(config) -> None:
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             continue
+        if path.endswith("target_realtime_rate") and not (
+            value == 0.0 or REALTIME_RATE.holds(value)
+        ):
+            raise ValueError(
+                f"{path}: {value:g} is neither 0 (as fast as it can) nor in {REALTIME_RATE}"
+            )
         bound = rule(path)
         if bound is ANY:
             continue
@@ -198,7 +208,24 @@ def _check_names(value, path: str) -> None:
             _check_names(item, f"{path}[{i}]")
 
 
+def _check_faults(config) -> None:
+    """An injected fault must start inside the trial (one after its end never fires), and a
+    file may inject at most :data:`MAX_FAULTS`."""
+    faults = getattr(config, "faults", ())
+    if len(faults) > MAX_FAULTS:
+        raise ValueError(f"faults: {len(faults)} faults; a file may inject at most {MAX_FAULTS}")
+    simulation = getattr(config, "simulation", None)
+    end = getattr(simulation, "trial_duration", None)
+    for i, fault in enumerate(faults):
+        if end is not None and fault.start >= end:
+            raise ValueError(
+                f"faults[{i}].start: {fault.start:g} s is not inside the trial "
+                f"(simulation.trial_duration: {end:g} s); it would never fire"
+            )
+
+
 def _check_pairs(config) -> None:
+    _check_faults(config)
     learning = getattr(config, "learning", None)
     pairs = (("k_min", "k_max"), ("min_stiffness", "max_stiffness"))
     for low, high in pairs:

@@ -175,6 +175,33 @@ EXPERIMENT_VALUES = [
         [{"signal": "end_effector_velocity", "start": 1.0, "duration": 1e9, "value": 0.0}],
         "faults[0].duration: 1e+09 is outside",
     ),
+    (
+        "ch5_exp1_reaching",
+        "faults",
+        [{"signal": "end_effector_velocity", "start": 25.0, "duration": 0.1, "value": 0.0}],
+        "faults[0].start: 25 s is not inside the trial",
+    ),
+    (
+        "ch4_tnvic_gaps",
+        "faults",
+        [
+            {"signal": "patient_force", "start": 0.001 * i, "duration": 0.001, "value": 0.0}
+            for i in range(10_000)
+        ],
+        "faults: 10000 faults; a file may inject at most 100",
+    ),
+    (
+        "ch5_exp1_reaching",
+        "simulation.simulator_config.target_realtime_rate",
+        1e-6,
+        "target_realtime_rate: 1e-06 is neither 0",
+    ),
+    (
+        "ch4_tnvic_gaps",
+        "simulation.simulator_config.target_realtime_rate",
+        100.0,
+        "target_realtime_rate: 100 is neither 0",
+    ),
     ("ch3_pick_and_place", "teleoperation.max_force", -1.0, "teleoperation.max_force: -1"),
     ("ch3_pick_and_place", "transparency.duration", 1e9, "transparency.duration: 1e+09"),
     ("ch3_pick_and_place", "child.springs.0.stiffness", -14.0, "child.springs[0].stiffness"),
@@ -419,7 +446,7 @@ def _check_one_line(argv, capsys, message, seconds: float = 10.0):
 @pytest.mark.parametrize(
     "experiment, key, value, message",
     EXPERIMENT_VALUES,
-    ids=[f"{e}:{k}={v!r}" for e, k, v, _ in EXPERIMENT_VALUES],
+    ids=[f"{e}:{k}={v!r}"[:90] for e, k, v, _ in EXPERIMENT_VALUES],
 )
 def test_a_bad_experiment_value_is_refused_naming_it(
     tmp_path, capsys, experiment, key, value, message
