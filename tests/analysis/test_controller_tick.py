@@ -24,9 +24,10 @@ def assert_replays(ticks, commanded, trial):
 
 
 def test_the_tnvic_tick_commands_what_the_closed_loop_commanded():
-    """Without the PID's integral: Drake integrates it over a step on the plant's output after
-    the step's update (sampled ports), a robot's loop on the reading the step began with, which
-    moves the command by ~1e-4 of its size; every other term is the same to rounding."""
+    """Without the PID's integral: Drake integrates it over a step on the plant's state after
+    the step's update (unsampled output ports), a robot's loop on the reading the step began
+    with, which moves the command by ~1e-4 of its size; every other term is the same to
+    rounding."""
     config, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
     controller = replace(config.controller, pid=replace(config.controller.pid, integral=0.0))
     config = replace(config, demonstrations=2, controller=controller)
