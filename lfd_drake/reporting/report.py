@@ -13,7 +13,9 @@ from __future__ import annotations
 import base64
 import html
 import json
+import math
 import re
+from datetime import datetime, timezone
 from pathlib import Path
 
 from lfd_drake.io.atomic import write_atomically
@@ -65,6 +67,8 @@ _METRICS = [
 
 
 GENERATOR = "lfd-drake report"
+MAX_JSON_BYTES = 20 * 2**20  # a result.json or stability.json of a run is well below this
+PNG = b"\x89PNG\r\n\x1a\n"
 
 
 class ReportError(ValueError):
@@ -112,18 +116,78 @@ def _check_index_is_ours(index: Path) -> None:
         )
 
 
+def _load_json(path: Path):
+    """``path``'s JSON, bounded: at most :data:`MAX_JSON_BYTES`, not nested past Python's
+    recursion limit (a ReportError naming the file otherwise)."""
+    if path.stat().st_size > MAX_JSON_BYTES:
+        raise ReportError(f"{path}: larger than {MAX_JSON_BYTES // 2**20} MiB; not a run's file")
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as error:
+        raise ReportError(f"{path}: not valid JSON ({error})") from None
+    except RecursionError:
+        raise ReportError(f"{path}: nested too deeply to be a run's file") from None
+    except UnicodeDecodeError:
+        raise ReportError(f"{path}: not a UTF-8 text file") from None
+
+
 def _read_result(folder: Path) -> RunResult:
     path = folder / "result.json"
     try:
-        return RunResult.from_json(json.loads(path.read_text(encoding="utf-8")))
-    except json.JSONDecodeError as error:
-        raise ReportError(f"{path}: not valid JSON ({error})") from None
+        return RunResult.from_json(_load_json(path))
     except ResultError as error:
         raise ReportError(f"{path}: not a run's result: {error}") from None
 
 
+def _run_passed(result: RunResult) -> tuple[bool, list[str]]:
+    """Whether the run passed, recomputed from its criteria (a ``passed: true`` beside a
+    failed criterion is not a pass), and the criteria that failed."""
+    failed = [name for name, held in result.criteria.items() if not held]
+    return bool(result.passed) and not failed, failed
+
+
 def _verdict(passed) -> str:
     return '<span class="pass">passed</span>' if passed else '<span class="fail">not passed</span>'
+
+
+def _inside(folder: Path, name, png: bool = False) -> bool:
+    """``name`` is a relative path (no absolute path, no ``..``) to a file inside ``folder``,
+    after links are followed; with ``png``, a PNG image by its first bytes. A result names
+    only what its run wrote there."""
+    if not isinstance(name, str) or not name or "\x00" in name:
+        return False
+    relative = Path(name)
+    if relative.is_absolute() or ".." in relative.parts:
+        return False
+    try:
+        target = (folder / relative).resolve(strict=True)
+    except (OSError, RuntimeError):
+        return False
+    if not (target.is_relative_to(folder.resolve()) and target.is_file()):
+        return False
+    if png:
+        with open(target, "rb") as stream:
+            return stream.read(len(PNG)) == PNG
+    return True
+
+
+def _listed(details, key: str, kind: type) -> list | dict:
+    """``details[key]`` when it is a ``kind`` (list or dict), empty otherwise."""
+    value = details.get(key)
+    return value if isinstance(value, kind) else kind()
+
+
+def _cell(value, scale, form) -> str:
+    """A metric's table cell: a number as ``form``; NaN or ±inf "undefined"; anything that is
+    not a number (a string a hand put there) a dash, its value in the tooltip."""
+    e = html.escape
+    if isinstance(value, bool) or (form == "{}" and isinstance(value, int)):
+        return f"<td>{e(form.format(value))}</td>"
+    if not isinstance(value, int | float):
+        return f'<td title="not a number in result.json: {e(repr(value)[:80])}">—</td>'
+    if not math.isfinite(value):
+        return "<td>undefined</td>"
+    return f"<td>{e(form.format(value * scale if scale else value))}</td>"
 
 
 def _caption(name: str) -> str:
@@ -139,7 +203,12 @@ def _run_page(folder: Path) -> str:
     e = html.escape
     details = result.details
     title = f"{result.experiment} — seed {result.seed}"
-    parts = [f"<h1>{e(title)}</h1>", f"<p>Outcome: {_verdict(result.passed)}."]
+    passed, failed = _run_passed(result)
+    parts = [f"<h1>{e(title)}</h1>", f"<p>Outcome: {_verdict(passed)}."]
+    if result.passed and failed:
+        parts.append(
+            f" (result.json says passed, but these criteria failed: {e(', '.join(failed))}.)"
+        )
     if result.chosen_k is not None:
         parts.append(f" GMM components by BIC: K = {result.chosen_k}.")
     learned_from = details.get("learned_from")
@@ -186,7 +255,7 @@ def _run_page(folder: Path) -> str:
                 elif key in PATH_METRICS and unreached:
                     cells.append("<td>undefined (did not reach B)</td>")
                 else:
-                    cells.append(f"<td>{e(form.format(value * scale if scale else value))}</td>")
+                    cells.append(_cell(value, scale, form))
             body.append(f"<tr><td>{e(trial.name)}</td>{''.join(cells)}</tr>")
         parts.append(f"<h2>Trials</h2><table><tr><th>trial</th>{head}</tr>{''.join(body)}</table>")
         definitions = "".join(
@@ -201,16 +270,16 @@ def _run_page(folder: Path) -> str:
 
     parts.extend(experiment_for(result.experiment).report_sections(folder, result))
 
-    figures = [name for name in details.get("figures", []) if (folder / name).is_file()]
+    figures = [name for name in _listed(details, "figures", list) if _inside(folder, name, True)]
     if figures:
         parts.append("<h2>Figures</h2>")
     parts += [_figure(folder, name, _caption(name)) for name in figures]
     parts.extend(_stability(folder))
 
     replays = {
-        trial: name
-        for trial, name in details.get("replays", {}).items()
-        if (folder / name).is_file()
+        str(trial): name
+        for trial, name in _listed(details, "replays", dict).items()
+        if _inside(folder, name) and name.endswith(".html")
     }
     parts.append("<h2>Meshcat replays</h2>")
     if replays:
@@ -253,10 +322,10 @@ def _stability(folder: Path) -> list[str]:
             f"--out {e(folder.name)}</code> linearises every closed loop and runs the Lyapunov "
             "check, and the report then shows them here.</p>"
         ]
+    document = _load_json(path)
     try:
-        document = json.loads(path.read_text(encoding="utf-8"))
         points, runs = document["points"], document["lyapunov"]["runs"]
-    except (json.JSONDecodeError, KeyError, TypeError) as error:
+    except (KeyError, TypeError) as error:
         raise ReportError(f"{path}: not a stability file of lfd-drake check ({error})") from None
     loops: dict[str, list[dict]] = {}
     for point in points:
@@ -292,29 +361,39 @@ def _stability(folder: Path) -> list[str]:
         f"<th>largest rise per step (J)</th><th></th></tr>{lyapunov_rows}</table>"
     )
     figure = document.get("figure")
-    if figure and (folder / figure).is_file():
+    if _inside(folder, figure, True):
         parts.append(_figure(folder, figure, "Lyapunov storage V / V(0) of every run"))
     return parts
 
 
 def _index_page(folder: Path, runs: list[Path], unreadable: dict) -> str:
+    """A row per run: its experiment, seed, outcome (recomputed from its criteria), K by BIC,
+    stability verdict (``lfd-drake check``'s, if run) and when its result was written."""
+    e = html.escape
     rows = []
     for run in runs:
-        name = html.escape(run.name)
+        name = e(run.name)
         if run in unreadable:
-            rows.append(
-                f'<tr><td>{name}</td><td colspan="2">{html.escape(unreadable[run])}</td></tr>'
-            )
+            rows.append(f'<tr><td>{name}</td><td colspan="6">{e(unreadable[run])}</td></tr>')
             continue
         result = _read_result(run)
+        stability = "not checked"
+        if (run / "stability.json").is_file():
+            document = _load_json(run / "stability.json")
+            stable = document.get("stable") if isinstance(document, dict) else None
+            stability = _verdict(stable) if isinstance(stable, bool) else "unreadable"
+        written = datetime.fromtimestamp((run / "result.json").stat().st_mtime, timezone.utc)
+        k = "—" if result.chosen_k is None else str(result.chosen_k)
         rows.append(
             f'<tr><td><a href="{name}/index.html">{name}</a></td>'
-            f"<td>{html.escape(result.experiment)}</td>"
-            f"<td>{_verdict(result.passed)}</td></tr>"
+            f"<td>{e(result.experiment)}</td><td>{result.seed}</td>"
+            f"<td>{_verdict(_run_passed(result)[0])}</td><td>{k}</td><td>{stability}</td>"
+            f"<td>{written:%Y-%m-%d %H:%M} UTC</td></tr>"
         )
     body = (
-        f"<h1>Runs in {html.escape(folder.name)}</h1><table><tr><th>run</th><th>experiment</th>"
-        f"<th></th></tr>{''.join(rows)}</table>"
+        f"<h1>Runs in {e(folder.name)}</h1><table><tr><th>run</th><th>experiment</th>"
+        "<th>seed</th><th>outcome</th><th>K by BIC</th><th>stability</th><th>written</th></tr>"
+        f"{''.join(rows)}</table>"
     )
     return _page(f"lfd_drake runs — {folder.name}", body)
 
