@@ -144,9 +144,18 @@ def load(config_path, model_path=None):
 
 
 def _mode(mode: dict | None) -> str:
+    """A mode as its natural frequency and damping ratio (``check``'s table legend says what
+    a natural frequency above Nyquist means)."""
     if mode is None:
         return "—"
     return f"{mode['frequency_Hz']:.3g} Hz ζ={mode['damping']:.2f}"
+
+
+MODE_LEGEND = (
+    "modes: natural frequency |s|/2π and damping ratio ζ of s = ln(λ)/h; in a loop stepped at "
+    "h a mode oscillates at most at the Nyquist frequency 1/2h, so a natural frequency above "
+    "it is a fast decay (ζ near 1, λ near 0), not an oscillation"
+)
 
 
 def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
@@ -183,6 +192,7 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
                 )
     ok = not failures
     lines += failures
+    lines.append(MODE_LEGEND)
     lines.append(
         f"all loops stable with margin {margin:g}: {'yes' if ok else 'NO'} "
         f"(neutral modes |λ − 1| < {NEUTRAL:g} set aside; along a chapter 5 trial, no mode "

@@ -45,7 +45,10 @@ class LoopModes:
         return 1.0 - self.spectral_radius
 
     def modes(self) -> list[dict]:
-        """Each eigenvalue as a continuous mode: frequency (Hz), damping ratio, |λ|."""
+        """Each eigenvalue as a continuous mode: natural frequency |s|/2π (Hz), damping ratio,
+        the oscillation frequency |Im s|/2π (Hz, at most the Nyquist frequency 1/2h of the
+        step) and |λ|. A fast, well-damped mode has a natural frequency above Nyquist: it
+        measures how fast the mode decays (a real λ near 0), not an oscillation."""
         out = []
         for lam in self.eigenvalues:
             magnitude = abs(lam)
@@ -57,6 +60,7 @@ class LoopModes:
                 {
                     "abs": float(magnitude),
                     "frequency_Hz": float(abs(s) / (2.0 * np.pi)),
+                    "oscillation_Hz": float(abs(s.imag) / (2.0 * np.pi)),
                     "damping": float(-s.real / abs(s)) if abs(s) > 0 else 0.0,
                 }
             )

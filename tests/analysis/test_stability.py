@@ -376,3 +376,21 @@ def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
         len(document["lyapunov"]["runs"]) == 3
         and (tmp_path / "lyapunov_storage.png").stat().st_size > 1000
     )
+
+
+def test_a_mode_oscillates_at_most_at_nyquist_and_a_fast_decay_is_not_an_oscillation():
+    """A step map at h = 1 ms: a real λ = 0.01 is a decay of 4605 /s (natural frequency 733 Hz,
+    above the 500 Hz Nyquist frequency) that does not oscillate; λ = −0.5 flips sign each step:
+    the Nyquist frequency itself; a complex pair oscillates below it."""
+    from lfd_drake.analysis.stability import LoopModes
+
+    pair = 0.9 * np.exp(1j * np.pi / 4)
+    modes = LoopModes(
+        "toy", 0.0, 0.9, np.array([0.01, -0.5, pair, np.conj(pair)]), [], 1e-3
+    ).modes()
+    assert modes[0]["frequency_Hz"] == pytest.approx(np.log(100.0) / 1e-3 / (2 * np.pi))
+    assert modes[0]["frequency_Hz"] > 500.0 and modes[0]["oscillation_Hz"] == 0.0
+    assert modes[0]["damping"] == pytest.approx(1.0)
+    assert modes[1]["oscillation_Hz"] == pytest.approx(500.0)
+    assert modes[2]["oscillation_Hz"] == pytest.approx(125.0)  # π/4 per step
+    assert all(m["oscillation_Hz"] <= 500.0 + 1e-9 for m in modes)
