@@ -379,7 +379,10 @@ def _index_page(folder: Path, runs: list[Path], unreadable: dict) -> str:
         result = _read_result(run)
         stability = "not checked"
         if (run / "stability.json").is_file():
-            document = _load_json(run / "stability.json")
+            try:
+                document = _load_json(run / "stability.json")
+            except ReportError:
+                document = None  # the run's own page says why
             stable = document.get("stable") if isinstance(document, dict) else None
             stability = _verdict(stable) if isinstance(stable, bool) else "unreadable"
         written = datetime.fromtimestamp((run / "result.json").stat().st_mtime, timezone.utc)

@@ -81,3 +81,17 @@ def test_a_file_nested_past_reason_is_one_line(run, capsys):
     assert main(["report", str(folder)]) == 2
     assert "nested too deeply" in capsys.readouterr().err
     shutil.rmtree(folder)
+
+
+def test_the_index_says_each_runs_stability_and_an_unreadable_one(run):
+    folder, result = run
+    write(folder, result)
+    other = folder.parent / "other"
+    shutil.copytree(folder, other, symlinks=True)
+    checked = {"stable": True, "margin": 1e-3, "points": [], "lyapunov": {"runs": []}}
+    (folder / "stability.json").write_text(json.dumps(checked))
+    (other / "stability.json").write_text("[" * 100_000)
+    index = write_report(folder.parent).read_text()
+    k = result["chosen_k"]
+    assert f'<td>{k}</td><td><span class="pass">passed</span></td>' in index  # its stability
+    assert "other" in index and "nested too deeply" in index  # said, and the index written
