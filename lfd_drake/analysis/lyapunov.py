@@ -82,15 +82,17 @@ def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float 
             builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
         diagram = builder.Build()
         simulator = Simulator(diagram)
-        context = impedance.GetMyMutableContextFromRoot(simulator.get_mutable_context())
+        law = impedance.law
+        context = law.GetMyMutableContextFromRoot(simulator.get_mutable_context())
         state = np.zeros(11)
-        state[:4] = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])  # [x̃_T, ẋ̃_T, x̃_N, ẋ̃_N]
+        drawn = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])  # x̃_T, ẋ̃_T, x̃_N, ẋ̃_N
+        state[:4] = drawn[[0, 2, 1, 3]]  # the law's layout: x̃_TN, then ẋ̃_TN
         state[9] = NEVER
-        context.SetDiscreteState(state)
+        law._state.set(context, state)
 
-        def storage(root, impedance=impedance):
-            x = impedance.GetMyContextFromRoot(root).get_discrete_state(0).value()[:4]
-            return 0.5 * (k @ x[[0, 2]] ** 2 + m @ x[[1, 3]] ** 2)
+        def storage(root, law=law):
+            x = np.array(law._state.read(law.GetMyContextFromRoot(root))[:4])
+            return 0.5 * (k @ x[0:2] ** 2 + m @ x[2:4] ** 2)
 
         times, values = _stepped(simulator, duration, h, storage)
         runs.append(StorageRun(f"{label} start {i + 1}", times, values))

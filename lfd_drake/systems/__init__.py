@@ -16,6 +16,7 @@ from lfd_drake.systems.controllers.potential_field_force import (
     PotentialFieldForce_,
 )
 from lfd_drake.systems.controllers.tangential_normal_impedance import (
+    ImpedanceLaw,
     ImpedanceParameters,
     TangentialNormalImpedance,
     TangentialNormalImpedance_,
@@ -115,6 +116,7 @@ __all__ = [
     "GmrTargetLaw",
     "GmrTrajectorySource",
     "GmrTrajectorySource_",
+    "ImpedanceLaw",
     "ImpedanceParameters",
     "JointFriction",
     "JointFriction_",

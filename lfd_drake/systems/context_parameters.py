@@ -71,3 +71,19 @@ class TunedSystem:
 
     def set_parameters(self, context, parameters) -> None:
         self._tuned.set(context, parameters)
+
+
+class TunedLaw:
+    """Mixin for a :class:`~lfd_drake.systems.ports.StateOutputs` Diagram whose ``law`` is a
+    :class:`TunedSystem`: the same ``parameters``, ``get_parameters`` and ``set_parameters``,
+    taking this Diagram's Context."""
+
+    @property
+    def parameters(self):
+        return self.law.parameters
+
+    def get_parameters(self, context):
+        return self.law.get_parameters(self.GetSubsystemContext(self.law, context))
+
+    def set_parameters(self, context, parameters) -> None:
+        self.law.set_parameters(self.law_context(context), parameters)

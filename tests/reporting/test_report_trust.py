@@ -54,7 +54,7 @@ def test_passed_is_recomputed_from_the_criteria(run):
     result["criteria"][name] = False
     write(folder, result)
     page = write_report(folder).read_text()
-    assert "Outcome: <span class=\"fail\">not passed</span>" in page
+    assert 'Outcome: <span class="fail">not passed</span>' in page
     assert f"these criteria failed: {name}" in page
     index = write_report(folder.parent).read_text()
     assert '<span class="fail">not passed</span>' in index and "K by BIC" in index

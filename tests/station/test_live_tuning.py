@@ -144,8 +144,8 @@ def test_s_slider_gives_the_table_3_1_set_at_the_new_scale(ordering):
     assert impedance.parameters == ImpedanceParameters.table_3_1(ordering, 2.0)
     # the Context's per-axis discretisation follows
     reference = TangentialNormalImpedance(expected)
-    ours = impedance._tuned.derived(tuned)
-    theirs = reference._tuned.derived(reference.CreateDefaultContext())
+    ours = impedance.law._tuned.derived(impedance.law_context(tuned))
+    theirs = reference.law._tuned.derived(reference.law_context(reference.CreateDefaultContext()))
     for axis, other in zip(ours, theirs, strict=True):
         for a, b in zip(axis, other, strict=True):
             np.testing.assert_allclose(a, b)

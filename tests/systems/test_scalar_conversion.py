@@ -124,7 +124,7 @@ def test_tnvic(start):
 
 def test_tangential_normal_impedance():
     state = np.zeros(11)
-    state[:8] = [0.01, -0.02, 0.005, 0.03, 0.03, 0.02, 0.1, -0.05]
+    state[:8] = [0.01, 0.005, -0.02, 0.03, 0.03, 0.02, 0.1, -0.05]  # x̃_TN, ẋ̃_TN, x_des, ẋ_des
     state[9] = NEVER
     inputs = {k: TNVIC_INPUTS[k] for k in ("patient_force", "target", "frame")}
     check_derivatives(

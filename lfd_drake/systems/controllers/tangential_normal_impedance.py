@@ -16,8 +16,8 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
 from lfd_drake.scalar import SCALARS, value
-from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
-from lfd_drake.systems.ports import declare_state_slice_output
+from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
+from lfd_drake.systems.ports import StateGroups, StateOutputs
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
@@ -60,6 +60,17 @@ class ImpedanceParameters:
         return np.sqrt(np.divide(self.stiffness, self.mass))
 
 
+# The state's parts, in order, and those that are outputs.
+LAYOUT = (
+    ("deviation", 2),
+    ("deviation_rate", 2),
+    ("desired_state", 4),
+    ("fault", 1),
+    ("bookkeeping", 2),
+)
+OUTPUTS = ("deviation", "desired_state", "fault")
+
+
 def _zero_order_hold(mass: float, damping: float, stiffness: float, period: float):
     """Exact discretisation of one axis: [x̃, ẋ̃]⁺ = A [x̃, ẋ̃] + B F."""
     continuous = np.array([[0.0, 1.0], [-stiffness / mass, -damping / mass]])
@@ -71,14 +82,11 @@ def _zero_order_hold(mass: float, damping: float, stiffness: float, period: floa
 @TemplateSystem.define("TangentialNormalImpedance_", T_list=SCALARS, scope=sys.modules[__name__])
 def TangentialNormalImpedance_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
-        """Inputs ``patient_force`` (2, world), ``target`` (2), ``frame`` [cos θ, sin θ];
-        outputs ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4),
-        ``deviation`` x̃_TN (2) and ``fault`` (1).
-
-        A patient-force reading outside ±``force_range`` (N per axis) or a non-finite input
-        holds the last good desired position (zero desired velocity, the deviation frozen)
-        and sets ``fault`` until ``hold_time`` after the last bad reading; the desired
-        position is clamped to ``workspace``.
+        """The T–N impedance's LeafSystem (:class:`TangentialNormalImpedance` is the system to
+        use: this with its named outputs). Inputs ``patient_force`` (2, world), ``target``
+        (2), ``frame`` [cos θ, sin θ]; output ``state`` (11, in C++): x̃_TN (2), its rate (2),
+        [x_des; ẋ_des] (4), fault (1) and two bookkeeping values (:data:`LAYOUT`). Faults
+        and the workspace clamp: see :class:`TangentialNormalImpedance`.
         """
 
         def _construct(
@@ -100,18 +108,11 @@ def TangentialNormalImpedance_(T):
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            # State: x̃ and ẋ̃ per axis [T, Ṫ, N, Ṅ], x_des (2), ẋ_des (2), fault, last bad
-            # time, and whether the deviation is still to be set from a start position.
-            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(9), [NEVER, 0.0]]))
+            # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, last bad time, and whether
+            # the deviation is still to be set from a start position.
+            initial = np.concatenate([np.zeros(9), [NEVER, 0.0]])
+            self._state = StateGroups(self, LAYOUT, initial, OUTPUTS)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            for name, indices in (
-                ("desired_position", slice(4, 6)),
-                ("desired_state", slice(4, 8)),
-                ("deviation", slice(0, 4, 2)),
-                ("fault", slice(8, 9)),
-            ):
-                port = declare_state_slice_output(self, name, self._state, indices)
-                setattr(self, f"{name}_port", port)
 
         def _discretised(self, parameters: ImpedanceParameters) -> list:
             return [
@@ -139,13 +140,13 @@ def TangentialNormalImpedance_(T):
             state = np.zeros(11)
             state[4:6] = position
             state[9], state[10] = NEVER, 1.0
-            context.SetDiscreteState(self._state, state)
+            self._state.set(context, state)
 
         def _update(self, context, discrete_state):
             force = self.patient_force_port.Eval(context)
             target = self.target_port.Eval(context)
             cos, sin = self.frame_port.Eval(context)
-            state = context.get_discrete_state(self._state).CopyToVector()
+            state = context.get_discrete_state(self._state.index).CopyToVector()
             new = state.copy()
             bad = not (
                 is_finite(force)
@@ -157,20 +158,51 @@ def TangentialNormalImpedance_(T):
             if faulted:
                 new[6:8] = 0.0
                 new[8] = 1.0
-                discrete_state.set_value(self._state, new)
+                self._state.write(discrete_state, new)
                 return
             if value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
-                state[[0, 2]] = to_tangential_normal(state[4:6] - target, cos, sin)
+                state[0:2] = to_tangential_normal(state[4:6] - target, cos, sin)
             new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)
-            for i, (a, b) in enumerate(self._tuned.derived(context)):
-                new[2 * i : 2 * i + 2] = a @ state[2 * i : 2 * i + 2] + b * force_tn[i]
-            new[4:6] = self.workspace.clamp(target + to_world(new[[0, 2]], cos, sin))
+            for i, (a, b) in enumerate(self._tuned.derived(context)):  # axis i: [x̃_i, ẋ̃_i]
+                new[[i, 2 + i]] = a @ state[[i, 2 + i]] + b * force_tn[i]
+            new[4:6] = self.workspace.clamp(target + to_world(new[0:2], cos, sin))
             new[6:8] = (new[4:6] - state[4:6]) / self.period
             new[8] = 0.0
-            discrete_state.set_value(self._state, new)
+            self._state.write(discrete_state, new)
 
     return Impl
 
 
-TangentialNormalImpedance = float_system(TangentialNormalImpedance_)
+ImpedanceLaw = float_system(TangentialNormalImpedance_)
+
+
+class TangentialNormalImpedance(TunedLaw, StateOutputs):
+    """The T–N impedance (3.23–3.29) as a system to wire: :class:`TangentialNormalImpedance_`
+    with its inputs ``patient_force``, ``target``, ``frame`` and its outputs
+    ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2)
+    and ``fault`` (1), split off its state in C++. A patient-force reading outside
+    ±``force_range`` (N per axis) or a non-finite input holds the last good desired position
+    (zero desired velocity, the deviation frozen) and sets ``fault`` until ``hold_time``
+    after the last bad reading; the desired position is clamped to ``workspace``."""
+
+    def __init__(
+        self,
+        parameters: ImpedanceParameters,
+        period: float = 1e-3,
+        workspace: WorkspaceBox = WorkspaceBox(),
+        force_range: float = 200.0,
+        hold_time: float = 0.05,
+    ) -> None:
+        law = ImpedanceLaw(parameters, period, workspace, force_range, hold_time)
+        super().__init__(law, parts=(("desired_position", "desired_state", slice(0, 2)),))
+        self.period, self.workspace = law.period, law.workspace
+        self.force_range, self.hold_time = law.force_range, law.hold_time
+        for name in ("patient_force", "target", "frame"):
+            setattr(self, f"{name}_port", self.GetInputPort(name))
+        for name in (*OUTPUTS, "desired_position"):
+            setattr(self, f"{name}_port", self.GetOutputPort(name))
+
+    def set_initial_position(self, context, position) -> None:
+        """See :meth:`TangentialNormalImpedance_.set_initial_position`."""
+        self.law.set_initial_position(self.law_context(context), position)

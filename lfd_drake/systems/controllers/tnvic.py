@@ -18,7 +18,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
 from lfd_drake.systems.ports import StateGroups, StateOutputs
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.templates import float_system
@@ -146,7 +146,7 @@ def Tnvic_(T):
 TnvicLaw = float_system(Tnvic_)
 
 
-class Tnvic(StateOutputs):
+class Tnvic(TunedLaw, StateOutputs):
     """The TNVIC as a system to wire: :class:`Tnvic_`'s law with its inputs
     ``patient_force``, ``target``, ``frame``, ``covariance`` and its outputs
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2),
@@ -172,17 +172,6 @@ class Tnvic(StateOutputs):
             setattr(self, f"{name}_port", self.GetInputPort(name))
         for name in (*law._state.outputs, "desired_position"):
             setattr(self, f"{name}_port", self.GetOutputPort(name))
-
-    @property
-    def parameters(self) -> TnvicParameters:
-        return self.law.parameters
-
-    def get_parameters(self, context) -> TnvicParameters:
-        """The parameters in ``context`` (this system's)."""
-        return self.law.get_parameters(self.GetSubsystemContext(self.law, context))
-
-    def set_parameters(self, context, parameters: TnvicParameters) -> None:
-        self.law.set_parameters(self.law_context(context), parameters)
 
     def set_initial_position(self, context, position) -> None:
         """See :meth:`Tnvic_.set_initial_position`."""
