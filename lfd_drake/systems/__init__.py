@@ -5,6 +5,7 @@ plain name (``Tnvic``) is the ``float`` one.
 """
 
 from lfd_drake.systems.adversarial_patient import AdversarialForce, AdversarialPatient
+from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.controllers.gmr_trajectory_source import (
     GmrTargetLaw,
     GmrTrajectorySource,
@@ -98,6 +99,7 @@ __all__ = [
     "AdversarialPatient",
     "Box",
     "CartesianForceToJointTorque",
+    "DesiredStateController",
     "DirectForceReflection",
     "DirectForceReflection_",
     "EndEffectorKinematics",

@@ -16,8 +16,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from scipy.linalg import expm
 
 from lfd_drake.scalar import SCALARS, value
-from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
-from lfd_drake.systems.ports import StateGroups, StateOutputs
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.controllers.desired_state import DesiredStateController
+from lfd_drake.systems.ports import StateGroups
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
@@ -177,7 +178,7 @@ def TangentialNormalImpedance_(T):
 ImpedanceLaw = float_system(TangentialNormalImpedance_)
 
 
-class TangentialNormalImpedance(TunedLaw, StateOutputs):
+class TangentialNormalImpedance(DesiredStateController):
     """The T–N impedance (3.23–3.29) as a system to wire: :class:`TangentialNormalImpedance_`
     with its inputs ``patient_force``, ``target``, ``frame`` and its outputs
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2)
@@ -194,15 +195,4 @@ class TangentialNormalImpedance(TunedLaw, StateOutputs):
         force_range: float = 200.0,
         hold_time: float = 0.05,
     ) -> None:
-        law = ImpedanceLaw(parameters, period, workspace, force_range, hold_time)
-        super().__init__(law, parts=(("desired_position", "desired_state", slice(0, 2)),))
-        self.period, self.workspace = law.period, law.workspace
-        self.force_range, self.hold_time = law.force_range, law.hold_time
-        for name in ("patient_force", "target", "frame"):
-            setattr(self, f"{name}_port", self.GetInputPort(name))
-        for name in (*OUTPUTS, "desired_position"):
-            setattr(self, f"{name}_port", self.GetOutputPort(name))
-
-    def set_initial_position(self, context, position) -> None:
-        """See :meth:`TangentialNormalImpedance_.set_initial_position`."""
-        self.law.set_initial_position(self.law_context(context), position)
+        super().__init__(ImpedanceLaw(parameters, period, workspace, force_range, hold_time))

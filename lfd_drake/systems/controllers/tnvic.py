@@ -18,8 +18,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.learning import TnvicParameters
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
-from lfd_drake.systems.ports import StateGroups, StateOutputs
+from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.controllers.desired_state import DesiredStateController
+from lfd_drake.systems.ports import StateGroups
 from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
 from lfd_drake.systems.templates import float_system
 
@@ -146,7 +147,7 @@ def Tnvic_(T):
 TnvicLaw = float_system(Tnvic_)
 
 
-class Tnvic(TunedLaw, StateOutputs):
+class Tnvic(DesiredStateController):
     """The TNVIC as a system to wire: :class:`Tnvic_`'s law with its inputs
     ``patient_force``, ``target``, ``frame``, ``covariance`` and its outputs
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2),
@@ -164,15 +165,4 @@ class Tnvic(TunedLaw, StateOutputs):
         force_range: float = 200.0,
         hold_time: float = 0.05,
     ) -> None:
-        law = TnvicLaw(parameters, period, workspace, force_range, hold_time)
-        super().__init__(law, parts=(("desired_position", "desired_state", slice(0, 2)),))
-        self.period, self.workspace = law.period, law.workspace
-        self.force_range, self.hold_time = law.force_range, law.hold_time
-        for name in ("patient_force", "target", "frame", "covariance"):
-            setattr(self, f"{name}_port", self.GetInputPort(name))
-        for name in (*law._state.outputs, "desired_position"):
-            setattr(self, f"{name}_port", self.GetOutputPort(name))
-
-    def set_initial_position(self, context, position) -> None:
-        """See :meth:`Tnvic_.set_initial_position`."""
-        self.law.set_initial_position(self.law_context(context), position)
+        super().__init__(TnvicLaw(parameters, period, workspace, force_range, hold_time))
