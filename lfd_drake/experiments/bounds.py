@@ -190,6 +190,7 @@ def check_bounds(config) -> None:
             raise ValueError(f"{path}: {value:g} is outside the allowed range {bound}")
     _check_names(config, "")
     _check_pairs(config)
+    _check_faults(config)
 
 
 def _check_names(value, path: str) -> None:
@@ -225,7 +226,6 @@ def _check_faults(config) -> None:
 
 
 def _check_pairs(config) -> None:
-    _check_faults(config)
     learning = getattr(config, "learning", None)
     pairs = (("k_min", "k_max"), ("min_stiffness", "max_stiffness"))
     for low, high in pairs:

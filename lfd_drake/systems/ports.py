@@ -56,8 +56,9 @@ class StateOutputs(Diagram):
     Diagram, split off ``state`` by Drake's ``Demultiplexer``: reading them costs no Python
     call. ``parts`` adds outputs that are sub-slices of one part: (name, part, slice).
 
-    The law's methods take the law's Context: :meth:`law_context` finds it in this Diagram's
-    Context (what ``GetMyMutableContextFromRoot`` gives for this system)."""
+    Every port is also an attribute ``<name>_port``. The law's methods take the law's
+    Context: :meth:`law_context` finds it in this Diagram's Context (what
+    ``GetMyMutableContextFromRoot`` gives for this system)."""
 
     def __init__(self, law, parts=()) -> None:
         super().__init__()
@@ -85,6 +86,10 @@ class StateOutputs(Diagram):
             builder.ExportOutput(piece.get_output_port(0), name)
         builder.BuildInto(self)
         self.law = law
+        for port in [self.get_input_port(i) for i in range(self.num_input_ports())] + [
+            self.get_output_port(i) for i in range(self.num_output_ports())
+        ]:
+            setattr(self, f"{port.get_name()}_port", port)
 
     def law_context(self, context):
         """The law's Context inside ``context`` (this Diagram's)."""

@@ -138,21 +138,17 @@ class ContextKinematics:
     """On ``system``: the ``plant_state`` input and (p, J, v) at it, each Context computing on
     its own scratch plant Context, held where Drake caches per Context:
 
-    - ``"entry"``: a cache entry of the system;
-    - ``"output"``: the system's abstract ``kinematics`` output (an :class:`EndEffectorState`
-      offers its evaluation to the robot's other adapters);
-    - ``"shared"``: not computed here but read from an abstract ``kinematics`` input, to be
-      connected to such an output (the robot's adapters then share one evaluation per step);
-      the ``plant_state`` input is then not read, and the output connected must be of the
-      same plant, frame and axes (not checked).
+    - ``"entry"``: a cache entry of the system (the passivity monitor's, read in its update);
+    - ``"output"``: the system's abstract ``kinematics`` output
+      (:class:`EndEffectorKinematics`).
 
     ``read_state`` (context → [q; v]) replaces reading the input as it is (a monitor books
     float values).
     """
 
     def __init__(self, system, kinematics: FrameKinematics, mode: str, read_state=None) -> None:
-        if mode not in ("entry", "output", "shared"):
-            raise ValueError(f"mode must be 'entry', 'output' or 'shared', got {mode!r}")
+        if mode not in ("entry", "output"):
+            raise ValueError(f"mode must be 'entry' or 'output', got {mode!r}")
         self.kinematics, self.mode = kinematics, mode
         plant = kinematics.plant
         self.plant_state_port = system.DeclareVectorInputPort(
@@ -168,10 +164,7 @@ class ContextKinematics:
             evaluated.result = kinematics.evaluate(evaluated.plant_context, read(context))
 
         needs = {self.plant_state_port.ticket()}
-        if mode == "shared":
-            self.port = system.DeclareAbstractInputPort("kinematics", AbstractValue.Make(None))
-            self._holder = self.port
-        elif mode == "output":
+        if mode == "output":
             self.port = system.DeclareAbstractOutputPort(
                 "kinematics", allocate, calc, prerequisites_of_calc=needs
             )
@@ -182,20 +175,11 @@ class ContextKinematics:
                 "end-effector kinematics", ValueProducer(allocate=allocate, calc=calc), needs
             )
 
-    def tickets(self) -> set:
-        """What (p, J, v) depend on, for the prerequisites of an output computed from them."""
-        if self.mode == "shared":
-            return {self.port.ticket()}
-        if self.mode == "output":
-            return {self.port.cache_entry().ticket()}
-        return {self._holder.ticket()}
-
     def at(self, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return self._holder.Eval(context).result
 
     def scratch(self, context):
-        """The scratch plant Context holding the plant state ``at`` computed at (in
-        ``"shared"`` mode, the connected output's: a Context of that output's plant)."""
+        """The scratch plant Context holding the plant state ``at`` computed at."""
         return self._holder.Eval(context).plant_context
 
 
@@ -328,7 +312,7 @@ class CartesianForceToJointTorque(Diagram):
             builder.ExportInput(inputs.get_input_port(1), "force")
             fault = builder.AddNamedSystem("no_fault", ConstantVectorSource([0.0]))
         else:
-            norm_squared = expression_product([force], force)[0]
+            norm_squared = sum(f * f for f in force)
             fault = builder.AddNamedSystem(
                 "non_finite_force",
                 expression_system(force, [if_then_else(norm_squared < np.inf, 0.0, 1.0)]),

@@ -145,6 +145,7 @@ def GmrTrajectorySource_(T):
                 target.initial_values(),
                 ("target", "target_derivative", "covariance", "frame"),
             )
+            self._angle = self._state.slices["angle"].start  # θ's place in the state
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
         def _construct_copy(self, other, converter=None):
@@ -166,8 +167,7 @@ def GmrTrajectorySource_(T):
             self._state.set(context, scalar.as_vector(T, target.initial_values()))
 
         def _update(self, context, discrete_state) -> None:
-            angle = self._state.slices["angle"].start
-            previous_angle = context.get_discrete_state(self._state.index).GetAtIndex(angle)
+            previous_angle = context.get_discrete_state(self._state.index).GetAtIndex(self._angle)
             values = self._tuned.get(context).values(
                 scalar.value(context.get_time()), previous_angle
             )

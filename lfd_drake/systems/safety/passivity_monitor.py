@@ -159,8 +159,3 @@ class PassivityMonitor(StateOutputs):
     def __init__(self, plant, kinematics, period: float) -> None:
         super().__init__(PassivityMonitorLaw(plant, kinematics, period))
         self.period = period
-        for i in range(self.num_input_ports()):
-            port = self.get_input_port(i)
-            setattr(self, f"{port.get_name()}_port", port)
-        self.energy_port = self.GetOutputPort("energy")
-        self.storage_terms_port = self.GetOutputPort("storage_terms")
