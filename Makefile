@@ -34,7 +34,9 @@ browser:
 
 test: $(VENV)/.installed browser
 	$(BIN)/ruff check .
-	$(BIN)/python -m pytest --durations=10
+	# One worker per core (at most 4), each test file on one worker so that its module-scoped
+	# fixtures run once; one BLAS thread per worker, so workers do not compete for the cores.
+	OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadfile --durations=10
 
 clean:
 	rm -rf $(VENV) results
