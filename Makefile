@@ -32,10 +32,11 @@ browser:
 	  $(SUDO) apt-get update -q && \
 	  $(SUDO) apt-get install -y -q --no-install-recommends chromium chromium-driver; }
 
+# The suite runs on one worker per core (at most 4), each test file on one worker so that its
+# module-scoped fixtures run once, with one BLAS thread per worker so that workers do not
+# compete for the cores.
 test: $(VENV)/.installed browser
 	$(BIN)/ruff check .
-	# One worker per core (at most 4), each test file on one worker so that its module-scoped
-	# fixtures run once; one BLAS thread per worker, so workers do not compete for the cores.
 	OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n auto --maxprocesses 4 --dist loadfile --durations=10
 
 clean:
