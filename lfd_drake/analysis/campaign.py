@@ -69,6 +69,7 @@ class FieldCaseDiagram:
             "command": assistance.command.torque_port,
             "potential_force": assistance.potential.force_port,
             "velocity_force": assistance.velocity.force_port,
+            "speed_limit_power": assistance.command.speed_limit_power_port,
         }
         logs = {key: LogVectorOutput(port, builder, time_step) for key, port in logged.items()}
         return cls(builder.Build(), rig, patient, environment, assistance, logs)
@@ -124,8 +125,7 @@ def independent_margin(rig, potential, data) -> tuple[float, int]:
     plant, kinematics = rig.plant, rig.end_effector.kinematics
     plant_context = plant.CreateDefaultContext()
     states, forces, tank = data["plant"], data["force"], data["tank"][:, 0]
-    faulted = np.flatnonzero(data["fault"][:, 0] > 0.0)
-    end = int(faulted[0]) if len(faulted) else len(states)
+    end = int(round(booked_fraction(data) * len(states)))
     work, margins, initial = 0.0, [0.0], None
     for k in range(end):
         position, jacobian, _ = kinematics.evaluate(plant_context, states[k])
@@ -152,6 +152,8 @@ class CaseResult:
     peak_assistance_N: float
     peak_speed_mps: float
     peak_patient_force_N: float
+    booked_fraction: float = 1.0  # of the case's steps, before the first fault
+    speed_limit_energy_J: float = 0.0  # what the station's speed limit removed
 
 
 def field_case(fields, seed: int, time_step: float, duration: float = DURATION) -> CaseResult:
@@ -171,7 +173,16 @@ def field_case(fields, seed: int, time_step: float, duration: float = DURATION) 
         float(np.linalg.norm(assistance, axis=1).max()),
         float(np.linalg.norm(data["state"][:, 2:], axis=1).max()),
         float(np.linalg.norm(data["patient"], axis=1).max()),
+        booked_fraction(data),
+        float(0.0 - data["speed_limit_power"][:, 0].sum() * time_step),
     )
+
+
+def booked_fraction(data) -> float:
+    """The fraction of a case's logged steps that its independent booking covers: those
+    before the first step with a reading out of its bounds."""
+    faulted = np.flatnonzero(data["fault"][:, 0] > 0.0)
+    return float(faulted[0] / len(data["fault"])) if len(faulted) else 1.0
 
 
 def time_indexed_case(

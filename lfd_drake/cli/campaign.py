@@ -13,9 +13,10 @@ V = kinetic energy + U + S, up to the first sensor fault. Patients: multi-sines 
 
   lfd-drake campaign --cases 100 --steps 0.5,1,2,5
 
-prints, per step (ms): cases, the worst margin with its case and step, the tank's range and
-the largest assistance force; --json prints every case. Exit 0 when every case at steps
-≤ 2 ms has margin ≥ −1e-9 J and the tank stayed in [0, S̄].
+prints, per step (ms): cases, the worst margin with its case and step, the tank's range, the
+largest assistance force, the peak speed (against the station's speed limit) and the
+smallest share of a case the booking covers; --json prints every case. Exit 0 when every
+case at steps ≤ 2 ms has margin ≥ −1e-9 J and the tank stayed in [0, S̄].
 """
 
 
@@ -24,6 +25,7 @@ def main(args) -> int:
     import json
 
     from lfd_drake.analysis.campaign import run_campaign
+    from lfd_drake.systems.safety.limits import SafetyLimits
 
     if args.cases < 1:
         raise ValueError("--cases must be ≥ 1")
@@ -39,7 +41,8 @@ def main(args) -> int:
     good = True
     lines = [
         f"{'step':>6} {'cases':>5} {'worst margin (J)':>17} {'case':>16} {'at':>6} "
-        f"{'tank min..max (J)':>19} {'max |F_c| (N)':>13}"
+        f"{'tank min..max (J)':>19} {'max |F_c| (N)':>13} {'peak speed (m/s)':>16} "
+        f"{'booked (min)':>12}"
     ]
     for h in steps:
         mine = [r for r in rows if r.time_step == h]
@@ -48,10 +51,16 @@ def main(args) -> int:
         lines.append(
             f"{1e3 * h:>4g}ms {len(mine):>5} {worst.margin_J:>17.3g} "
             f"{worst.kind + ' ' + str(worst.seed):>16} {worst.worst_step * h:>5.3f}s "
-            f"{low:>9.4f}..{high:<9.4f} {max(r.peak_assistance_N for r in mine):>13.2f}"
+            f"{low:>9.4f}..{high:<9.4f} {max(r.peak_assistance_N for r in mine):>13.2f} "
+            f"{max(r.peak_speed_mps for r in mine):>16.2f} "
+            f"{min(r.booked_fraction for r in mine):>11.0%}"
         )
         if h <= 2e-3:
             good &= worst.margin_J >= -1e-9 and low >= -1e-9 and high <= 2.0 + 1e-9
+    lines.append(
+        f"speed limit {SafetyLimits().speed_limit.speed:g} m/s (damping above it, within the "
+        "force limit); booked: the share of a case's steps before its first sensor fault"
+    )
     if args.json:
         print(json.dumps([dataclasses.asdict(r) for r in rows], indent=2))
     else:

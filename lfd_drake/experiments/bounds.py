@@ -75,6 +75,8 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("safety.force_sensor_range", positive(1e4, "N")),
     ("safety.hold_time", non_negative(10.0, "s")),
     ("safety.field_force_bound", positive(1e3, "N")),
+    ("safety.speed_limit.speed", positive(10.0, "m/s")),
+    ("safety.speed_limit.damping", non_negative(1e4, "N s/m")),
     ("seed", Range(0, 2**32 - 1)),
     ("simulation.plant_config.time_step", Range(MIN_TIME_STEP, MAX_TIME_STEP, "s")),
     ("simulation.plant_config.*", ANY),  # Drake checks the contact parameters it uses

@@ -68,8 +68,11 @@ def add_field_assistance(
         {"end_effector_position": slice(0, n), "end_effector_velocity": slice(n, 2 * n)},
         "end_effector_faults",
     )
+    # Where the robot can be at all: leaving the workspace is a state of the robot (the
+    # fields act there too and return it), not a fault of its position reading.
+    reach_lower, reach_upper = rig.end_effector.kinematics.reachable_box()
     bounds = ReadingBounds.end_effector_state(
-        safety.checked_lower[:n], safety.checked_upper[:n], safety.max_speed
+        reach_lower - safety.margin, reach_upper + safety.margin, safety.max_speed
     )
     reading = builder.AddNamedSystem(
         "end_effector_reading",

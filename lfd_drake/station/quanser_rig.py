@@ -23,7 +23,7 @@ from lfd_drake.systems.controllers.tangential_normal_impedance import (
 )
 from lfd_drake.systems.controllers.tnvic import Tnvic
 from lfd_drake.systems.environment.friction import FrictionParameters, JointFriction
-from lfd_drake.systems.safety.limits import ForceLimit, WorkspaceBox
+from lfd_drake.systems.safety.limits import ForceLimit, SpeedLimit, WorkspaceBox
 from lfd_drake.systems.task_space import (
     CartesianForceToJointTorque,
     EndEffectorState,
@@ -60,6 +60,7 @@ class QuanserRig(StationRig):
     robot: EndEffectorRobot
     end_effector: EndEffectorState
     time_step: float
+    speed_limit: SpeedLimit = SpeedLimit()  # the damping every command path adds above it
 
     @classmethod
     def add_to(
@@ -71,6 +72,7 @@ class QuanserRig(StationRig):
         robot: RobotDescription | None = None,
         plant_config: MultibodyPlantConfig | None = None,
         visualizer=None,
+        speed_limit: SpeedLimit = SpeedLimit(),
     ) -> QuanserRig:
         """A discrete plant at ``time_step`` with the robot; humans' forces enter by τ = Jᵀ F.
 
@@ -85,7 +87,8 @@ class QuanserRig(StationRig):
         ``simulation.plant_config`` gives it) the plant is configured by it, its ``time_step``
         in place of ``time_step``; ``sampled_output_ports``, when given, overrides its
         ``use_sampled_output_ports``. With ``visualizer`` (a ``TrialVisualizer``), the trial
-        is shown in Meshcat."""
+        is shown in Meshcat. Every command path adds ``speed_limit``'s damping (the station's
+        speed limit)."""
         station = Station.add_to(
             builder,
             {"robot": robot or QUANSER},
@@ -97,7 +100,11 @@ class QuanserRig(StationRig):
             visualizer=visualizer,
         )
         return cls(
-            station, station.robots["robot"], station.end_effector["robot"], station.time_step
+            station,
+            station.robots["robot"],
+            station.end_effector["robot"],
+            station.time_step,
+            speed_limit,
         )
 
     @property
@@ -131,11 +138,16 @@ class QuanserRig(StationRig):
         return sum_into(builder, "human_forces", force_ports, self.human_force_port)
 
     def command_force(self, builder, force_port, limit: ForceLimit = ForceLimit()):
-        """The controller's task-space force, clamped, as actuation (τ = Jᵀ F)."""
+        """The controller's task-space force, clamped, with the station's speed-limit damping,
+        as actuation (τ = Jᵀ F)."""
         command = builder.AddNamedSystem(
             "command_torque",
             CartesianForceToJointTorque(
-                self.plant, self.robot.end_effector, limit, kinematics=self.kinematics
+                self.plant,
+                self.robot.end_effector,
+                limit,
+                kinematics=self.kinematics,
+                speed_limit=self.speed_limit,
             ),
         )
         builder.Connect(self.plant_state_port, command.plant_state_port)
@@ -212,6 +224,7 @@ class QuanserRig(StationRig):
                 limit,
                 kinematics=self.kinematics,
                 end_effector_inputs=True,
+                speed_limit=self.speed_limit,
             ),
         )
         builder.Connect(self.state_port, controller.GetInputPort("end_effector_state"))

@@ -74,7 +74,7 @@ from lfd_drake.systems.safety.fault_injection import (
     FaultInjection_,
     SignalFault,
 )
-from lfd_drake.systems.safety.limits import ForceLimit, SafetyLimits, WorkspaceBox
+from lfd_drake.systems.safety.limits import ForceLimit, SafetyLimits, SpeedLimit, WorkspaceBox
 from lfd_drake.systems.safety.passivity_monitor import (
     PassivityMonitor,
     PassivityMonitor_,
@@ -136,6 +136,7 @@ __all__ = [
     "PotentialFieldForce_",
     "ReadingBounds",
     "SafetyLimits",
+    "SpeedLimit",
     "SignalFault",
     "Spring",
     "SpringArrayPatient",

@@ -26,7 +26,7 @@ from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, Symbol
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.safety.limits import ForceLimit
+from lfd_drake.systems.safety.limits import ForceLimit, SpeedLimit
 from lfd_drake.systems.templates import float_system
 
 PLANE = (0, 1)
@@ -44,6 +44,7 @@ class FrameKinematics:
         self.plant, self.frame, self.axes = plant, frame, tuple(axes)
         self._rows, self._origin, self._world = list(axes), np.zeros(3), plant.world_frame()
         self._symbolic = None
+        self._reach = None
 
     def converted(self, plant) -> FrameKinematics:
         """The same frame and axes on ``plant``, a scalar-converted copy of this one's."""
@@ -59,6 +60,35 @@ class FrameKinematics:
             plant_context, JacobianWrtVariable.kV, self.frame, origin, world, world
         )[axes]
         return position[axes, 0], jacobian, plant.GetVelocities(plant_context)
+
+    def reachable_box(self, samples: int = 4096) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) on ``axes``: the box around every position the frame takes over a
+        grid of about ``samples`` joint positions within the plant's limits (an unlimited
+        position taken over a full turn, −π to π). Where the robot can be at all: a reading
+        outside it (plus a margin for the grid's spacing) is no position of this robot.
+        Computed once per kinematics."""
+        if self._reach is None:
+            plant = self.plant
+            low, high = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+            low = np.where(np.isfinite(low), low, -np.pi)
+            high = np.where(np.isfinite(high), high, np.pi)
+            per_joint = max(2, int(np.ceil(samples ** (1.0 / max(len(low), 1)))))
+            grids = np.meshgrid(
+                *[np.linspace(a, b, per_joint) for a, b in zip(low, high, strict=True)],
+                indexing="ij",
+            )
+            context = plant.CreateDefaultContext()
+            positions = []
+            for q in np.stack([g.ravel() for g in grids], axis=1):
+                plant.SetPositions(context, q)
+                positions.append(
+                    plant.CalcPointsPositions(context, self.frame, self._origin, self._world)[
+                        self._rows, 0
+                    ]
+                )
+            positions = np.array(positions)
+            self._reach = (positions.min(axis=0), positions.max(axis=0))
+        return self._reach
 
     def symbolic(self) -> tuple:
         """(plant, x, v, p(q), J(q)): the plant's symbolic copy, its state's variables
@@ -281,7 +311,10 @@ class CartesianForceToJointTorque(Diagram):
     those of ``model_instance`` (for that instance's actuation port). With a ``limit`` (on by
     default) it is a command path: the force is clamped by :meth:`ForceLimit.clamp_expression`
     (a non-finite force gives zero torque), and ``fault`` = 1 while the force is not finite.
-    With ``limit=None`` it maps a physical force (a human's); ``fault`` is then 0."""
+    With ``limit=None`` it maps a physical force (a human's); ``fault`` is then 0. A command
+    path also carries the station's ``speed_limit`` (:class:`SpeedLimit`, on by default): its
+    damping is added to the clamped force, and ``speed_limit_power`` F_s·ẋ (W, ≤ 0) is what it
+    removes."""
 
     def __init__(
         self,
@@ -291,12 +324,18 @@ class CartesianForceToJointTorque(Diagram):
         axes: tuple[int, ...] = PLANE,
         model_instance: ModelInstanceIndex | None = None,
         kinematics: FrameKinematics | None = None,
+        speed_limit: SpeedLimit = SpeedLimit(),
     ) -> None:
         super().__init__()
         self.kinematics = kinematics_for(plant, frame, axes, kinematics)
-        symbolic_plant, x, _, _, jacobian = self.kinematics.symbolic()
+        symbolic_plant, x, v, _, jacobian = self.kinematics.symbolic()
         force = MakeVectorVariable(len(axes), "F")
         applied = force if limit is None else limit.clamp_expression(force)
+        if limit is not None:
+            velocity = expression_product(jacobian, v)
+            slowing = speed_limit.force_expression(velocity, force, limit)
+            power = sum(f * w for f, w in zip(slowing, velocity, strict=True))
+            applied = applied + slowing
         torque = expression_product(jacobian.T, applied)
         if model_instance is not None:
             torque = symbolic_plant.GetVelocitiesFromArray(model_instance, torque)
@@ -319,9 +358,16 @@ class CartesianForceToJointTorque(Diagram):
             )
             builder.ExportInput(inputs.get_input_port(1), "force")
             builder.ConnectInput("force", fault.get_input_port())
+            removed = builder.AddNamedSystem(
+                "speed_limit_power", expression_system(np.concatenate([x, force]), [power])
+            )
+            builder.Connect(inputs.get_output_port(), removed.get_input_port())
+            builder.ExportOutput(removed.get_output_port(), "speed_limit_power")
         builder.ExportOutput(map_.get_output_port(), "torque")
         builder.ExportOutput(fault.get_output_port(), "fault")
         builder.BuildInto(self)
+        if limit is not None:
+            self.speed_limit_power_port = self.GetOutputPort("speed_limit_power")
         self.plant_state_port = self.GetInputPort("plant_state")
         self.force_port = self.GetInputPort("force")
         self.torque_port = self.GetOutputPort("torque")

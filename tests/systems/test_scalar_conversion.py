@@ -154,12 +154,13 @@ def test_end_effector_state(robot_plant):
 
 
 @pytest.mark.parametrize("force", [[3.0, -5.0], [60.0, 20.0]])  # below and over the limit
-def test_force_to_joint_torque(robot_plant, force):
+@pytest.mark.parametrize("v", [[0.1, -0.2], [5.0, -4.0]])  # below and over the speed limit
+def test_force_to_joint_torque(robot_plant, force, v):
     plant, robot = robot_plant
     check_derivatives(
         CartesianForceToJointTorque(plant, robot.end_effector, ForceLimit(40.0)),
-        {"plant_state": [0.3, 1.2, 0.1, -0.2], "force": force},
-        state=[0.0, 0.0],  # the torque's and the fault flag's constant held states
+        {"plant_state": [0.3, 1.2, *v], "force": force},
+        state=[0.0, 0.0, 0.0],  # the torque's, fault flag's and speed limit's constant states
     )
 
 

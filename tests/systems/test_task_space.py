@@ -83,3 +83,26 @@ def test_the_cpp_clamp_is_the_force_limits_clamp(robot_plant, force):
         limited.torque_port.Eval(contexts[0]), free.torque_port.Eval(contexts[1]), rtol=1e-15
     )
     assert limited.fault_port.Eval(contexts[0])[0] == (0.0 if finite else 1.0)
+
+
+def test_the_reachable_box_is_where_the_quanser_can_be(robot_plant):
+    """The box every position of the end effector falls in, over the joints' limits: it holds
+    the workspace and the far reach of the arms (docs/passivity_and_safety.md gives it)."""
+    from lfd_drake.systems.safety.limits import SafetyLimits
+    from lfd_drake.systems.task_space import FrameKinematics
+
+    plant, robot = robot_plant
+    lower, upper = FrameKinematics(plant, robot.end_effector).reachable_box()
+    np.testing.assert_allclose(lower, [-0.70, -1.15], atol=5e-3)
+    np.testing.assert_allclose(upper, [0.70, 0.25], atol=5e-3)
+    safety = SafetyLimits()
+    assert np.all(lower < safety.checked_lower) and np.all(safety.checked_upper < upper)
+    context = plant.CreateDefaultContext()
+    rng = np.random.default_rng(0)
+    low, high = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+    for q in rng.uniform(low, high, size=(200, 2)):  # any pose, off the grid, is inside
+        plant.SetPositions(context, q)
+        p = plant.CalcPointsPositions(context, robot.end_effector, np.zeros(3), plant.world_frame())
+        assert np.all(lower - safety.margin <= p[:2, 0]) and np.all(
+            p[:2, 0] <= upper + safety.margin
+        )

@@ -375,6 +375,9 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         "max_tangential_deviation_m": float(along.max()),
         "peak_patient_force_N": float(np.max(np.linalg.norm(log.patient_force, axis=1))),
         "peak_speed_mps": float(np.max(np.linalg.norm(log.velocity, axis=1))),
+        "speed_limit_energy_J": float(  # 0 − Σ P h: no −0.0 when nothing was removed
+            0.0 - log.series["speed_limit_power"][:, 0].sum() * config.simulation.time_step
+        ),
         "tank_min_J": float(tank.min()),
         "tank_max_J": float(tank.max()),
         **_tank_sections(tank, log.position, config.patient.tremor.active_below_x1),

@@ -112,6 +112,7 @@ class AssistanceDiagram:
             robot=config.robot,
             plant_config=sim.plant_config,
             visualizer=visualizer,
+            speed_limit=config.safety.speed_limit,
         )
         tremor_system = None
         if patient_forces is None:
@@ -149,6 +150,7 @@ class AssistanceDiagram:
             "fault_potential": assistance.potential.fault_port,
             "fault_velocity": assistance.velocity.fault_port,
             "fault_command": assistance.command.fault_port,
+            "speed_limit_power": assistance.command.speed_limit_power_port,
         }
         if rig.friction is not None:
             logged["friction_power"] = rig.station.output("friction_power")

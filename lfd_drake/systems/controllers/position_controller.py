@@ -17,7 +17,7 @@ from pydrake.systems.controllers import InverseDynamics, PidController
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain
 
-from lfd_drake.systems.safety.limits import ForceLimit
+from lfd_drake.systems.safety.limits import ForceLimit, SpeedLimit
 from lfd_drake.systems.task_space import (
     PLANE,
     CartesianForceToJointTorque,
@@ -46,7 +46,8 @@ class TaskSpacePositionController(Diagram):
     limit). With ``end_effector_inputs``, the input ``end_effector_state`` (the robot's
     :class:`EndEffectorState` output, evaluated once for all its systems) is the PID's
     estimated state; ``plant_state`` then feeds only the Jacobian (and gravity compensation).
-    Everything inside is Drake's C++."""
+    The command carries ``speed_limit``'s damping (:class:`SpeedLimit`). Everything inside is
+    Drake's C++."""
 
     def __init__(
         self,
@@ -59,6 +60,7 @@ class TaskSpacePositionController(Diagram):
         gravity_compensation: bool = False,
         kinematics: FrameKinematics | None = None,
         end_effector_inputs: bool = False,
+        speed_limit: SpeedLimit = SpeedLimit(),
     ) -> None:
         super().__init__()
         builder = DiagramBuilder()
@@ -73,7 +75,9 @@ class TaskSpacePositionController(Diagram):
         )
         jacobian_transpose = builder.AddNamedSystem(
             "force_to_torque",
-            CartesianForceToJointTorque(plant, frame, limit, axes, model_instance, kinematics),
+            CartesianForceToJointTorque(
+                plant, frame, limit, axes, model_instance, kinematics, speed_limit
+            ),
         )
         builder.Connect(pid.get_output_port_control(), jacobian_transpose.force_port)
         plant_state = builder.ExportInput(jacobian_transpose.plant_state_port, "plant_state")

@@ -59,6 +59,50 @@ class ForceLimit:
 
 
 @dataclass(frozen=True)
+class SpeedLimit:
+    """Damping the station adds to every command above ``speed`` (m/s) of the end effector:
+    F_s = −c (|ẋ| − v̄) ẋ/|ẋ| with c = ``damping`` (N s/m), taken from the plant's own state
+    (no sensor fault touches it) and given what the force limit leaves of the command:
+    |F + F_s| ≤ F_max with F delivered as the controller computed it, so every energy booking
+    of the assistance stays exact. F_s·ẋ ≤ 0: it only removes energy. ``damping`` 0 turns it
+    off. Defaults: 1 m/s, four times the fastest shipped trial (0.23 m/s) and half the 2 m/s
+    at which a velocity reading stops being plausible; 200 N s/m gives the whole 40 N limit
+    0.2 m/s above it."""
+
+    speed: float = 1.0
+    damping: float = 200.0
+
+    def __post_init__(self) -> None:
+        if not (np.isfinite(self.speed) and self.speed > 0.0):
+            raise ValueError(f"speed_limit.speed must be a finite speed > 0 m/s, got {self.speed}")
+        if not (np.isfinite(self.damping) and self.damping >= 0.0):
+            raise ValueError(
+                f"speed_limit.damping must be a finite number ≥ 0 N s/m, got {self.damping}"
+            )
+
+    def force_expression(self, velocity, force, limit: ForceLimit) -> NDArray[np.object_]:
+        """F_s as Drake symbolic expressions of the end-effector ``velocity`` ẋ and the
+        command ``force`` before ``limit``'s clamp: zero at or below the speed, and at most
+        F_max − |clamped force| long."""
+        squared = sum(v * v for v in velocity)
+        speed = symbolic_sqrt(squared)
+        # What the clamp leaves, from the command itself (a clamp inside would be a nested
+        # if_then_else, whose derivative Drake evaluates as NaN); if_then_else, not min/max,
+        # which Drake differentiates through |a − b| (NaN at a tie).
+        force_squared = sum(f * f for f in force)
+        budget = if_then_else(
+            force_squared <= limit.max_norm**2,
+            limit.max_norm - symbolic_sqrt(force_squared),
+            if_then_else(force_squared < np.inf, 0.0, limit.max_norm),  # not finite: zero sent
+        )
+        wanted = self.damping * (speed - self.speed)
+        magnitude = if_then_else(wanted < budget, wanted, budget)
+        return np.array(
+            [if_then_else(squared > self.speed**2, -magnitude * v / speed, 0.0) for v in velocity]
+        )
+
+
+@dataclass(frozen=True)
 class WorkspaceBox:
     """Axis-aligned box (m) that a desired position is clamped into."""
 
@@ -112,7 +156,12 @@ class SafetyLimits:
     - ``hold_time`` (s): how long a system keeps its safe output after the last bad reading;
     - ``field_force_bound`` (N): the learned potential is reshaped so that its force stays
       within this over the checked workspace (≤ the force limit, which leaves the rest of the
-      limit to the velocity field).
+      limit to the velocity field);
+    - ``speed_limit``: the damping the station adds above a speed (:class:`SpeedLimit`), below
+      ``max_speed`` so that it acts while the velocity reading is still plausible.
+
+    The position reading is plausible anywhere the robot can be (its reach, from the plant,
+    plus ``margin``): leaving the workspace is a state of the robot, not a sensor fault.
     """
 
     workspace: WorkspaceBox = WorkspaceBox()
@@ -121,6 +170,7 @@ class SafetyLimits:
     force_sensor_range: float = 200.0
     hold_time: float = 0.05
     field_force_bound: float = 30.0
+    speed_limit: SpeedLimit = SpeedLimit()
 
     def __post_init__(self) -> None:
         for name in ("margin", "hold_time"):
@@ -131,6 +181,12 @@ class SafetyLimits:
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
                 raise ValueError(f"safety.{name} must be a finite number > 0, got {value}")
+        if not self.speed_limit.speed < self.max_speed:
+            raise ValueError(
+                f"safety.speed_limit.speed ({self.speed_limit.speed} m/s) must be below "
+                f"safety.max_speed ({self.max_speed} m/s), where a velocity reading stops "
+                "being plausible"
+            )
 
     @property
     def checked_lower(self) -> tuple[float, ...]:
