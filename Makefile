@@ -21,11 +21,14 @@ demo: $(VENV)/.installed
 	@names=$$($(BIN)/lfd-drake list | cut -d' ' -f1); set -- $$names; i=0; start=$$(date +%s); \
 	for name in $$names; do \
 	  i=$$((i + 1)); \
-	  echo "== experiment $$i of $$#: $$name ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
+	  echo "== experiment $$i of $$#: $$name, run ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
 	  $(BIN)/lfd-drake run diagrams/$$name.yaml --out results/$$name --meshcat || exit $$?; \
+	  echo "== experiment $$i of $$#: $$name, stability check ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
 	  $(BIN)/lfd-drake check diagrams/$$name.yaml --out results/$$name || exit $$?; \
-	done
-	$(BIN)/lfd-drake report results
+	done; \
+	echo "== report ($$(( $$(date +%s) - start )) s elapsed)" >&2; \
+	$(BIN)/lfd-drake report results || exit $$?; \
+	echo "== make demo done in $$(( $$(date +%s) - start )) s: open results/index.html" >&2
 
 browser:
 	command -v chromium >/dev/null && command -v chromedriver >/dev/null || { \

@@ -1,3 +1,4 @@
+import json
 import re
 import shutil
 import subprocess
@@ -5,6 +6,8 @@ import sys
 from pathlib import Path
 
 README = Path(__file__).resolve().parents[1] / "README.md"
+DOCS = README.parent / "docs"
+PYTHON_API = DOCS / "python_api.md"
 
 
 def python_example() -> str:
@@ -51,7 +54,7 @@ def test_readme_python_example_runs_on_an_own_robot(tmp_path):
 def test_readme_station_example_runs_on_an_own_robot(tmp_path):
     """The second block: the station's exported ports alone, a spring pulling the passive
     arm to its anchor."""
-    blocks = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    blocks = re.findall(r"```python\n(.*?)```", PYTHON_API.read_text(), flags=re.S)
     (example,) = [block for block in blocks if "Station.add_to" in block]
     code = [
         line
@@ -70,9 +73,9 @@ def test_readme_station_example_runs_on_an_own_robot(tmp_path):
 
 
 def _layout_tree() -> list[Path]:
-    """The folders the README's layout tree names, as paths from the repository's root."""
-    text = README.read_text()
-    block = re.search(r"## Layout\n.*?```\n(.*?)```", text, flags=re.S).group(1)
+    """The folders docs/layout.md's tree names, as paths from the repository's root."""
+    text = (DOCS / "layout.md").read_text()
+    block = re.search(r"# Layout\n.*?```\n(.*?)```", text, flags=re.S).group(1)
     folders, stack = [], []
     for line in block.splitlines():
         name = line.strip().split()[0]
@@ -90,3 +93,26 @@ def test_readme_layout_tree_matches_the_code():
         Path("lfd_drake")
     }
     assert sorted(packages - set(named)) == []
+
+
+def test_the_quick_start_runs_as_written(tmp_path):
+    """The README's quick start, line by line as a user types it from the repository's root
+    (``.venv/bin/`` is this environment's): each command succeeds, and the report exists."""
+    text = README.read_text()
+    (block,) = re.findall(r"## Quick start.*?```sh\n(.*?)```", text, flags=re.S)
+    shutil.copytree(README.parent / "diagrams", tmp_path / "diagrams")
+    scripts = Path(sys.executable).parent
+    commands = [line.split("#")[0].strip() for line in block.splitlines() if line.strip()]
+    assert [c.split()[-1] for c in commands[:1]] == ["results"]
+    assert [c.split()[1] for c in commands[1:]] == ["learn", "inspect", "run", "report"]
+    for command in commands:
+        argv = command.replace(".venv/bin/", f"{scripts}/").split()
+        done = subprocess.run(argv, capture_output=True, text=True, timeout=600, cwd=tmp_path)
+        ran = 1 if argv[1] == "run" else 0  # the run: "ends passed = False with exit code 1"
+        assert done.returncode == ran, (command, done.stdout[-2000:], done.stderr[-2000:])
+    result = json.loads((tmp_path / "results" / "mine" / "result.json").read_text())
+    failed = [name for name, held in result["criteria"].items() if not held]
+    assert failed == ["velocity_approaches_demonstration"] and "`" + failed[0] + "`" in text
+    assert [t["name"] for t in result["trials"]] == ["release_A"]
+    assert result["trials"][0]["reached_goal"]
+    assert (tmp_path / "results" / "mine" / "index.html").is_file()

@@ -1,5 +1,5 @@
 """The result of a run — what ``result.json`` holds — as one typed schema that ``lfd-drake
-run``, ``report`` and ``sweep`` all read (README, "What result.json holds").
+run``, ``report`` and ``sweep`` all read (docs/experiments.md, "What result.json holds").
 
 A run: its ``experiment`` and ``seed``; ``passed`` (every criterion held); ``criteria``
 (name → held); ``trials`` in the order they ran; ``chosen_k`` (the K that BIC chose) for the

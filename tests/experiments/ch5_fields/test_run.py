@@ -72,7 +72,7 @@ def test_experiment_2_velocity_error_falls_as_c_t_rises(tmp_path_factory):
         t["wall_contacts"] == 0 and t["max_wire_distance_m"] < 0.015 for t in result["trials"]
     )
     # Not the thesis's slower-then-faster: the robot leaves A faster than demonstrated, F_vel
-    # resisting, then runs close to the demonstration (README, chapter 5: within 3 %).
+    # resisting, then runs close to the demonstration (docs/experiments.md, chapter 5: within 3 %).
     assert not result["observations"]["slower_then_faster"]
     # Why (docs §6.1, the pull at the path's start): at A the field pulls with over three times
     # the largest force demonstrated over the first σ of the path (1.68 against 0.53 N).
@@ -113,10 +113,10 @@ def test_tank_rise_and_drop_when_a_trial_never_leaves_or_never_enters_section_1(
 
 
 def test_the_learned_field_gives_the_demonstrated_tangential_force():
-    """README, chapter 5: on exp. 1's demonstration (with the robot's friction) the learned
-    field's tangential force at the samples is within 8.5 % (mean) of the demonstrated one
-    where that exceeds 0.5 N, 15 % over the whole path (but its first sample, at rest); the
-    residual force at B is < 0.1 N."""
+    """docs/experiments.md, chapter 5: on exp. 1's demonstration (with the robot's friction)
+    the learned field's tangential force at the samples is within 8.5 % (mean) of the
+    demonstrated one where that exceeds 0.5 N, 15 % over the whole path (but its first
+    sample, at rest); the residual force at B is < 0.1 N."""
     import numpy as np
 
     from lfd_drake.experiments import load_experiment
