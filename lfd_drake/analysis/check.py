@@ -21,6 +21,7 @@ from dataclasses import replace
 import numpy as np
 
 from lfd_drake.analysis import lyapunov
+from lfd_drake.analysis.progress import Progress
 from lfd_drake.analysis.stability import LoopModes, modes_of, step_map
 
 POINTS = (0.0, 0.1, 0.5, 0.9)  # operating points, as fractions of each trial (0: the start)
@@ -63,6 +64,7 @@ def _probe(loop, duration, h, integrator, parameters, found, points, judged):
 def linearise_trial(found, loop, duration, sim, parameters, simulate, points=POINTS, judged=POINTS):
     """Simulate one trial with ``simulate(probe)`` and linearise it at ``points`` (fractions
     of ``duration``); only the ``judged`` ones decide the verdict."""
+    Progress.say(f"linearising {loop} at {len(points)} points")
     try:
         simulate(
             _probe(

@@ -19,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from lfd_drake.analysis.progress import Progress
+
 ROUNDING = 1e-9  # largest rise of V per step, relative to V at the start
 STARTS = 3  # seeded starts per controller setting
 
@@ -62,6 +64,7 @@ def _stepped(simulator, duration: float, h: float, read) -> tuple[np.ndarray, np
 
 def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float = 1e-3):
     """T–N impedance ``parameters``, unforced, from ``STARTS`` seeded deviations."""
+    Progress.say(f"Lyapunov storage runs: {label}")
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
@@ -102,6 +105,7 @@ def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float 
 def tnvic_runs(gmr, time_range, parameters, rng, label: str = "TNVIC", h: float = 1e-3):
     """The TNVIC ``parameters`` on the learned GMR's covariance and frame along its time range,
     unforced, from ``STARTS`` seeded starts 1–3 cm off the mean path."""
+    Progress.say(f"Lyapunov storage runs: {label}")
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
@@ -152,6 +156,7 @@ def field_runs(
     the path and seeded tank levels, on the experiment's ``robot`` with its joint
     ``friction`` (the Quanser and none when not given); V is the passivity monitor's
     storage."""
+    Progress.say(f"Lyapunov storage runs: {label}")
     from dataclasses import replace
 
     from pydrake.systems.framework import DiagramBuilder

@@ -36,8 +36,18 @@ a run's results folder and `lfd-drake report` shows them beside the run.
 
 def main(args) -> int:
     import json
+    import sys
+    import time
 
     from lfd_drake.analysis import check
+    from lfd_drake.analysis.progress import Progress
+
+    start = time.monotonic()
+    Progress.to(
+        lambda message: print(
+            f"[{time.monotonic() - start:6.1f} s] {message}", file=sys.stderr, flush=True
+        )
+    )
 
     config, model = check.load(args.config, args.model)
     if args.out is not None:  # before the long check: a folder it may write into

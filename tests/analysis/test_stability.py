@@ -352,9 +352,20 @@ def test_check_judges_chapter_5_along_the_way_and_writes_its_results(tmp_path):
     exp(h · 10 /s)); at rest ρ < 1. Before the tank's smoothed switches were made monotone, the
     start of release_right had |λ| = 1.107 (a negative damping inside the power band). The
     Lyapunov runs of the trial's fields are written beside the verdicts."""
+    from lfd_drake.analysis.progress import Progress
+
     config, _ = check.load(DIAGRAMS / "ch5_exp1_reaching.yaml")
     config = config.with_trials(["release_right"])
-    modes, storages = check.check_experiment(config)
+    told = []
+    Progress.to(told.append)
+    try:
+        modes, storages = check.check_experiment(config)
+    finally:
+        Progress.to(None)
+    # It says where it is as it goes: each loop and each controller's storage runs.
+    assert told[0].startswith("linearising demonstration")
+    assert told[-1].startswith("linearising assisted release_right")
+    assert "Lyapunov storage runs: fields and tank, release_right" in told
     verdicts = [check.verdict(m) for m in modes]
     assisted = [v for v in verdicts if v["loop"].startswith("assisted release_right")]
     assert [v["judged"] for v in assisted] == [False, False, False, False, True]
