@@ -145,18 +145,30 @@ def load(config_path, model_path=None):
     return config, model
 
 
-def _mode(mode: dict | None) -> str:
-    """A mode as its natural frequency and damping ratio (``check``'s table legend says what
-    a natural frequency above Nyquist means)."""
+def _mode(mode: dict | None, h: float) -> str:
+    """A mode of a loop stepped at ``h`` in the words of discrete-time control: a real λ in
+    (0, 1) decays with time constant τ = −h / ln λ; a real negative λ flips sign every step
+    (it oscillates at the Nyquist frequency 1/2h); a complex pair oscillates at |∠λ|/2πh
+    (below Nyquist) with damping ratio ζ; λ = 0 is gone in one step."""
     if mode is None:
         return "—"
-    return f"{mode['frequency_Hz']:.3g} Hz ζ={mode['damping']:.2f}"
+    real, imag = mode.get("eigenvalue", (None, None))
+    if real is None or mode["frequency_Hz"] is None:
+        return "λ = 0: gone in one step"
+    if abs(imag) <= 1e-12 * max(1.0, abs(real)):
+        if real > 0.0:
+            tau = -h / np.log(real) if real < 1.0 else np.inf
+            return f"real λ={real:.4g}: decays, τ={1e3 * tau:.3g} ms"
+        return f"real λ={real:.4g}: flips sign each step ({0.5 / h:.4g} Hz)"
+    oscillation, damping = mode["oscillation_Hz"], mode["damping"]
+    return f"|λ|={mode['abs']:.4g}: oscillates {oscillation:.3g} Hz, ζ={damping:.2f}"
 
 
 MODE_LEGEND = (
-    "modes: natural frequency |s|/2π and damping ratio ζ of s = ln(λ)/h; in a loop stepped at "
-    "h a mode oscillates at most at the Nyquist frequency 1/2h, so a natural frequency above "
-    "it is a fast decay (ζ near 1, λ near 0), not an oscillation"
+    "modes, as eigenvalues λ of one step h of the loop: a real λ in (0, 1) decays with time "
+    "constant τ = −h/ln λ; a real negative λ flips sign every step, the fastest a discrete "
+    "loop can oscillate (its Nyquist frequency 1/2h); a complex pair oscillates at |∠λ|/2πh "
+    "with damping ratio ζ; slowest and fastest are by the natural frequency |ln λ|/2πh"
 )
 
 
@@ -167,8 +179,8 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
     for v in verdicts:
         loops.setdefault(v["loop"], []).append(v)
     lines = [
-        f"{'loop':<58} {'points':>6} {'max ρ':>9} {'margin':>9} {'slowest mode':>22} "
-        f"{'fastest mode':>22}  stable"
+        f"{'loop':<58} {'points':>6} {'max ρ':>9} {'margin':>9} {'slowest mode':>42} "
+        f"{'fastest mode':>42}  stable"
     ]
     failures = []
     for loop, points in loops.items():
@@ -181,7 +193,8 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
             loop = f"{loop} [at rest; along the way max |λ| = {along:.4f}]"
         lines.append(
             f"{loop:<58} {len(judged):>6} {rho:>9.6f} {1.0 - rho:>9.2e} "
-            f"{_mode(worst['slowest_mode']):>22} {_mode(worst['fastest_mode']):>22}  "
+            f"{_mode(worst['slowest_mode'], worst['time_step_s']):>42} "
+            f"{_mode(worst['fastest_mode'], worst['time_step_s']):>42}  "
             f"{'yes' if stable else 'NO'}"
         )
         for v in points:
@@ -189,7 +202,8 @@ def report(verdicts: list[dict], margin: float = MARGIN) -> tuple[str, bool]:
                 failures.append(
                     f"UNSTABLE: {loop} at t = {v['time_s']:.3f} s: ρ = "
                     f"{v['spectral_radius_without_neutral']:.6f} (dominant mode "
-                    f"{_mode(v['dominant_mode'])}, |λ| = {v['dominant_mode']['abs']:.4f}); "
+                    f"{_mode(v['dominant_mode'], v['time_step_s'])}, "
+                    f"|λ| = {v['dominant_mode']['abs']:.4f}); "
                     f"parameters: {v['parameters']}"
                 )
     ok = not failures

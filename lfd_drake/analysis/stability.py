@@ -53,12 +53,15 @@ class LoopModes:
         for lam in self.eigenvalues:
             magnitude = abs(lam)
             if magnitude < 1e-12:
-                out.append({"abs": 0.0, "frequency_Hz": None, "damping": 1.0})
+                out.append(
+                    {"abs": 0.0, "eigenvalue": [0.0, 0.0], "frequency_Hz": None, "damping": 1.0}
+                )
                 continue
             s = np.log(complex(lam)) / self.time_step
             out.append(
                 {
                     "abs": float(magnitude),
+                    "eigenvalue": [float(np.real(lam)), float(np.imag(lam))],
                     "frequency_Hz": float(abs(s) / (2.0 * np.pi)),
                     "oscillation_Hz": float(abs(s.imag) / (2.0 * np.pi)),
                     "damping": float(-s.real / abs(s)) if abs(s) > 0 else 0.0,
@@ -77,6 +80,7 @@ class LoopModes:
             "spectral_radius": self.spectral_radius,
             "margin": self.margin,
             "states": len(self.states),
+            "time_step_s": self.time_step,
             "dominant_mode": dominant,
             "slowest_mode": slowest,
             "fastest_mode": fastest,

@@ -405,3 +405,21 @@ def test_a_mode_oscillates_at_most_at_nyquist_and_a_fast_decay_is_not_an_oscilla
     assert modes[1]["oscillation_Hz"] == pytest.approx(500.0)
     assert modes[2]["oscillation_Hz"] == pytest.approx(125.0)  # π/4 per step
     assert all(m["oscillation_Hz"] <= 500.0 + 1e-9 for m in modes)
+
+
+def test_check_names_each_mode_as_a_discrete_loop_has_it():
+    """A real λ in (0, 1) is a decay with its time constant, a real negative λ flips sign
+    every step (at the 500 Hz Nyquist frequency of a 1 ms loop, never above), a complex pair
+    oscillates below Nyquist; none is called a frequency above 500 Hz."""
+    from lfd_drake.analysis.check import MODE_LEGEND, _mode
+    from lfd_drake.analysis.stability import LoopModes
+
+    pair = 0.9 * np.exp(1j * np.pi / 4)
+    modes = LoopModes("toy", 0.0, 0.9, np.array([0.01, -0.5, pair, 0.99, 0.0]), [], 1e-3).modes()
+    words = [_mode(m, 1e-3) for m in modes]
+    assert words[0] == "real λ=0.01: decays, τ=0.217 ms"  # −h/ln 0.01
+    assert words[1] == "real λ=-0.5: flips sign each step (500 Hz)"
+    assert words[2] == "|λ|=0.9: oscillates 125 Hz, ζ=0.13"
+    assert words[3] == "real λ=0.99: decays, τ=99.5 ms"
+    assert words[4] == "λ = 0: gone in one step"
+    assert "Nyquist frequency 1/2h" in MODE_LEGEND
