@@ -20,6 +20,7 @@ class Finding:
     words: str
     thesis: str
     covers: tuple[str, ...] = ()
+    value: float | None = None  # the thesis's own number, where the finding is one (K)
 
     @property
     def prefixes(self) -> tuple[str, ...]:
@@ -73,7 +74,9 @@ METRIC_DEFINITIONS: dict[str, str] = {
     "put on the robot",
 }
 
-# Metrics measured against the learned path: undefined on a trial that never reached B.
+# Metrics measured against the learned path: on a trial that never reached B they measure
+# how far it strayed before the trial ended, and are shown with that said (as Table 3.1 gives
+# them, one number in both tables).
 PATH_METRICS = ("max_normal_deviation_m", "max_tangential_deviation_m")
 
 
@@ -94,15 +97,21 @@ def findings_for(result: RunResult) -> list[dict]:
 
     criteria = result.criteria
     findings, measured = experiment_for(result.experiment).findings(result.experiment)
+    # The figures over seeds are the shipped experiment's: a run on a model of one's own
+    # (run --model) has none of its own.
+    sources = [str(s) for s in result.details.get("learned_from", [])]
+    own_model = not all(s.startswith("simulated demonstration") for s in sources)
     rows = []
     for finding in findings:
         if finding.criterion == "gmm_k":
-            run = "—" if result.chosen_k is None else f"K = {result.chosen_k}"
+            run = _k_against_the_thesis(result.chosen_k, finding.value, criteria)
         else:
             checked = {**criteria, **result.observations}
             held = [v for k, v in checked.items() if k.startswith(finding.prefixes)]
             run = ("holds" if all(held) else "does not hold") if held else "not checked"
         over, sweep = measured.get(finding.criterion, ("not measured", ""))
+        if own_model:
+            over, sweep = "not measured for this model (the shipped experiment's are)", ""
         rows.append(
             {
                 "finding": finding.words,
@@ -113,3 +122,15 @@ def findings_for(result: RunResult) -> list[dict]:
             }
         )
     return rows
+
+
+def _k_against_the_thesis(k: int | None, thesis: float | None, criteria) -> str:
+    """K by BIC against the thesis's K: "holds" only when it is the thesis's value; K within
+    the thesis's neighbourhood (the ``k_at_most_max_k`` criterion) is said as that."""
+    if k is None:
+        return "—"
+    if thesis is not None and k == thesis:
+        return f"K = {k}: holds (the thesis's value)"
+    near = criteria.get("k_at_most_max_k")
+    said = "" if near is None else f"; {'within' if near else 'outside'} criteria.max_k"
+    return f"K = {k}: not the thesis's {thesis:g}{said}" if thesis is not None else f"K = {k}"

@@ -252,8 +252,10 @@ def _run_page(folder: Path) -> str:
                     cells.append(f'<td title="{e(str(value.get("reason", "")))}">—</td>')
                 elif value is None:
                     cells.append("<td>—</td>")
-                elif key in PATH_METRICS and unreached:
-                    cells.append("<td>undefined (did not reach B)</td>")
+                elif key in PATH_METRICS and unreached:  # as Table 3.1 gives it, flagged
+                    cells.append(
+                        _cell(value, scale, form).replace("</td>", " (did not reach B)</td>")
+                    )
                 else:
                     cells.append(_cell(value, scale, form))
             body.append(f"<tr><td>{e(trial.name)}</td>{''.join(cells)}</tr>")

@@ -53,9 +53,27 @@ def test_every_experiment_criterion_a_finding_checks_has_words():
 def test_findings_show_the_thesis_beside_the_run():
     rows = {row["finding"]: row for row in findings_for(RunResult.from_json(ch3_result()))}
     k = next(row for text, row in rows.items() if "Gaussian components" in text)
-    assert (k["thesis"], k["this_run"]) == ("K = 5", "K = 5")
+    assert (k["thesis"], k["this_run"]) == ("K = 5", "K = 5: holds (the thesis's value)")
     misses = next(row for text, row in rows.items() if "S = 1" in text)
     assert misses["this_run"] == "does not hold" and misses["thesis"] == "does not reach B"
+    assert misses["over_seeds"].startswith("holds in 20 of 20 seeds")
+
+
+def test_a_k_that_is_not_the_thesiss_does_not_hold_and_an_own_model_has_no_seed_figures():
+    """K = 8 against the thesis's 5 is within criteria.max_k, which is not the thesis's value;
+    a run on a model of one's own says the over-seed figures are not its own."""
+    data = {**ch3_result(), "chosen_k": 8, "learned_from": ["simulated demonstrations"]}
+    data["criteria"] = {**data["criteria"], "k_at_most_max_k": True}
+    rows = findings_for(RunResult.from_json(data))
+    (k,) = [row for row in rows if "Gaussian components" in row["finding"]]
+    assert k["this_run"] == "K = 8: not the thesis's 5; within criteria.max_k"
+    assert "holds" not in k["this_run"]
+    assert all(not row["over_seeds"].startswith("not measured for") for row in rows)
+    mine = {**data, "learned_from": ["/home/me/my_reaches.csv"]}
+    rows = findings_for(RunResult.from_json(mine))
+    assert {row["over_seeds"] for row in rows} == {
+        "not measured for this model (the shipped experiment's are)"
+    }
 
 
 def test_report_shows_findings_words_table_3_1_and_transparency(tmp_path):
@@ -67,7 +85,7 @@ def test_report_shows_findings_words_table_3_1_and_transparency(tmp_path):
     assert "Findings: the thesis beside this project" in page
     assert "with T&lt;N, S = 1 the child does not reach box B" in page
     assert "t_lt_n_scale_1_misses_b" not in page  # criteria in words, not identifiers
-    assert "undefined (did not reach B)" in page and "231.0" not in page
+    assert "231.0 (did not reach B)" in page  # the number Table 3.1 gives, flagged
     assert "10.8" in page  # a trial that reached B keeps its deviations
     assert "Table 3.1" in page and "<td>T&lt;N S=2</td>" in page
     assert "DFR transparency test" in page and "0.0000" in page

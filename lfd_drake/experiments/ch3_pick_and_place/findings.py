@@ -48,6 +48,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "gmm_k",
             "BIC chooses the number of Gaussian components K (fig. 3.3).",
             "K = 5",
+            value=5,
         ),
     ),
 }

@@ -31,6 +31,7 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
             "gmm_k",
             "BIC chooses the number of Gaussian components K (fig. 4.5).",
             "K = 7",
+            value=7,
         ),
     ),
 }

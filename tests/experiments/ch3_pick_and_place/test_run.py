@@ -130,3 +130,31 @@ def test_a_trial_is_identical_for_a_seed(cli_run):
 def test_bics_k_is_within_the_thesiss_neighbourhood(cli_run):
     result = cli_run[2]
     assert result["criteria"]["k_at_most_max_k"] and result["chosen_k"] <= 8  # thesis: 5
+
+
+def test_the_reports_trials_table_and_table_3_1_give_one_number(cli_run, tmp_path):
+    """Each assisted set's deviations are the same number on the report page's trials table
+    and in its Table 3.1, the set that misses B included (flagged, not left undefined)."""
+    import html
+    import re
+    import shutil
+
+    from lfd_drake.reporting.report import write_report
+
+    _, out, result = cli_run
+    folder = tmp_path / "run"
+    shutil.copytree(out, folder)
+    page = write_report(folder).read_text()
+    trials_table = page[page.index("<h2>Trials</h2>") :]
+    trials_table = trials_table[: trials_table.index("</table>")]
+    table_3_1 = (out / "table_3_1.md").read_text()
+    for name, trial in assisted(result).items():
+        cell = re.escape(html.escape(trial["name"]))
+        row = re.search(rf"<tr><td>{cell}</td>(.*?)</tr>", trials_table)
+        line = next(line for line in table_3_1.splitlines() if line.startswith(f"| {name} |"))
+        for key in ("max_tangential_deviation_m", "max_normal_deviation_m"):
+            number = f"{1000 * trial[key]:.1f}"
+            assert f"| {number} |" in line, (name, key, line)
+            assert f"<td>{number}" in row.group(1), (name, key)
+        if not trial["reached_b"]:
+            assert "(did not reach B)" in row.group(1)
