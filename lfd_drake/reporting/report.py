@@ -36,6 +36,11 @@ th:first-child, td:first-child { text-align: left; }
 .pass { color: #17702f; font-weight: bold; } .fail { color: #b01c1c; font-weight: bold; }
 figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 iframe { width: 100%; height: 520px; border: 1px solid #ccc; }
+table.trials { table-layout: fixed; width: 100%; font-size: 0.8em; }
+table.trials th { overflow-wrap: break-word; hyphens: auto; font-size: 0.9em;
+  padding: 0.25em 0.2em; vertical-align: bottom; }
+table.trials td { overflow-wrap: anywhere; padding: 0.25em 0.3em; }
+table.trials th:first-child { width: 8em; }
 """
 
 # per-trial metrics shown, in this order, when the run has them: (key, heading, scale, format)
@@ -259,7 +264,10 @@ def _run_page(folder: Path) -> str:
                 else:
                     cells.append(_cell(value, scale, form))
             body.append(f"<tr><td>{e(trial.name)}</td>{''.join(cells)}</tr>")
-        parts.append(f"<h2>Trials</h2><table><tr><th>trial</th>{head}</tr>{''.join(body)}</table>")
+        parts.append(  # fixed layout: as many columns as there are metrics, within the page
+            f'<h2>Trials</h2><table class="trials"><tr><th>trial</th>{head}</tr>'
+            f"{''.join(body)}</table>"
+        )
         definitions = "".join(
             f"<dt>{e(heading)}</dt><dd>{e(METRIC_DEFINITIONS[key])}</dd>"
             for key, heading, _, _ in shown

@@ -147,7 +147,7 @@ def chromium():
         "--disable-gpu",
         "--disable-background-networking",
         "--enable-unsafe-swiftshader",  # software WebGL for the Meshcat replay
-        "--window-size=1200,900",
+        "--window-size=1280,900",  # the width the report must fit
     ):
         options.add_argument(argument)
     options.binary_location = binary
@@ -179,6 +179,11 @@ def test_report_and_replay_render_in_headless_chromium(potential_run):
     try:
         errors, image = rendered(browser, out / "index.html")
         assert errors == [] and not_blank(image)
+        # Every table fits the 1280 px window: nothing runs off the page (chapter 5's trials
+        # table has 19 columns; before its fixed layout the page was 1842 px wide).
+        assert browser.execute_script(
+            "const d = document.documentElement; return d.scrollWidth <= d.clientWidth"
+        )
         assert browser.execute_script("return document.images.length") == 3
         assert browser.execute_script(
             "return Array.from(document.images).every(i => i.complete && i.naturalWidth > 0)"
