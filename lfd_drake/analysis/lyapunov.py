@@ -193,19 +193,42 @@ def summary(runs: list[StorageRun]) -> dict:
     }
 
 
+def controller_of(label: str) -> str:
+    """The controller a storage run belongs to: its label without " start i"."""
+    return label.rsplit(" start ", 1)[0]
+
+
+def plt_colours(count: int) -> list:
+    """``count`` distinct colours (tab20 for up to 20, then a continuous map)."""
+    import matplotlib.pyplot as plt
+
+    cmap = plt.cm.tab20 if count <= 20 else plt.cm.turbo
+    return [cmap(i / max(count - 1, 1)) if count > 20 else cmap(i) for i in range(count)]
+
+
 def write_figure(runs: list[StorageRun], path) -> str:
-    """V/V(0) of every run against time, one line per run; returns the file name."""
+    """V/V(0) of every run against time, one line per run, one colour and legend entry per
+    controller; returns the file name."""
     from lfd_drake.reporting.plotting import figure, save
 
     fig, axes = figure(1, 7.0, 4.5)
     ax = axes[0, 0]
+    # One colour and one legend entry per controller, its seeded starts drawn alike.
+    controllers = list(dict.fromkeys(controller_of(run.label) for run in runs))
+    colours = dict(zip(controllers, plt_colours(len(controllers)), strict=True))
+    named = set()
     for run in runs:
-        ax.plot(run.times, run.storage / run.storage[0], lw=1, label=run.label)
+        controller = controller_of(run.label)
+        label = None if controller in named else f"{controller} ({STARTS} starts)"
+        named.add(controller)
+        ax.plot(
+            run.times, run.storage / run.storage[0], lw=1, color=colours[controller], label=label
+        )
     ax.set(
         title="Lyapunov storage, unforced, from seeded starts (V / V(0))",
         xlabel="t (s)",
         ylabel="V / V(0)",
         yscale="log",
     )
-    ax.legend(fontsize=6, ncol=2)
+    ax.legend(fontsize=7)
     return save(fig, path)

@@ -51,25 +51,45 @@ def figure(ncols: int, width: float = 5.0, height: float = 4.0):
 
 
 def draw_fields(ax, field_model, margin: float = 0.05) -> None:
-    """A field model's potential U (filled contours), the direction of F_pot (grey arrows)
-    and its first demonstration with the demonstrated velocity (red), on the x₁–x₂ plane."""
+    """A field model's potential U (filled contours, with their colour bar), the direction of
+    F_pot (grey arrows) and its first demonstration (black, dashed) with the demonstrated
+    velocity (thin black arrows), on the x₁–x₂ plane; trials drawn next go between the field
+    and the demonstration."""
     path = field_model.resampled.positions
     low, high = path.min(axis=0) - margin, path.max(axis=0) + margin
     grid = np.stack(
         np.meshgrid(np.linspace(low[0], high[0], 60), np.linspace(low[1], high[1], 45)), -1
     )
     potential, force = field_model.potential.potential_and_force(grid.reshape(-1, 2))
-    ax.contourf(grid[..., 0], grid[..., 1], potential.reshape(grid.shape[:2]), 30, cmap="Blues_r")
+    levels = ax.contourf(
+        grid[..., 0], grid[..., 1], potential.reshape(grid.shape[:2]), 30, cmap="Blues_r", zorder=0
+    )
+    ax.figure.colorbar(levels, ax=ax, label="U (J)", shrink=0.8)
     direction = force / np.maximum(np.linalg.norm(force, axis=1, keepdims=True), 1e-12)
     arrows = grid.reshape(-1, 2)[::3], direction[::3]
-    ax.quiver(*arrows[0].T, *arrows[1].T, color="grey", angles="xy", scale=40, width=0.002)
-    ax.plot(*path.T, color="tab:red", lw=2, label="demonstration")
+    ax.quiver(*arrows[0].T, *arrows[1].T, color="0.6", angles="xy", scale=40, width=0.002, zorder=1)
+    # On top, dashed: trials that follow it closely still let it show through.
+    ax.plot(*path.T, color="black", lw=1.2, ls="--", label="demonstration", zorder=4)
     velocity = field_model.resampled.velocities
     ax.quiver(
-        path[::6, 0], path[::6, 1], velocity[::6, 0], velocity[::6, 1], color="tab:red", scale=1.0
+        path[::12, 0],
+        path[::12, 1],
+        velocity[::12, 0],
+        velocity[::12, 1],
+        color="black",
+        angles="xy",
+        scale_units="xy",
+        scale=4.0,  # 0.1 m/s is a 2.5 cm arrow
+        width=0.003,
+        zorder=4,
     )
     ax.set_aspect("equal")
     ax.set(xlabel="x₁ (m)", ylabel="x₂ (m)")
+
+
+def trial_colours(count: int) -> list:
+    """One colour per trial, none of them the demonstration's black nor the field's blues."""
+    return list(plt.cm.autumn(np.linspace(0.0, 0.85, max(count, 1))))[:count]
 
 
 def draw_gmr_tube(ax, gmr_model, n_std: float = 3.0, every: int = 10) -> None:

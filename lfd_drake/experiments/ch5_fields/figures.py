@@ -9,7 +9,7 @@ import numpy as np
 from lfd_drake.experiments.ch5_fields.velocity_tracking import progress
 from lfd_drake.learning.arc_length import arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
-from lfd_drake.reporting.plotting import draw_fields, figure, save
+from lfd_drake.reporting.plotting import draw_fields, figure, save, trial_colours
 
 # The thesis numbers a generic figure only in the experiment it shows; elsewhere it has
 # the plain name (exp. 2's fields are fig. 5.11, exp. 3's tank is fig. 5.18).
@@ -31,34 +31,35 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     fig, axes = figure(1, 7.0, 5.0)
     ax = axes[0, 0]
     draw_fields(ax, fields)
-    for name, log in result.logs.items():
-        ax.plot(*log.position.T, lw=1, label=name)
+    colours = trial_colours(len(result.logs))
+    for (name, log), colour in zip(result.logs.items(), colours, strict=True):
+        ax.plot(*log.position.T, lw=1.5, color=colour, label=name, zorder=3)
     ax.legend(fontsize=7)
     ax.set_title("Learned potential field, velocity field and assisted trials")
     names.append(save(fig, out_dir / _name(config, "fields")))
 
     fig, axes = figure(3)
     (a, b, c) = axes[0]
-    a.plot(demo.position[:, 0], demo.velocity[:, 0], color="tab:red", lw=2, label="demonstration")
-    for name, log in result.logs.items():
-        a.plot(log.position[:, 0], log.velocity[:, 0], lw=1, label=name)
-        b.plot(log.position[:, 0], log.series["velocity_force"][:, 0], lw=1)
-        c.plot(log.position[:, 0], log.series["potential_force"][:, 0], lw=1)
-    c.plot(demo.position[:, 0], demo.series["therapist_force"][:, 0], color="tab:red", lw=2)
+    a.plot(demo.position[:, 0], demo.velocity[:, 0], color="black", lw=1.5, label="demonstration")
+    for (name, log), colour in zip(result.logs.items(), colours, strict=True):
+        a.plot(log.position[:, 0], log.velocity[:, 0], lw=1, color=colour, label=name)
+        b.plot(log.position[:, 0], log.series["velocity_force"][:, 0], lw=1, color=colour)
+        c.plot(log.position[:, 0], log.series["potential_force"][:, 0], lw=1, color=colour)
+    c.plot(demo.position[:, 0], demo.series["therapist_force"][:, 0], color="black", lw=1.5)
     a.legend(fontsize=7)
     a.set(title="(a) velocity along x₁", xlabel="x₁ (m)", ylabel="ẋ₁ (m/s)")
     b.set(title="(b) velocity-field force F_vel,1", xlabel="x₁ (m)", ylabel="N")
     c.set(
-        title="(c) potential-field force F_pot,1 (red: demonstrated)", xlabel="x₁ (m)", ylabel="N"
+        title="(c) potential-field force F_pot,1 (black: demonstrated)", xlabel="x₁ (m)", ylabel="N"
     )
     names.append(save(fig, out_dir / _name(config, "velocity_and_forces")))
 
     split = config.patient.tremor.active_below_x1
     fig, axes = figure(2 if split is None else 3)
     (a, b) = axes[0][:2]
-    for name, log in result.logs.items():
-        a.plot(log.position[:, 0], log.series["tank"][:, 0], lw=1, label=name)
-        b.plot(log.times, log.series["energy"][:, 2], lw=1, label=name)
+    for (name, log), colour in zip(result.logs.items(), colours, strict=True):
+        a.plot(log.position[:, 0], log.series["tank"][:, 0], lw=1, color=colour, label=name)
+        b.plot(log.times, log.series["energy"][:, 2], lw=1, color=colour, label=name)
     a.legend(fontsize=7)
     a.set(title="Energy tank S along x₁", xlabel="x₁ (m)", ylabel="S (J)")
     b.set(title="Passivity margin ∫ẋᵀ(F_pa+F_ext) − ΔV", xlabel="t (s)", ylabel="J")
@@ -104,8 +105,8 @@ def _friction_figure(result, out_dir: Path) -> str:
             progress(path, demo.position),
             np.linalg.norm(demo.velocity, axis=1),
             style,
-            color="tab:red",
-            lw=2,
+            color="black",
+            lw=1.5,
             label=f"demonstration, {label}",
         )
         for name in result.without_friction:
@@ -126,7 +127,7 @@ def _friction_figure(result, out_dir: Path) -> str:
 
 def _wire_loop_figures(result, config, out_dir: Path) -> list[str]:
     """Fig. 5.11 (the fields around the wire) and 5.12–5.13 (velocity tracking and F_vel in
-    x₁ and x₂ against time, every c_T, the demonstration in red)."""
+    x₁ and x₂ against time, every c_T, the demonstration in black)."""
     fields = next(iter(result.fields.values()))
     demo = result.demonstration
     fig, axes = figure(1, 7.0, 5.0)
@@ -141,10 +142,11 @@ def _wire_loop_figures(result, config, out_dir: Path) -> list[str]:
     for axis, number in ((0, "5_12"), (1, "5_13")):
         fig, axes = figure(2)
         a, b = axes[0]
-        a.plot(demo.times, demo.velocity[:, axis], color="tab:red", lw=2, label="demonstration")
-        for name, log in result.logs.items():
-            a.plot(log.times, log.velocity[:, axis], lw=1, label=name)
-            b.plot(log.times, log.series["velocity_force"][:, axis], lw=1, label=name)
+        a.plot(demo.times, demo.velocity[:, axis], color="black", lw=1.5, label="demonstration")
+        colours = trial_colours(len(result.logs))
+        for (name, log), colour in zip(result.logs.items(), colours, strict=True):
+            a.plot(log.times, log.velocity[:, axis], lw=1, color=colour, label=name)
+            b.plot(log.times, log.series["velocity_force"][:, axis], lw=1, color=colour)
         a.legend(fontsize=7)
         x = f"x{'₁₂'[axis]}"
         a.set(title=f"(a) velocity tracking in {x}", xlabel="t (s)", ylabel=f"ẋ (m/s), {x}")
@@ -165,7 +167,7 @@ def _tens_figures(result, out_dir: Path) -> list[str]:
     arc = arc_length(resampled.positions)
     fig, axes = figure(2)
     a, b = axes[0]
-    a.plot(arc, force_tn[:, 0], color="tab:red")
+    a.plot(arc, force_tn[:, 0], color="black")
     a.set(title="(a) demonstrated tangential force F_in,T", xlabel="arc length (m)", ylabel="N")
     for scale, model in by_scale:
         b.plot(arc, model.potential.u0, label=f"K × {scale:g}")
@@ -175,7 +177,7 @@ def _tens_figures(result, out_dir: Path) -> list[str]:
 
     fig, axes = figure(2)
     a, b = axes[0]
-    a.plot(arc, force_tn[:, 1], color="tab:red")
+    a.plot(arc, force_tn[:, 1], color="black")
     a.set(title="(a) demonstrated normal force F_in,N", xlabel="arc length (m)", ylabel="N")
     for scale, model in by_scale:
         normal_stiffness = np.einsum(
@@ -191,7 +193,7 @@ def _tens_figures(result, out_dir: Path) -> list[str]:
     for ax, (scale, model) in zip(axes[0], by_scale, strict=False):
         draw_fields(ax, model)
         if scale in trials:
-            ax.plot(*result.logs[trials[scale]].position.T, color="black", lw=1)
+            ax.plot(*result.logs[trials[scale]].position.T, color=trial_colours(1)[0], lw=1.5)
         ax.set_title(f"(a) fields and trial, K × {scale:g}")
     c = axes[0, -1]
     for name, log in result.logs.items():
