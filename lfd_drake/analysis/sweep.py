@@ -224,12 +224,25 @@ def write_rows(path: Path, rows: list[dict]) -> None:
 
 
 def summary_figure(path: Path, rows: list[dict], keys: list[str]) -> None:
-    """Pass rate per grid combination (over its seeds); failed tasks count as not passed."""
+    """Over a grid: the pass rate per combination (over its seeds; failed tasks count as not
+    passed). Over seeds alone: in how many seeds each criterion and observation held."""
     from lfd_drake.reporting.plotting import figure, save
 
+    if not keys:
+        rates = criterion_rates(rows)
+        fig, axes = figure(1, 7.0, max(2.5, 0.3 * len(rates) + 1.0))
+        ax = axes[0, 0]
+        names = [name.split(".", 1)[1] for name in rates]
+        ax.barh(range(len(rates)), [held for held, _ in rates.values()], color="tab:blue")
+        ax.set_yticks(range(len(rates)), names, fontsize=7)
+        ax.invert_yaxis()
+        ax.set(xlabel="seeds in which it held", xlim=(0, len(rows)), title=f"{len(rows)} seeds")
+        ax.grid(axis="x", alpha=0.3)
+        save(fig, path)
+        return
     groups: dict[str, list] = {}
     for row in rows:
-        label = ", ".join(f"{k}={row[k]}" for k in keys) or "all"
+        label = ", ".join(f"{k}={row[k]}" for k in keys)
         groups.setdefault(label, []).append(bool(row["passed"]))
     fig, axes = figure(1, max(6.0, 0.6 * len(groups)), 4.0)
     ax = axes[0, 0]

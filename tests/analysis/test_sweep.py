@@ -128,3 +128,28 @@ def test_criterion_rates_count_failed_and_unchecked_tasks_as_not_held():
         "observations.o": (0, 3),
         "criteria.b": (1, 3),
     }
+
+
+def test_a_sweep_over_seeds_alone_draws_each_criterion_not_one_bar(tmp_path):
+    """Without a grid the figure is one bar per criterion and observation (seeds in which
+    it held), so it grows with them; with a grid, one bar per combination."""
+    import matplotlib.image
+
+    from lfd_drake.analysis.sweep import summary_figure
+
+    def rows(criteria):
+        return [
+            {"passed": True, **{f"criteria.c{j}": (i + j) % 3 > 0 for j in range(criteria)}}
+            for i in range(10)
+        ]
+
+    heights = []
+    for count in (3, 20):
+        summary_figure(tmp_path / f"{count}.png", rows(count), [])
+        heights.append(matplotlib.image.imread(tmp_path / f"{count}.png").shape[0])
+    assert heights[1] > 2 * heights[0]
+    grid = [{**row, "a": i % 2} for i, row in enumerate(rows(20))]
+    summary_figure(
+        tmp_path / "grid.png", grid, ["a"]
+    )  # 2 combinations: 4 in high, whatever the criteria
+    assert matplotlib.image.imread(tmp_path / "grid.png").shape[0] < heights[1]

@@ -89,13 +89,28 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
 
     fig, axes = figure(2)
     for ax, ordering in zip(axes[0], ("T<N", "N<T"), strict=True):
-        _boxes(ax, config)
-        ax.plot(*mean.T, color="black", ls="--", lw=1, label="GMR mean")
-        for log in kind("assisted"):
-            if log.name.startswith(f"assisted {ordering}"):
-                ax.plot(*log.series["slave"].T, lw=1, label=log.name.removeprefix("assisted "))
-        ax.legend(fontsize=8)
-        ax.set_title(f"Assistance, {ordering} (Table 3.1)")
+        # The thesis's point is a few millimetres at B (S = 1 T<N stops short of it): the
+        # inset shows B at ten times the scale.
+        zoom = ax.inset_axes([0.52, 0.04, 0.45, 0.45])
+        for where in (ax, zoom):
+            _boxes(where, config)
+            where.plot(*mean.T, color="black", ls="--", lw=1, label="GMR mean")
+            for log in kind("assisted"):
+                if log.name.startswith(f"assisted {ordering}"):
+                    where.plot(
+                        *log.series["slave"].T, lw=1, label=log.name.removeprefix("assisted ")
+                    )
+        half = 2.5 * config.game.box_half_size
+        zoom.set(
+            xlim=(config.game.box_b[0] - half, config.game.box_b[0] + half),
+            ylim=(config.game.box_b[1] - half, config.game.box_b[1] + half),
+            xlabel="",
+            ylabel="",
+        )
+        zoom.tick_params(labelsize=6)
+        ax.indicate_inset_zoom(zoom, edgecolor="0.4")
+        ax.legend(fontsize=8, loc="upper left")
+        ax.set_title(f"Assistance, {ordering} (Table 3.1; inset: B)")
     names.append(save(fig, out_dir / "fig3_10_assisted.png"))
 
     chosen = next((log for log in kind("assisted") if log.name == "assisted T<N S=2"), None)
