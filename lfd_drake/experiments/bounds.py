@@ -77,6 +77,8 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("safety.field_force_bound", positive(1e3, "N")),
     ("safety.speed_limit.speed", positive(10.0, "m/s")),
     ("safety.speed_limit.damping", non_negative(1e4, "N s/m")),
+    ("safety.position_consistency", positive(0.5, "m")),
+    ("safety.velocity_consistency", positive(10.0, "m/s")),
     ("seed", Range(0, 2**32 - 1)),
     ("simulation.plant_config.time_step", Range(MIN_TIME_STEP, MAX_TIME_STEP, "s")),
     ("simulation.plant_config.*", ANY),  # Drake checks the contact parameters it uses

@@ -76,7 +76,14 @@ def add_field_assistance(
     )
     reading = builder.AddNamedSystem(
         "end_effector_reading",
-        PlausibleReading(bounds, safety.hold_time, rig.time_step, fallback=True),
+        PlausibleReading(
+            bounds,
+            safety.hold_time,
+            rig.time_step,
+            fallback=True,
+            # checked against the plant's own joints: a wrong but plausible-looking reading
+            consistency=(safety.position_consistency,) * n + (safety.velocity_consistency,) * n,
+        ),
     )
     builder.Connect(measured, reading.measured_port)
     builder.Connect(rig.state_port, reading.fallback_port)  # J q̇ from the joints, un-faulted

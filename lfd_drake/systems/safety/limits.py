@@ -158,7 +158,10 @@ class SafetyLimits:
       within this over the checked workspace (≤ the force limit, which leaves the rest of the
       limit to the velocity field);
     - ``speed_limit``: the damping the station adds above a speed (:class:`SpeedLimit`), below
-      ``max_speed`` so that it acts while the velocity reading is still plausible.
+      ``max_speed`` so that it acts while the velocity reading is still plausible;
+    - ``position_consistency`` (m) and ``velocity_consistency`` (m/s): how far the end
+      effector's position and velocity readings may be from the plant's own joint readings
+      (p(q), J q̇) and still be taken as readings of this robot.
 
     The position reading is plausible anywhere the robot can be (its reach, from the plant,
     plus ``margin``): leaving the workspace is a state of the robot, not a sensor fault.
@@ -171,13 +174,21 @@ class SafetyLimits:
     hold_time: float = 0.05
     field_force_bound: float = 30.0
     speed_limit: SpeedLimit = SpeedLimit()
+    position_consistency: float = 0.005
+    velocity_consistency: float = 0.1
 
     def __post_init__(self) -> None:
         for name in ("margin", "hold_time"):
             value = getattr(self, name)
             if not (np.isfinite(value) and value >= 0.0):
                 raise ValueError(f"safety.{name} must be a finite number ≥ 0, got {value}")
-        for name in ("max_speed", "force_sensor_range", "field_force_bound"):
+        for name in (
+            "max_speed",
+            "force_sensor_range",
+            "field_force_bound",
+            "position_consistency",
+            "velocity_consistency",
+        ):
             value = getattr(self, name)
             if not (np.isfinite(value) and value > 0.0):
                 raise ValueError(f"safety.{name} must be a finite number > 0, got {value}")

@@ -83,6 +83,7 @@ def PlausibleReading_(T):
             hold_time: float = 0.05,
             period: float = 1e-3,
             fallback: bool = False,
+            consistency: tuple[float, ...] | None = None,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
@@ -92,6 +93,17 @@ def PlausibleReading_(T):
             self.fallback = fallback
             n = len(bounds.lower)
             self._n = n
+            if consistency is not None:
+                if not fallback or len(consistency) != n:
+                    raise ValueError(
+                        f"consistency needs the fallback reading and {n} tolerances, got "
+                        f"{consistency!r} (fallback={fallback})"
+                    )
+                if not all(math.isfinite(c) and c > 0.0 for c in consistency):
+                    raise ValueError(
+                        f"consistency tolerances must be finite and > 0: {consistency}"
+                    )
+            self.consistency = None if consistency is None else tuple(map(float, consistency))
             self._checks = list(
                 zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
             )
@@ -113,23 +125,50 @@ def PlausibleReading_(T):
             self.fault_port = self.DeclareVectorOutputPort(
                 "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
             )
+            judged = {self.measured_port.ticket()}
+            if self.consistency is not None:
+                judged.add(self.fallback_port.ticket())
             self.implausible_port = self.DeclareVectorOutputPort(
                 "implausible",
                 n,
                 lambda context, output: output.SetFromVector(
-                    [0.0 if ok else 1.0 for ok in self._plausible(self.measured_port.Eval(context))]
+                    [
+                        0.0 if ok else 1.0
+                        for ok in self._plausible(self.measured_port.Eval(context), context)
+                    ]
                 ),
-                prerequisites_of_calc={self.measured_port.ticket()},
+                prerequisites_of_calc=judged,
             )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(
-                self, other.bounds, other.hold_time, other.period, other.fallback, converter
+                self,
+                other.bounds,
+                other.hold_time,
+                other.period,
+                other.fallback,
+                other.consistency,
+                converter,
             )
 
-        def _plausible(self, values) -> list[bool]:
+        def _plausible(self, values, context) -> list[bool]:
             # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
-            return [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+            inside = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+            if self.consistency is None:
+                return inside
+            # A reading the plant's own joints contradict is no reading of this robot: a
+            # plausible-looking but wrong value (a sensor stuck at 0, an offset, a jump).
+            others = self.fallback_port.Eval(context).tolist()
+            return [
+                ok
+                and not (
+                    math.isfinite(scalar.value(other))
+                    and abs(scalar.value(v) - scalar.value(other)) > tolerance
+                )
+                for ok, v, other, tolerance in zip(
+                    inside, values, others, self.consistency, strict=True
+                )
+            ]
 
         def _safe(self, context, values, plausible, last) -> list[float]:
             stand_in = [0.0] * self._n
@@ -147,7 +186,7 @@ def PlausibleReading_(T):
 
         def _start(self, context, discrete_state) -> None:
             values = self.measured_port.Eval(context).tolist()
-            plausible = self._plausible(values)
+            plausible = self._plausible(values, context)
             state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
             last_bad = NEVER if all(plausible) else context.get_time()
             discrete_state.set_value(
@@ -162,7 +201,7 @@ def PlausibleReading_(T):
         def _update(self, context, discrete_state) -> None:
             values = self.measured_port.Eval(context).tolist()
             state = context.get_discrete_state(self._state).CopyToVector().tolist()
-            plausible = self._plausible(values)
+            plausible = self._plausible(values, context)
             _, last_bad = held_fault(
                 not all(plausible), context.get_time(), state[self._n], self.hold_time
             )
@@ -172,12 +211,14 @@ def PlausibleReading_(T):
         def _calc_reading(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
             last = context.get_discrete_state(self._state).CopyToVector().tolist()[: self._n]
-            output.SetFromVector(self._safe(context, values, self._plausible(values), last))
+            output.SetFromVector(
+                self._safe(context, values, self._plausible(values, context), last)
+            )
 
         def _calc_fault(self, context, output) -> None:
             values = self.measured_port.Eval(context).tolist()
             holds = context.get_discrete_state(self._state).GetAtIndex(self._n + 1) != 0.0
-            output.SetAtIndex(0, 1.0 if holds or not all(self._plausible(values)) else 0.0)
+            output.SetAtIndex(0, 1.0 if holds or not all(self._plausible(values, context)) else 0.0)
 
     return Impl
 

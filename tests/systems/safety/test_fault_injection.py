@@ -127,6 +127,35 @@ def test_chapter_5_loop_survives_each_fault(ch5_setup, signal, value):
     assert np.max(np.linalg.norm(log.velocity, axis=1)) < 0.5
 
 
+@pytest.mark.parametrize(
+    "signal, value, duration",
+    [
+        ("end_effector_position", 0.0, 0.1),  # stuck at (0, 0) for 100 ms: inside every range
+        ("end_effector_velocity", 0.5, 0.05),  # 0.5 m/s in each axis: plausible, but wrong
+    ],
+)
+def test_a_plausible_but_wrong_reading_is_found_by_the_plants_own_joints(
+    ch5_setup, signal, value, duration
+):
+    """Before the consistency check, the stuck position went unseen: the robot sped from
+    0.07 to 0.55 m/s, the loop lost 0.11 J of passivity and the result said faults: 0. Now
+    the reading is judged against p(q) and J q̇: a fault for as long as it lasts (and the
+    hold after), with no potential force and a frozen tank meanwhile."""
+    config, model = ch5_setup
+    config = replace(config, faults=(SignalFault(signal, START, duration, value),))
+    trial = ch5.TrialConfig(name="stuck", start=(-0.09, 0.01), environment_damping=5.0)
+    log = ch5.simulate_assistance(config, trial, model, np.random.default_rng(0), duration=0.8)
+    t = log.times
+    during = (t >= START + 2e-3) & (t < START + duration)
+    assert log.faults > 0
+    (event,) = [e for e in log.outcome["fault_events"] if e["signal"] == signal]
+    assert event["start_s"] == pytest.approx(START, abs=2e-3)
+    assert np.all(log.series["potential_force"][during] == 0.0)
+    assert np.ptp(log.series["tank"][during, 0]) == 0.0
+    assert np.max(np.linalg.norm(log.velocity, axis=1)) < 0.2
+    assert log.series["energy"][:, 2].min() > -1e-4  # no energy made over the whole trial
+
+
 def test_chapter_5_rejects_a_fault_of_a_signal_its_controllers_do_not_read(ch5_setup):
     config, _ = ch5_setup
     with pytest.raises(ValueError, match="patient_force"):

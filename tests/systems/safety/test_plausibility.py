@@ -119,3 +119,34 @@ def test_within_a_step_the_fault_does_not_depend_on_time():
         context.SetTime(t)
         within.append(guard.fault_port.Eval(context)[0])
     assert within == [0.0, 0.0, 0.0]
+
+
+CONSISTENCY = (0.005, 0.005, 0.1, 0.1)  # m, m, m/s, m/s: SafetyLimits' defaults
+
+
+def test_a_reading_the_joints_contradict_is_a_fault_even_inside_its_bounds():
+    """A position stuck at (0, 0) while the joints put the robot at (0.05, 0.02), and a
+    velocity 0.3 m/s off J q̇: both inside their ranges, both faults by consistency. The
+    position holds its last plausible value (here the start's), the velocity takes J q̇."""
+    guard = PlausibleReading(BOUNDS, fallback=True, consistency=CONSISTENCY)
+    joints = [0.05, 0.02, 0.3, -0.1]
+    reading, fault = reading_after(guard, [0.0, 0.0, 0.3, -0.1], joints)
+    assert fault == 1.0
+    np.testing.assert_array_equal(reading[2:], [0.3, -0.1])
+    reading, fault = reading_after(guard, [0.05, 0.02, 0.6, -0.1], joints)
+    assert fault == 1.0 and reading[2] == 0.3  # J q̇ stands in
+    within = [0.053, 0.018, 0.35, -0.05]  # 3 mm and 0.07 m/s from the joints: the same robot
+    reading, fault = reading_after(guard, within, joints)
+    assert fault == 0.0
+    np.testing.assert_array_equal(reading, within)
+    unchecked = PlausibleReading(BOUNDS, fallback=True)  # without consistency: not seen
+    assert reading_after(unchecked, [0.0, 0.0, 0.3, -0.1], joints)[1] == 0.0
+
+
+def test_consistency_needs_the_fallback_and_a_tolerance_per_component():
+    with pytest.raises(ValueError, match="consistency needs the fallback"):
+        PlausibleReading(BOUNDS, consistency=CONSISTENCY)
+    with pytest.raises(ValueError, match="consistency needs the fallback"):
+        PlausibleReading(BOUNDS, fallback=True, consistency=(0.01,))
+    with pytest.raises(ValueError, match="finite and > 0"):
+        PlausibleReading(BOUNDS, fallback=True, consistency=(0.0, 0.01, 0.1, 0.1))
