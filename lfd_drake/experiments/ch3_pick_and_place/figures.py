@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.patches import Rectangle
 
@@ -87,30 +88,26 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
             )
         names.append(save(fig, out_dir / "fig3_9_therapist_force.png"))
 
-    fig, axes = figure(2)
-    for ax, ordering in zip(axes[0], ("T<N", "N<T"), strict=True):
-        # The thesis's point is a few millimetres at B (S = 1 T<N stops short of it): the
-        # inset shows B at ten times the scale.
-        zoom = ax.inset_axes([0.52, 0.04, 0.45, 0.45])
-        for where in (ax, zoom):
-            _boxes(where, config)
-            where.plot(*mean.T, color="black", ls="--", lw=1, label="GMR mean")
+    # The thesis's point is a few millimetres at B (S = 1 T<N stops short of it): the lower
+    # row shows B close up.
+    fig, axes = plt.subplots(2, 2, figsize=(10.0, 7.5), gridspec_kw={"height_ratios": [1, 1.4]})
+    for column, ordering in enumerate(("T<N", "N<T")):
+        for ax in axes[:, column]:
+            _boxes(ax, config)
+            ax.plot(*mean.T, color="black", ls="--", lw=1, label="GMR mean")
             for log in kind("assisted"):
                 if log.name.startswith(f"assisted {ordering}"):
-                    where.plot(
-                        *log.series["slave"].T, lw=1, label=log.name.removeprefix("assisted ")
-                    )
-        half = 2.5 * config.game.box_half_size
-        zoom.set(
+                    ax.plot(*log.series["slave"].T, lw=1, label=log.name.removeprefix("assisted "))
+        full, near = axes[:, column]
+        full.legend(fontsize=8, loc="upper left")
+        full.set_title(f"Assistance, {ordering} (Table 3.1)")
+        half = 1.6 * config.game.box_half_size
+        near.set(
             xlim=(config.game.box_b[0] - half, config.game.box_b[0] + half),
             ylim=(config.game.box_b[1] - half, config.game.box_b[1] + half),
-            xlabel="",
-            ylabel="",
+            title=f"{ordering}: at box B",
         )
-        zoom.tick_params(labelsize=6)
-        ax.indicate_inset_zoom(zoom, edgecolor="0.4")
-        ax.legend(fontsize=8, loc="upper left")
-        ax.set_title(f"Assistance, {ordering} (Table 3.1; inset: B)")
+        full.indicate_inset_zoom(near, edgecolor="0.4")
     names.append(save(fig, out_dir / "fig3_10_assisted.png"))
 
     chosen = next((log for log in kind("assisted") if log.name == "assisted T<N S=2"), None)
