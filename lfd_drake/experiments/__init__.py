@@ -13,6 +13,7 @@ from pathlib import Path
 from lfd_drake.experiments.bounds import check_bounds
 from lfd_drake.experiments.model_task import ModelTaskWarning, fit_to_model
 from lfd_drake.experiments.protocol import Experiment, ExperimentBase
+from lfd_drake.experiments.reach_check import check_reach
 from lfd_drake.experiments.registry import EXPERIMENTS, experiment_for, register
 from lfd_drake.io.config_file import ConfigError, from_mapping, load_yaml
 from lfd_drake.station.resources import DIAGRAMS
@@ -35,6 +36,7 @@ def load_experiment(path: str | Path, seed: int | None = None, model: str | Path
     if seed is not None:
         config = replace(config, seed=seed)
     if model is None:
+        check_reach(config, experiment.reached_positions(config), f"{path}: ")
         return config, experiment.run_and_write
     from lfd_drake.experiments.common import check_model
     from lfd_drake.io.model_file import load_model
@@ -46,6 +48,7 @@ def load_experiment(path: str | Path, seed: int | None = None, model: str | Path
         check_bounds(config)
     except ValueError as error:
         raise ConfigError(f"{path} with {model}: {error}") from None
+    check_reach(config, experiment.reached_positions(config), f"{path} with {model}: ")
     return config, partial(experiment.run_and_write, model=learned)
 
 

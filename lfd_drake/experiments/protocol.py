@@ -41,6 +41,10 @@ class Experiment(Protocol):
     def fit_to_task(self, config, task, placement) -> tuple[Any, list[str]]:
         """``config`` moved onto a model's ``task``, and what was moved, in words."""
 
+    def reached_positions(self, config) -> dict:
+        """Every position of the file the robot's end effector must reach, by dotted key
+        (checked against the robot's reach when the file is loaded)."""
+
     def findings(self, name: str) -> tuple[tuple, dict]:
         """Experiment ``name``'s findings (``Finding``) and what they gave over seeds."""
 
@@ -62,6 +66,9 @@ class ExperimentBase:
 
     def fit_to_task(self, config, task, placement):
         return config, []
+
+    def reached_positions(self, config) -> dict:
+        return {}
 
     def findings(self, name: str) -> tuple[tuple, dict]:
         return (), {}
@@ -143,6 +150,10 @@ class ExperimentFolder(ExperimentBase):
 
     def fit_to_task(self, config, task, placement):
         return self._part("model_task").fit_to_task(config, task, placement)
+
+    def reached_positions(self, config) -> dict:
+        part = self._part("model_task")
+        return part.reached_positions(config) if hasattr(part, "reached_positions") else {}
 
     def findings(self, name: str) -> tuple[tuple, dict]:
         part = self._part("findings")

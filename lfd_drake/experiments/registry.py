@@ -48,6 +48,7 @@ REQUIRED = (  # the members of Experiment
     "stability_loops",
     "file_task",
     "fit_to_task",
+    "reached_positions",
     "findings",
     "report_sections",
     "trial_outcome",

@@ -208,6 +208,11 @@ EXPERIMENT_VALUES = [
     ("ch3_pick_and_place", "table_3_1.scales", [0.0], "table_3_1.scales must be > 0"),
     ("ch3_pick_and_place", "game.box_half_size", 0.0, "game.box_half_size: 0 is outside"),
     ("ch3_pick_and_place", "transparency.wall_stiffness", -5.0, "wall_stiffness: -5 is"),
+    # Positions the robot cannot reach, refused when the file is read, naming the key (before,
+    # 10 s into the run: "position [np.float64(-0.1), np.float64(1.0)] is outside ...").
+    ("ch5_exp1_reaching", "trials.1.start", [-0.1, 1.0], "trials[1].start: (-0.1, 1) m is"),
+    ("ch5_exp1_reaching", "path_waypoints.0", [0.9, 0.0], "path_waypoints[0]: (0.9, 0) m"),
+    ("ch4_tnvic_gaps", "game.goal", [0.0, -1.5], "game.goal: (0, -1.5) m is outside the reach"),
 ]
 
 # (name, YAML text or bytes, what the message must say)

@@ -14,6 +14,15 @@ def file_task(config) -> tuple[np.ndarray, np.ndarray]:
     return np.asarray(config.game.start, dtype=float), np.asarray(config.game.goal, dtype=float)
 
 
+def reached_positions(config) -> dict[str, tuple[float, ...]]:
+    """Every position of the file the end effector must reach, by dotted key: the game's
+    start, goal and path waypoints."""
+    game = config.game
+    positions = {"game.start": game.start, "game.goal": game.goal}
+    positions |= {f"game.path_waypoints[{i}]": p for i, p in enumerate(game.path_waypoints)}
+    return positions
+
+
 def fit_to_task(config, task, placement: Placement):
     """``config`` moved onto ``task``; returns it and what was moved, in words."""
     game, patient = config.game, config.patient

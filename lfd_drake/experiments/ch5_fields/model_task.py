@@ -14,6 +14,14 @@ def file_task(config) -> tuple[np.ndarray, np.ndarray]:
     return config.start, config.goal
 
 
+def reached_positions(config) -> dict[str, tuple[float, ...]]:
+    """Every position of the file the end effector must reach, by dotted key: the path's
+    waypoints (A to B) and each trial's release point."""
+    positions = {f"path_waypoints[{i}]": p for i, p in enumerate(config.path_waypoints)}
+    positions |= {f"trials[{i}].start": t.start for i, t in enumerate(config.trials)}
+    return positions
+
+
 def fit_to_task(config, task, placement: Placement):
     """``config`` moved onto ``task``; returns it and what was moved, in words."""
     path = Polyline(task.path)
