@@ -116,3 +116,13 @@ def test_the_quick_start_runs_as_written(tmp_path):
     assert [t["name"] for t in result["trials"]] == ["release_A"]
     assert result["trials"][0]["reached_goal"]
     assert (tmp_path / "results" / "mine" / "index.html").is_file()
+
+
+def test_every_link_of_the_readme_and_the_docs_leads_to_a_file():
+    broken = []
+    for page in [README, *sorted(DOCS.glob("*.md"))]:
+        for link in re.findall(r"\]\(([^)#]+)(?:#[^)]*)?\)", page.read_text()):
+            if not link.startswith(("http://", "https://")) and not (page.parent / link).exists():
+                broken.append(f"{page.name}: {link}")
+    assert broken == []
+    assert len(re.findall(r"\]\(docs/", README.read_text())) >= 10  # the README links them all
