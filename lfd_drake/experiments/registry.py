@@ -38,20 +38,11 @@ def experiment_for(name, where="experiment") -> Experiment:
     return experiment
 
 
-REQUIRED = (  # the members of Experiment
-    "Config",
-    "model_kind",
-    "patient_forces_refusal",
-    "criteria_words",
-    "run",
-    "run_and_write",
-    "stability_loops",
-    "file_task",
-    "fit_to_task",
-    "reached_positions",
-    "findings",
-    "report_sections",
-    "trial_outcome",
+# The members of the Experiment protocol, in the order it declares them (its attributes, then
+# its methods and properties): what experiment_for checks, read off the protocol itself.
+REQUIRED = (
+    *Experiment.__annotations__,
+    *(name for name in vars(Experiment) if not name.startswith("_")),
 )
 
 

@@ -142,6 +142,6 @@ def test_a_package_whose_experiment_lacks_parts_is_refused_naming_them(tmp_path,
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.setitem(EXPERIMENTS, "half", "half_experiment")
     with pytest.raises(
-        TypeError, match="lacks Config, patient_forces_refusal, criteria_words, run,"
+        TypeError, match="lacks patient_forces_refusal, criteria_words, Config, run,"
     ):
         experiment_for("half")
