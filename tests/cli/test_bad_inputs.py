@@ -611,4 +611,7 @@ def test_the_corpus_holds_over_a_hundred_bad_inputs():
         "paths and options": CLI_COUNT + 1,
     }
     print(json.dumps(counts))
-    assert sum(counts.values()) >= 100
+    assert sum(counts.values()) >= 150
+    # docs/own_data.md states the corpus's size: it must be this one
+    stated = (Path(__file__).resolve().parents[2] / "docs" / "own_data.md").read_text()
+    assert f"a corpus of {sum(counts.values())} such inputs" in stated
