@@ -15,10 +15,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from lfd_drake.experiments import DIAGRAMS, load_experiment
 from lfd_drake.experiments.ch5_fields import run as ch5
-from lfd_drake.learning.learned_models import TimedDemonstration, learn_field_model
-from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.systems.safety.fault_injection import SignalFault
 
 START = 0.3  # s into a 0.8 s trial from (−0.09, 0.01)
@@ -35,17 +32,6 @@ TOLERANCE = 1e-4  # J, as the experiments' passivity criterion
 pytestmark = pytest.mark.slow
 
 
-@pytest.fixture(scope="module")
-def setup(reach):
-    config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
-    demonstration = reach()
-    times = np.linspace(0.0, 4.0, len(demonstration.positions))
-    model = learn_field_model(
-        [TimedDemonstration(times, demonstration)], PotentialFieldParameters(samples=60), 0.03
-    )
-    return config, model
-
-
 def test_the_corpus_holds_fifty_cases():
     assert len(CASES) >= 50
 
@@ -53,8 +39,8 @@ def test_the_corpus_holds_fifty_cases():
 @pytest.mark.parametrize(
     "signal, value, duration", CASES, ids=[f"{s[13:]}={v:g}x{1e3 * d:g}ms" for s, v, d in CASES]
 )
-def test_every_fault_is_detected_or_harmless(setup, signal, value, duration):
-    config, model = setup
+def test_every_fault_is_detected_or_harmless(ch5_setup, signal, value, duration):
+    config, model = ch5_setup
     config = replace(config, faults=(SignalFault(signal, START, duration, value),))
     trial = ch5.TrialConfig(name="faulted", start=(-0.09, 0.01), environment_damping=5.0)
     log = ch5.simulate_assistance(config, trial, model, np.random.default_rng(0), duration=0.8)

@@ -13,8 +13,6 @@ from lfd_drake.experiments import DIAGRAMS, load_experiment
 from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
 from lfd_drake.experiments.ch5_fields import run as ch5
 from lfd_drake.learning import TnvicParameters
-from lfd_drake.learning.learned_models import TimedDemonstration, learn_field_model
-from lfd_drake.learning.potential_field import PotentialFieldParameters
 from lfd_drake.systems.controllers.tangential_normal_impedance import (
     ImpedanceParameters,
     TangentialNormalImpedance,
@@ -81,17 +79,6 @@ def test_bad_faults_are_rejected(kwargs, message):
     fields = {"signal": "patient_force", "start": 0.0, "duration": 0.1, "value": 0.0} | kwargs
     with pytest.raises(ValueError, match=message):
         SignalFault(**fields)
-
-
-@pytest.fixture(scope="module")
-def ch5_setup(reach):
-    config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
-    demonstration = reach()
-    times = np.linspace(0.0, 4.0, len(demonstration.positions))
-    model = learn_field_model(
-        [TimedDemonstration(times, demonstration)], PotentialFieldParameters(samples=60), 0.03
-    )
-    return config, model
 
 
 def ch5_faulted(ch5_setup, signal, value):
