@@ -125,7 +125,7 @@ def independent_margin(rig, potential, data) -> tuple[float, int]:
     plant, kinematics = rig.plant, rig.end_effector.kinematics
     plant_context = plant.CreateDefaultContext()
     states, forces, tank = data["plant"], data["force"], data["tank"][:, 0]
-    end = int(round(booked_fraction(data) * len(states)))
+    end = first_fault(data)
     work, margins, initial = 0.0, [0.0], None
     for k in range(end):
         position, jacobian, _ = kinematics.evaluate(plant_context, states[k])
@@ -178,11 +178,16 @@ def field_case(fields, seed: int, time_step: float, duration: float = DURATION) 
     )
 
 
-def booked_fraction(data) -> float:
-    """The fraction of a case's logged steps that its independent booking covers: those
-    before the first step with a reading out of its bounds."""
+def first_fault(data) -> int:
+    """The first logged step with a reading out of its bounds (the number of steps when
+    none): where a case's independent booking ends."""
     faulted = np.flatnonzero(data["fault"][:, 0] > 0.0)
-    return float(faulted[0] / len(data["fault"])) if len(faulted) else 1.0
+    return int(faulted[0]) if len(faulted) else len(data["fault"])
+
+
+def booked_fraction(data) -> float:
+    """The fraction of a case's logged steps that its independent booking covers."""
+    return first_fault(data) / len(data["fault"])
 
 
 def time_indexed_case(

@@ -198,24 +198,16 @@ def controller_of(label: str) -> str:
     return label.rsplit(" start ", 1)[0]
 
 
-def plt_colours(count: int) -> list:
-    """``count`` distinct colours (tab20 for up to 20, then a continuous map)."""
-    import matplotlib.pyplot as plt
-
-    cmap = plt.cm.tab20 if count <= 20 else plt.cm.turbo
-    return [cmap(i / max(count - 1, 1)) if count > 20 else cmap(i) for i in range(count)]
-
-
 def write_figure(runs: list[StorageRun], path) -> str:
     """V/V(0) of every run against time, one line per run, one colour and legend entry per
     controller; returns the file name."""
-    from lfd_drake.reporting.plotting import figure, save
+    from lfd_drake.reporting.plotting import distinct_colours, figure, save
 
     fig, axes = figure(1, 7.0, 4.5)
     ax = axes[0, 0]
     # One colour and one legend entry per controller, its seeded starts drawn alike.
     controllers = list(dict.fromkeys(controller_of(run.label) for run in runs))
-    colours = dict(zip(controllers, plt_colours(len(controllers)), strict=True))
+    colours = dict(zip(controllers, distinct_colours(len(controllers)), strict=True))
     named = set()
     for run in runs:
         controller = controller_of(run.label)

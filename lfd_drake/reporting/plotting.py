@@ -87,6 +87,13 @@ def draw_fields(ax, field_model, margin: float = 0.05) -> None:
     ax.set(xlabel="x₁ (m)", ylabel="x₂ (m)")
 
 
+def distinct_colours(count: int) -> list:
+    """``count`` colours told apart easily (tab20's, then a continuous map beyond 20)."""
+    if count <= 20:
+        return [plt.cm.tab20(i) for i in range(count)]
+    return list(plt.cm.turbo(np.linspace(0.0, 1.0, count)))
+
+
 def trial_colours(count: int) -> list:
     """One colour per trial, none of them the demonstration's black nor the field's blues."""
     return list(plt.cm.autumn(np.linspace(0.0, 0.85, max(count, 1))))[:count]
