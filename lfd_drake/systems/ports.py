@@ -3,7 +3,51 @@
 from __future__ import annotations
 
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import Demultiplexer
+from pydrake.systems.primitives import Selector, SelectorParams, ZeroOrderHold
+
+
+def selector(inputs, outputs) -> Selector:
+    """Drake's ``Selector`` (C++) with input ports of the sizes ``inputs`` and output ports
+    made of ``outputs``: for each, a list of (input port, offset) elements. Unlike
+    ``Demultiplexer`` and ``Multiplexer``, whose outputs Drake declares on all sources (time
+    and continuous state among them), its outputs depend on its inputs alone: a Python system
+    downstream is not evaluated again at each integrator stage."""
+    params = SelectorParams()
+    ports = []
+    for i, size in enumerate(inputs):
+        port = SelectorParams.InputPortParams()
+        port.name, port.size = f"u{i}", size
+        ports.append(port)
+    params.inputs = ports
+    made = []
+    for k, elements in enumerate(outputs):
+        port = SelectorParams.OutputPortParams()
+        port.name = f"y{k}"
+        chosen = []
+        for index, offset in elements:
+            selection = SelectorParams.OutputSelection()
+            selection.input_port_index, selection.input_offset = index, offset
+            chosen.append(selection)
+        port.selections = chosen
+        made.append(port)
+    params.outputs = made
+    return Selector(params)
+
+
+def split(sizes) -> Selector:
+    """One input of ``sum(sizes)`` split into consecutive outputs of ``sizes`` (a
+    ``Demultiplexer`` whose outputs depend on its input alone: :func:`selector`)."""
+    outputs, offset = [], 0
+    for size in sizes:
+        outputs.append([(0, offset + i) for i in range(size)])
+        offset += size
+    return selector([sum(sizes)], outputs)
+
+
+def concatenate(sizes) -> Selector:
+    """Inputs of ``sizes`` stacked into one output (a ``Multiplexer`` whose output depends on
+    its inputs alone: :func:`selector`)."""
+    return selector(sizes, [[(k, i) for k, size in enumerate(sizes) for i in range(size)]])
 
 
 def declare_state_slice_output(system, name: str, state_index, indices: slice):
@@ -50,46 +94,93 @@ class StateGroups:
         context.SetDiscreteState(self.index, flat)
 
 
+class OutputGroups:
+    """A system's outputs as consecutive named parts of one vector output port ``outputs``,
+    computed by one Python call per step however many parts are read (``calc(context)``
+    returns the flat list in the parts' order); :class:`StateOutputs` splits them in C++.
+
+    With ``held`` (a part's name) the system keeps a state without a Python update: that part
+    is the state for the next step, which Drake's ``ZeroOrderHold`` samples every ``period``
+    and feeds back into the input ``held`` (all zeros before the first sample, which the
+    system must read as "not started")."""
+
+    def __init__(
+        self, system, layout, calc, prerequisites, outputs, held=None, period=None
+    ) -> None:
+        self.layout, self.outputs, self.held, self.period = (
+            tuple(layout),
+            tuple(outputs),
+            held,
+            period,
+        )
+        sizes = dict(self.layout)
+        self.held_port = None
+        needs = set(prerequisites)
+        if held is not None:
+            if not (period and period > 0.0):
+                raise ValueError(f"a held part needs a period > 0 s, got {period!r}")
+            self.held_port = system.DeclareVectorInputPort("held", sizes[held])
+            needs.add(self.held_port.ticket())
+        self.port = system.DeclareVectorOutputPort(
+            "outputs",
+            sum(sizes.values()),
+            lambda context, output: output.SetFromVector(calc(context)),
+            prerequisites_of_calc=needs,
+        )
+
+
 class StateOutputs(Diagram):
-    """``law`` (a LeafSystem whose state is a :class:`StateGroups` at ``law._state``) with
-    its inputs exported by name and each named output part of its state an output of this
-    Diagram, split off ``state`` by Drake's ``Demultiplexer``: reading them costs no Python
-    call. ``parts`` adds outputs that are sub-slices of one part: (name, part, slice).
+    """``law`` (a LeafSystem whose named parts are at ``law._state``: a :class:`StateGroups`,
+    its state, or an :class:`OutputGroups`, one computed output) with its inputs exported by
+    name (but the ``held`` input and those named in ``internal``, which :meth:`_wire`
+    connects) and each named output part an output of this Diagram, split off in C++ by
+    a C++ :func:`split`: reading them costs no Python call. ``parts`` adds outputs that
+    are sub-slices of one part: (name, part, slice).
 
     Every port is also an attribute ``<name>_port``. The law's methods take the law's
     Context: :meth:`law_context` finds it in this Diagram's Context (what
     ``GetMyMutableContextFromRoot`` gives for this system)."""
 
-    def __init__(self, law, parts=()) -> None:
+    def __init__(self, law, parts=(), internal=()) -> None:
         super().__init__()
         groups = law._state
         builder = DiagramBuilder()
         builder.AddNamedSystem("law", law)
+        held_port = getattr(groups, "held_port", None)
         for i in range(law.num_input_ports()):
             port = law.get_input_port(i)
-            builder.ExportInput(port, port.get_name())
-        split = builder.AddNamedSystem(
-            "state_parts", Demultiplexer([size for _, size in groups.layout])
-        )
-        builder.Connect(groups.port, split.get_input_port())
+            if port.get_name() not in internal and port is not held_port:
+                builder.ExportInput(port, port.get_name())
+        parts_of = builder.AddNamedSystem("state_parts", split([size for _, size in groups.layout]))
+        builder.Connect(groups.port, parts_of.get_input_port())
+        named = {name: parts_of.get_output_port(i) for i, (name, _) in enumerate(groups.layout)}
+        if held_port is not None:
+            hold = builder.AddNamedSystem("held", ZeroOrderHold(groups.period, held_port.size()))
+            builder.Connect(named[groups.held], hold.get_input_port())
+            builder.Connect(hold.get_output_port(), held_port)
         exported = {}
-        for i, (name, _) in enumerate(groups.layout):
+        for name, _ in groups.layout:
             if name in groups.outputs:
-                exported[name] = split.get_output_port(i)
+                exported[name] = named[name]
                 builder.ExportOutput(exported[name], name)
         for name, part, indices in parts:
             size = exported[part].size()
             pieces = [len(range(*indices.indices(size)))]
             pieces += [size - pieces[0]] if pieces[0] < size else []
-            piece = builder.AddNamedSystem(f"{name}_part", Demultiplexer(pieces))
+            piece = builder.AddNamedSystem(f"{name}_part", split(pieces))
             builder.Connect(exported[part], piece.get_input_port())
             builder.ExportOutput(piece.get_output_port(0), name)
+        self._wire(builder, law, named)
         builder.BuildInto(self)
         self.law = law
         for port in [self.get_input_port(i) for i in range(self.num_input_ports())] + [
             self.get_output_port(i) for i in range(self.num_output_ports())
         ]:
             setattr(self, f"{port.get_name()}_port", port)
+
+    def _wire(self, builder, law, parts) -> None:
+        """Add and connect further systems before the Diagram is built (``parts``: each named
+        part's output port); none by default."""
 
     def law_context(self, context):
         """The law's Context inside ``context`` (this Diagram's)."""

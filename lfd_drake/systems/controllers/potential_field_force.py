@@ -18,6 +18,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters
+from lfd_drake.systems.ports import OutputGroups, StateOutputs
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
 from lfd_drake.systems.templates import float_system
 
@@ -25,11 +26,11 @@ from lfd_drake.systems.templates import float_system
 @TemplateSystem.define("PotentialFieldForce_", T_list=SCALARS, scope=sys.modules[__name__])
 def PotentialFieldForce_(T):
     class Impl(LeafSystem_[T]):
-        """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); outputs
-        ``force`` F_pot (n), ``potential`` U(x) (1), ``fault`` (1), ``potential_and_force``
-        [U; −∇U] before the limit and fault (1 + n), ``potential_at`` [x; U(x)] (n + 1) and
-        ``field`` (abstract: the field in use, a Context parameter), the last two for the
-        passivity monitor.
+        """Inputs ``end_effector_state`` [x; ẋ] (2n) and ``sensor_fault`` (1); one output
+        ``outputs`` whose parts are ``force`` F_pot (n), ``potential`` U(x) (1), ``fault``
+        (1), ``potential_and_force`` [U; −∇U] before the limit and fault (1 + n) and
+        ``potential_at`` [x; U(x)] (n + 1), and the output ``field`` (abstract: the field in
+        use, a Context parameter), the last two for the passivity monitor.
 
         ``field`` is anything with ``potential_and_force(x)`` and ``dimension`` (a learned
         :class:`~lfd_drake.learning.potential_field.PotentialField` or its bounded form).
@@ -46,40 +47,24 @@ def PotentialFieldForce_(T):
             self._n = n
             self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
             self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
-            state_only = {self.end_effector_state_port.ticket(), self.all_parameters_ticket()}
-            # [U, F_pot (n)], a function of the position alone: computed once per step.
-            self._value_port = self.DeclareVectorOutputPort(
-                "potential_and_force", 1 + n, self._calc_value, prerequisites_of_calc=state_only
-            )
-            inputs = {self._value_port.cache_entry().ticket(), self.sensor_fault_port.ticket()}
-            self.force_port = self.DeclareVectorOutputPort(
-                "force", n, self._calc_force, prerequisites_of_calc=inputs
-            )
-            self.potential_port = self.DeclareVectorOutputPort(
-                "potential",
-                1,
-                lambda context, output: output.SetAtIndex(0, self._value_port.Eval(context)[0]),
-                prerequisites_of_calc={self._value_port.cache_entry().ticket()},
-            )
-            self.fault_port = self.DeclareVectorOutputPort(
-                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
-            )
-            # [x; U(x)] at the position it was evaluated at, for a monitor to reuse.
-            self.potential_at_port = self.DeclareVectorOutputPort(
-                "potential_at",
-                n + 1,
-                lambda context, output: output.SetFromVector(
-                    np.concatenate(
-                        [
-                            self.end_effector_state_port.Eval(context)[:n],
-                            self._value_port.Eval(context)[:1],
-                        ]
-                    )
+            # One Python call per step computes every output (split in C++ by the Diagram).
+            n1 = 1 + n
+            self._state = OutputGroups(
+                self,
+                (
+                    ("force", n),
+                    ("potential", 1),
+                    ("fault", 1),
+                    ("potential_and_force", n1),
+                    ("potential_at", n1),
                 ),
-                prerequisites_of_calc={
+                self._calc_outputs,
+                {
                     self.end_effector_state_port.ticket(),
-                    self._value_port.cache_entry().ticket(),
+                    self.sensor_fault_port.ticket(),
+                    self.all_parameters_ticket(),
                 },
+                ("force", "potential", "fault", "potential_and_force", "potential_at"),
             )
             self.field_port = self.DeclareAbstractOutputPort(  # the field in use, for monitors
                 "field",
@@ -112,28 +97,53 @@ def PotentialFieldForce_(T):
                 field = current.reshaped(field)
             self._field.set(context, field)
 
-        def _calc_value(self, context, output) -> None:
-            x = self.end_effector_state_port.Eval(context)[: self._n]
+        def _calc_outputs(self, context) -> list:
+            """[F_pot, U, fault, U, −∇U, x, U]: the force is zero while faulted (5.7)."""
+            n = self._n
+            x = self.end_effector_state_port.Eval(context)[:n]
             if not is_finite(x):
-                output.SetFromVector(np.zeros(1 + self._n))
-                return
+                return [0.0] * (n + 1) + [1.0] + [0.0] * (n + 1) + x.tolist() + [0.0]
             potential, force = self._field.get(context).potential_and_force(x)
-            output.SetFromVector(np.concatenate([[potential], force]))
-
-        def _faulted(self, context) -> bool:
-            x = self.end_effector_state_port.Eval(context)[: self._n]
-            return self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(x)
-
-        def _calc_force(self, context, output) -> None:
-            if self._faulted(context):
-                output.SetFromVector(np.zeros(self._n))
-                return
-            output.SetFromVector(self.limit.clamp(self._value_port.Eval(context)[1:]))
-
-        def _calc_fault(self, context, output) -> None:
-            output.SetAtIndex(0, 1.0 if self._faulted(context) else 0.0)
+            force = list(force)
+            faulted = self.sensor_fault_port.Eval(context)[0] != 0.0
+            applied = [0.0] * n if faulted else list(self.limit.clamp(np.array(force)))
+            return [
+                *applied,
+                potential,
+                1.0 if faulted else 0.0,
+                potential,
+                *force,
+                *x.tolist(),
+                potential,
+            ]
 
     return Impl
 
 
-PotentialFieldForce = float_system(PotentialFieldForce_)
+PotentialFieldForceLaw = float_system(PotentialFieldForce_)
+
+
+class PotentialFieldForce(StateOutputs):
+    """The potential-field force as a system to wire: :class:`PotentialFieldForce_` with its
+    inputs ``end_effector_state`` and ``sensor_fault``, its outputs ``force``, ``potential``,
+    ``fault``, ``potential_and_force`` and ``potential_at`` split in C++ off one Python
+    output, and ``field``."""
+
+    def __init__(self, field, limit: ForceLimit = ForceLimit()) -> None:
+        super().__init__(PotentialFieldForceLaw(field, limit))
+        self.limit = limit
+
+    def _wire(self, builder, law, parts) -> None:
+        builder.ExportOutput(law.field_port, "field")
+
+    @property
+    def field(self):
+        """The default field (each Context holds its own: :meth:`get_field`)."""
+        return self.law.field
+
+    def get_field(self, context):
+        return self.law.get_field(self.GetSubsystemContext(self.law, context))
+
+    def set_field(self, context, field) -> None:
+        """The law's :meth:`~PotentialFieldForce_.set_field`, in this system's ``context``."""
+        self.law.set_field(self.law_context(context), field)

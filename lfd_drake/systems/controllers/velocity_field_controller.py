@@ -28,14 +28,17 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import BasicVector_, LeafSystem_, ValueProducer
+from pydrake.symbolic import Expression, MakeVectorVariable, Variable, if_then_else, logical_and
+from pydrake.systems.framework import LeafSystem_
+from pydrake.systems.primitives import Integrator, ZeroOrderHold
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
-from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
+from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
+from lfd_drake.systems.ports import OutputGroups, StateOutputs, concatenate, split
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
+from lfd_drake.systems.task_space import expression_system
 from lfd_drake.systems.templates import float_system
 
 
@@ -102,11 +105,11 @@ def tank_gains(level: float, z: float, p: TankParameters) -> tuple[float, float,
 def VelocityFieldController_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """Inputs ``end_effector_state`` [x; ẋ] (2n, measured), ``sensor_fault`` (1),
-        ``potential`` U(x) (1) and ``potential_force`` F_pot (n, as delivered); continuous state
-        S (the tank).
+        ``potential`` U(x) (1), ``potential_force`` F_pot (n, as delivered) and ``tank_level``
+        S (1, the Diagram's Integrator: the tank).
 
-        Outputs ``force`` F_vel (n), ``tank_level`` S (1), ``tank_flows`` [harvested, spent] (2,
-        W, over the last step), ``desired_velocity`` ẋ_d (n) and ``fault`` (1). F_vel is scaled
+        One output ``outputs`` whose parts are ``force`` F_vel (n), ``desired_velocity`` ẋ_d
+        (n), ``fault`` (1) and ``step`` (this step's record, for the tank's flows). F_vel is scaled
         down so that |F_pot + F_vel| ≤ ``limit`` (the tank's flows use what was delivered). While
         ``sensor_fault`` is set or the state is not finite, F_vel = −c_N ẋ (damping kept, on the
         measured velocity's safe value), the tank is frozen and ``fault`` = 1.
@@ -133,70 +136,24 @@ def VelocityFieldController_(T):
             self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
             self.potential_port = self.DeclareVectorInputPort("potential", 1)
             self.potential_force_port = self.DeclareVectorInputPort("potential_force", n)
-            self._tank = self.DeclareContinuousState(
-                BasicVector_[T](scalar.as_vector(T, [parameters.initial_level]))
-            )
-            # The last step: x_k, F_D, F_γ, F_pot (n each), U_k, S_k, α_k, valid.
-            self._step = self.DeclareDiscreteState(4 * n + 4)
-            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._record_step)
-            # [F_vel, F_D, F_γ, ẋ_d] (4n) and [fault]: functions of the inputs and S, not of time;
-            # a private cache entry that the outputs read.
-            inputs = {
-                self.end_effector_state_port.ticket(),
-                self.sensor_fault_port.ticket(),
-                self.potential_force_port.ticket(),
-                self.xc_ticket(),
-                self.all_parameters_ticket(),
-            }
-            self._terms_cache = self.DeclareCacheEntry(
-                "F_vel, F_D, F_γ, ẋ_d and the fault",
-                ValueProducer(
-                    allocate=lambda: AbstractValue.Make(np.zeros(4 * n + 1)),
-                    calc=lambda context, value: value.set_value(self._calc_terms(context)),
-                ),
-                inputs,
-            )
-            terms = {self._terms_cache.ticket()}
-            self.force_port = self.DeclareVectorOutputPort(
-                "force",
-                n,
-                lambda c, o: o.SetFromVector(self._terms(c)[:n]),
-                prerequisites_of_calc=terms,
-            )
-            self.tank_level_port = self.DeclareStateOutputPort("tank_level", self._tank)  # C++
-            # (α·harvested, spent, Ṡ) over the current step: not of time nor of S, so one
-            # evaluation serves every integrator stage, the derivative and the output.
-            self._flows_cache = self.DeclareCacheEntry(
-                "the tank's flows over the step",
-                ValueProducer(
-                    allocate=lambda: AbstractValue.Make((0.0, 0.0, 0.0)),
-                    calc=lambda context, value: value.set_value(self._flows(context)),
-                ),
+            # S, the Diagram's C++ Integrator's state (the tank is continuous state).
+            self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
+            # [F_vel, ẋ_d, fault] and this step's record, functions of the inputs (S among
+            # them) and not of time: one Python call per step. The record, held in C++ over
+            # the step, gives the tank's flows (see :func:`tank_flows`).
+            self._state = OutputGroups(
+                self,
+                (("force", n), ("desired_velocity", n), ("fault", 1), ("step", _record_size(n))),
+                self._calc_outputs,
                 {
-                    self.xd_ticket(),
                     self.end_effector_state_port.ticket(),
                     self.sensor_fault_port.ticket(),
                     self.potential_port.ticket(),
+                    self.potential_force_port.ticket(),
+                    self.tank_level_port.ticket(),
                     self.all_parameters_ticket(),
                 },
-            )
-            self.tank_flows_port = self.DeclareVectorOutputPort(
-                "tank_flows",
-                2,
-                lambda c, o: o.SetFromVector(self._flows_cache.Eval(c)[:2]),
-                prerequisites_of_calc={self._flows_cache.ticket()},
-            )
-            self.desired_velocity_port = self.DeclareVectorOutputPort(
-                "desired_velocity",
-                n,
-                lambda c, o: o.SetFromVector(self._terms(c)[3 * n : 4 * n]),
-                prerequisites_of_calc=terms,
-            )
-            self.fault_port = self.DeclareVectorOutputPort(
-                "fault",
-                1,
-                lambda c, o: o.SetAtIndex(0, self._terms(c)[4 * n]),
-                prerequisites_of_calc=terms,
+                ("force", "desired_velocity", "fault"),
             )
 
         def _construct_copy(self, other, converter=None):
@@ -215,15 +172,6 @@ def VelocityFieldController_(T):
                 )
             self._field.set(context, field)
 
-        def set_initial_level(self, context, level: float) -> None:
-            context.get_mutable_continuous_state_vector().SetAtIndex(0, level)
-
-        def _level(self, context) -> float:
-            return context.get_continuous_state_vector().GetAtIndex(0)
-
-        def _terms(self, context):
-            return self._terms_cache.Eval(context)
-
         def _calc_terms(self, context):
             n, p = self._n, self._tuned.get(context)
             state = self.end_effector_state_port.Eval(context)
@@ -234,7 +182,7 @@ def VelocityFieldController_(T):
                 damping *= self._budget_scale(damping, context)
                 return np.concatenate([damping, damping, np.zeros(2 * n), [1.0]])
             damped, tracking, desired = self._nominal(
-                state, self._level(context), p, self._field.get(context)
+                state, self.tank_level_port.Eval(context)[0], p, self._field.get(context)
             )
             scale = self._budget_scale(damped + tracking, context)
             damped, tracking = scale * damped, scale * tracking
@@ -269,58 +217,128 @@ def VelocityFieldController_(T):
             tracking = gamma * (p.normal_damping + extra)
             return np.array(damped), np.array([tracking * d for d in wanted]), desired
 
-        def _record_step(self, context, discrete_state) -> None:
-            """At each plant step: x_k and the forces delivered over the step, U_k, S_k, α(S_k)."""
+        def _calc_outputs(self, context) -> list:
+            """[F_vel, ẋ_d, fault] and the record of this step: x_k, the forces delivered over
+            it (F_D, F_γ, F_pot), U_k, S_k, α(S_k) (5.25), whether it books, and S̄ − S_k."""
             n, p = self._n, self._tuned.get(context)
-            terms = self._terms(context)
-            level = self._level(context)
-            alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)  # (5.25)
-            potential_force = self.potential_force_port.Eval(context)
+            terms = self._calc_terms(context)
+            level = self.tank_level_port.Eval(context)[0]
+            alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)
             record = np.concatenate(
                 [
                     self.end_effector_state_port.Eval(context)[:n],
                     terms[n : 3 * n],
-                    potential_force,
-                    [self.potential_port.Eval(context)[0], level, alpha, 1.0 - terms[4 * n]],
+                    self.potential_force_port.Eval(context),
+                    [
+                        self.potential_port.Eval(context)[0],
+                        level,
+                        alpha,
+                        1.0 - terms[4 * n],
+                        p.capacity - level,
+                    ],
                 ]
             )
             if not is_finite(record):
-                record = np.zeros(4 * n + 4)  # not valid: no flow over this step
-            discrete_state.set_value(self._step, record)
-
-        def _flows(self, context) -> tuple[float, float, float]:
-            """(α·harvested, spent, Ṡ) over the current plant step, in W (see the module note)."""
-            n, p = self._n, self._tuned.get(context)
-            record = context.get_discrete_state(self._step).CopyToVector().tolist()
-            x_k = record[:n]
-            dissipative, tracking = record[n : 2 * n], record[2 * n : 3 * n]
-            potential_force = record[3 * n : 4 * n]
-            u_k, level, alpha, valid = record[4 * n :]
-            state = self.end_effector_state_port.Eval(context)
-            if (
-                valid == 0.0
-                or self.sensor_fault_port.Eval(context)[0] != 0.0
-                or not is_finite(state)
-            ):
-                return 0.0, 0.0, 0.0
-            dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
-            e_d = -sum(map(operator.mul, dissipative, dx))
-            e_t = sum(map(operator.mul, tracking, dx))
-            e_p = (
-                self.potential_port.Eval(context)[0]
-                - u_k
-                + sum(map(operator.mul, potential_force, dx))
-            )
-            gain = max(e_d, 0.0) + max(-e_t, 0.0) + max(-e_p, 0.0)
-            cost = max(-e_d, 0.0) + max(e_t, 0.0) + max(e_p, 0.0)
-            change = min(max(alpha * gain - cost, -level), p.capacity - level)
-            h = self.period
-            return alpha * gain / h, cost / h, change / h
-
-        def DoCalcTimeDerivatives(self, context, derivatives) -> None:  # noqa: N802 (Drake's name)
-            derivatives.get_mutable_vector().SetAtIndex(0, self._flows_cache.Eval(context)[2])
+                record = np.zeros(_record_size(n))  # not valid: no flow over this step
+            return [*terms[:n], *terms[3 * n : 4 * n], terms[4 * n], *record]
 
     return Impl
 
 
-VelocityFieldController = float_system(VelocityFieldController_)
+VelocityFieldControllerLaw = float_system(VelocityFieldController_)
+
+
+def _record_size(n: int) -> int:
+    return 4 * n + 5
+
+
+def tank_flows(n: int, period: float):
+    """(inputs, outputs) of the tank's flows over a plant step as Drake expressions (see the
+    module note): inputs the record of step k (held over the step), the reading x_{k+1}, the
+    fault and U(x_{k+1}); outputs [α·harvested, spent, Ṡ] in W, zero when the step does not
+    book (a fault, a non-finite reading or record). Evaluated in C++."""
+    record = MakeVectorVariable(_record_size(n), "record")
+    reading, fault, potential = MakeVectorVariable(2 * n, "x"), Variable("fault"), Variable("U")
+    x_k, dissipative, tracking = record[:n], record[n : 2 * n], record[2 * n : 3 * n]
+    potential_force = record[3 * n : 4 * n]
+    u_k, level, alpha, valid, room = record[4 * n :]
+    dx = [a - b for a, b in zip(reading[:n], x_k, strict=True)]
+
+    def dot(a, b):
+        return sum((u * w for u, w in zip(a, b, strict=True)), Expression(0.0))
+
+    def positive(e):
+        return if_then_else(e > 0.0, e, 0.0)
+
+    e_d, e_t = -dot(dissipative, dx), dot(tracking, dx)
+    e_p = potential - u_k + dot(potential_force, dx)
+    gain = positive(e_d) + positive(-e_t) + positive(-e_p)
+    cost = positive(-e_d) + positive(e_t) + positive(e_p)
+    raw = alpha * gain - cost
+    change = if_then_else(raw < -level, -level, if_then_else(raw > room, room, raw))
+    books = logical_and(valid != 0.0, fault == 0.0, dot(reading, reading) < np.inf)
+    flows = [alpha * gain / period, cost / period, change / period]
+    inputs = np.concatenate([record, reading, [fault, potential]])
+    return inputs, [if_then_else(books, f, 0.0) for f in flows]
+
+
+class VelocityFieldController(TunedLaw, StateOutputs):
+    """The velocity-field controller as a system to wire: :class:`VelocityFieldController_`
+    with its inputs ``end_effector_state``, ``sensor_fault``, ``potential`` and
+    ``potential_force``, its outputs ``force``, ``desired_velocity`` and ``fault`` split in
+    C++ off one Python output, and the tank: its step record held by Drake's
+    ``ZeroOrderHold``, its flows (:func:`tank_flows`, output ``tank_flows`` [harvested,
+    spent]) and its level S (output ``tank_level``) by Drake's ``Integrator``, all in C++.
+    The rate is held over the step, so the level is exact whatever the integrator."""
+
+    def __init__(
+        self,
+        field: VelocityField,
+        parameters: TankParameters = TankParameters(),
+        limit: ForceLimit = ForceLimit(),
+        period: float = 1e-3,
+    ) -> None:
+        self._initial_level = parameters.initial_level
+        super().__init__(
+            VelocityFieldControllerLaw(field, parameters, limit, period), internal=("tank_level",)
+        )
+        self.field, self.limit, self.period = field, limit, period
+
+    def _wire(self, builder, law, parts) -> None:
+        n = law._n
+        record = builder.AddNamedSystem("step_record", ZeroOrderHold(law.period, _record_size(n)))
+        builder.Connect(parts["step"], record.get_input_port())
+        inputs, outputs = tank_flows(n, law.period)
+        together = builder.AddNamedSystem(
+            "flows_inputs", concatenate([_record_size(n), 2 * n, 1, 1])
+        )
+        builder.Connect(record.get_output_port(), together.get_input_port(0))
+        for i, name in ((1, "end_effector_state"), (2, "sensor_fault"), (3, "potential")):
+            builder.ConnectInput(name, together.get_input_port(i))
+        flows = builder.AddNamedSystem("tank_flows", expression_system(inputs, outputs))
+        builder.Connect(together.get_output_port(), flows.get_input_port())
+        split_flows = builder.AddNamedSystem("flows_parts", split([2, 1]))
+        builder.Connect(flows.get_output_port(), split_flows.get_input_port())
+        tank = builder.AddNamedSystem("tank", Integrator(1))
+        tank.set_default_integral_value([self._initial_level])
+        builder.Connect(split_flows.get_output_port(1), tank.get_input_port())
+        builder.Connect(tank.get_output_port(), law.tank_level_port)
+        builder.ExportOutput(tank.get_output_port(), "tank_level")
+        builder.ExportOutput(split_flows.get_output_port(0), "tank_flows")
+        self._tank = tank
+
+    def get_field(self, context) -> VelocityField:
+        return self.law.get_field(self.GetSubsystemContext(self.law, context))
+
+    def set_field(self, context, field: VelocityField) -> None:
+        """The law's :meth:`~VelocityFieldController_.set_field`, in this system's Context."""
+        self.law.set_field(self.law_context(context), field)
+
+    def tank_rate(self, context) -> float:
+        """Ṡ (W) over the current step in this system's ``context``: the Integrator's input."""
+        tank_context = self.GetSubsystemContext(self._tank, context)
+        return self._tank.get_input_port().Eval(tank_context)[0]
+
+    def set_initial_level(self, context, level: float) -> None:
+        """Start the tank at ``level`` (J) in this system's ``context``."""
+        self._tank.set_integral_value(self.GetMutableSubsystemContext(self._tank, context), [level])

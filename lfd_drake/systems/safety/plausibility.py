@@ -22,7 +22,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.safety.limits import NEVER, held_fault
+from lfd_drake.systems.ports import OutputGroups, StateOutputs
 from lfd_drake.systems.templates import float_system
 
 
@@ -62,19 +62,21 @@ class ReadingBounds:
         return cls((-sensor_range,) * dimension, (sensor_range,) * dimension, (True,) * dimension)
 
 
+NEVER_STEPS = 1e9  # steps since the last implausible reading, of a guard that has seen none
+
+
 @TemplateSystem.define("PlausibleReading_", T_list=SCALARS, scope=sys.modules[__name__])
 def PlausibleReading_(T):
     class Impl(LeafSystem_[T]):
         """Input ``measured`` (n), and with ``fallback=True`` the input ``fallback`` (n: an
-        independent reading of the same signal); outputs ``reading`` (n, the measured value or
-        its safe value),
-        ``fault`` (1) and ``implausible`` (n: which components are out of bounds now). Discrete
-        state, updated every ``period``: the last plausible reading, the time of the last
-        implausible one and whether the hold covers the step that follows (judged at its end,
-        as the next updates see it). No output depends on time itself: within a step every
-        output is a function of the inputs and the state, so Drake evaluates it once for all
-        the integrator's stages. Scalar-convertible: a plausible reading passes with its
-        derivative.
+        independent reading of the same signal); one output ``outputs`` whose parts are ``reading``
+        (n, the measured value or its safe value), ``fault`` (1), ``implausible`` (n: which
+        components are out of bounds now) and ``next`` (n + 2: the state for the next step,
+        the last plausible reading and the steps since the last implausible one), which the
+        Diagram holds every ``period`` and feeds back as the input ``held``. No output
+        depends on time: within a step every output is a function of the inputs and the held
+        state, so Drake evaluates it once for all the integrator's stages. Scalar-convertible:
+        a plausible reading passes with its derivative.
         """
 
         def _construct(
@@ -111,33 +113,19 @@ def PlausibleReading_(T):
             # Where a zero safe value would switch damping off exactly when it matters (a
             # robot pushed past the speed bound), the independent reading stands in.
             self.fallback_port = self.DeclareVectorInputPort("fallback", n) if fallback else None
-            # State: last plausible reading (n), time of the last implausible sample, and
-            # whether the hold still covers the step that follows (1) or not (0).
-            self._state = self.DeclareDiscreteState(np.concatenate([np.zeros(n), [NEVER, 0.0]]))
-            self.DeclareInitializationDiscreteUpdateEvent(self._start)
-            self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
-            inputs = {self.measured_port.ticket(), self.xd_ticket()}
-            if fallback:
-                inputs.add(self.fallback_port.ticket())
-            self.reading_port = self.DeclareVectorOutputPort(
-                "reading", n, self._calc_reading, prerequisites_of_calc=inputs
-            )
-            self.fault_port = self.DeclareVectorOutputPort(
-                "fault", 1, self._calc_fault, prerequisites_of_calc=inputs
-            )
+            # Held (C++, by the Diagram): the last plausible reading (n), the steps since the
+            # last implausible one, and 1 once started; all zeros before the first step.
             judged = {self.measured_port.ticket()}
-            if self.consistency is not None:
+            if fallback:
                 judged.add(self.fallback_port.ticket())
-            self.implausible_port = self.DeclareVectorOutputPort(
-                "implausible",
-                n,
-                lambda context, output: output.SetFromVector(
-                    [
-                        0.0 if ok else 1.0
-                        for ok in self._plausible(self.measured_port.Eval(context), context)
-                    ]
-                ),
-                prerequisites_of_calc=judged,
+            self._state = OutputGroups(
+                self,
+                (("reading", n), ("fault", 1), ("implausible", n), ("next", n + 2)),
+                self._calc_outputs,
+                judged,
+                ("reading", "fault", "implausible"),
+                held="next",
+                period=period,
             )
 
         def _construct_copy(self, other, converter=None):
@@ -184,43 +172,54 @@ def PlausibleReading_(T):
                 )
             ]
 
-        def _start(self, context, discrete_state) -> None:
+        def _calc_outputs(self, context) -> list:
+            """[reading, fault, implausible, next held state] from the measured values and the
+            held state: one judgement per step, whatever reads it."""
+            n = self._n
             values = self.measured_port.Eval(context).tolist()
+            held = self._state.held_port.Eval(context).tolist()
             plausible = self._plausible(values, context)
-            state = [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)]
-            last_bad = NEVER if all(plausible) else context.get_time()
-            discrete_state.set_value(
-                self._state, [*state, last_bad, self._holds(context, last_bad)]
-            )
-
-        def _holds(self, context, last_bad) -> float:
-            """1 when the hold after ``last_bad`` lasts to the end of the step from now."""
-            end = context.get_time() + self.period
-            return 1.0 if held_fault(False, end, last_bad, self.hold_time)[0] else 0.0
-
-        def _update(self, context, discrete_state) -> None:
-            values = self.measured_port.Eval(context).tolist()
-            state = context.get_discrete_state(self._state).CopyToVector().tolist()
-            plausible = self._plausible(values, context)
-            _, last_bad = held_fault(
-                not all(plausible), context.get_time(), state[self._n], self.hold_time
-            )
-            held = self._safe(context, values, plausible, state[: self._n])
-            discrete_state.set_value(self._state, [*held, last_bad, self._holds(context, last_bad)])
-
-        def _calc_reading(self, context, output) -> None:
-            values = self.measured_port.Eval(context).tolist()
-            last = context.get_discrete_state(self._state).CopyToVector().tolist()[: self._n]
-            output.SetFromVector(
-                self._safe(context, values, self._plausible(values, context), last)
-            )
-
-        def _calc_fault(self, context, output) -> None:
-            values = self.measured_port.Eval(context).tolist()
-            holds = context.get_discrete_state(self._state).GetAtIndex(self._n + 1) != 0.0
-            output.SetAtIndex(0, 1.0 if holds or not all(self._plausible(values, context)) else 0.0)
+            bad = not all(plausible)
+            if scalar.value(held[n + 1]) == 0.0:  # the first step: no earlier reading
+                last, since = (
+                    [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)],
+                    NEVER_STEPS,
+                )
+            else:
+                last, since = held[:n], scalar.value(held[n])
+            # The hold after the last implausible reading (held_fault, counted in steps).
+            holds = (since + 1.0) * self.period < self.hold_time - 1e-12
+            reading = self._safe(context, values, plausible, last)
+            return [
+                *reading,
+                1.0 if bad or holds else 0.0,
+                *[0.0 if ok else 1.0 for ok in plausible],
+                *reading,
+                0.0 if bad else since + 1.0,
+                1.0,
+            ]
 
     return Impl
 
 
-PlausibleReading = float_system(PlausibleReading_)
+PlausibleReadingLaw = float_system(PlausibleReading_)
+
+
+class PlausibleReading(StateOutputs):
+    """The plausibility guard as a system to wire: :class:`PlausibleReading_` with its inputs
+    ``measured`` (and ``fallback``) and its outputs ``reading``, ``fault`` and
+    ``implausible``, split in C++ off one Python output; its state (the last plausible
+    reading and the steps since the last implausible one) held by Drake's ``ZeroOrderHold``
+    every ``period``."""
+
+    def __init__(
+        self,
+        bounds: ReadingBounds,
+        hold_time: float = 0.05,
+        period: float = 1e-3,
+        fallback: bool = False,
+        consistency: tuple[float, ...] | None = None,
+    ) -> None:
+        super().__init__(PlausibleReadingLaw(bounds, hold_time, period, fallback, consistency))
+        self.bounds, self.hold_time, self.period = bounds, hold_time, period
+        self.fallback, self.consistency = fallback, self.law.consistency

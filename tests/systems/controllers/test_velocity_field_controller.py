@@ -93,7 +93,7 @@ def test_force_is_the_dissipative_field_plus_the_tank_limited_push(controller):
     tracking = gamma * 30.0 * desired @ step / 1e-3
     assert spent == pytest.approx(max(tracking, 0.0))
     assert stored - spent == pytest.approx(
-        system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0)
+        system.tank_rate(context)
     )
 
 
@@ -112,7 +112,7 @@ def test_a_sensor_fault_keeps_damping_and_freezes_the_tank(controller):
     context = fixed_context(system, np.concatenate([field.samples[40], velocity]), fault=1.0)
     np.testing.assert_allclose(system.force_port.Eval(context), -10.0 * velocity)  # −c_N ẋ
     assert system.fault_port.Eval(context)[0] == 1.0
-    assert system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0) == 0.0
+    assert system.tank_rate(context) == 0.0
 
 
 def test_non_finite_state_is_a_fault_with_zero_force(controller):
@@ -167,5 +167,5 @@ def test_the_tank_stays_within_its_bounds_whatever_the_speed(reach, level, speed
         context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context).value())
         moved = np.concatenate([x + 1e-3 * velocity, velocity])
         system.end_effector_state_port.FixValue(context, moved)
-        change = 1e-3 * system.EvalTimeDerivatives(context).get_vector().GetAtIndex(0)
+        change = 1e-3 * system.tank_rate(context)
         assert -1e-12 <= level + change <= 20.0 + 1e-12

@@ -93,7 +93,7 @@ def test_the_hold_lasts_hold_time_after_the_last_bad_reading_and_not_a_step_more
     simulator = Simulator(guard)
     context = simulator.get_mutable_context()
     port = guard.measured_port.FixValue(context, FAST)
-    simulator.Initialize()
+    simulator.AdvanceTo(1e-4)  # the step at t = 0 s reads the bad sample
     port.GetMutableData().set_value(np.array([0.05, 0.02, 0.3, -0.1]))  # plausible from now
     faults = []
     for step in range(1, 60):
