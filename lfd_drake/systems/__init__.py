@@ -6,6 +6,7 @@ plain name (``Tnvic``) is the ``float`` one.
 
 from lfd_drake.systems.adversarial_patient import AdversarialForce, AdversarialPatient
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
+from lfd_drake.systems.controllers.energy_tank import TankFlows, TankFlows_
 from lfd_drake.systems.controllers.gmr_trajectory_source import (
     GmrTargetLaw,
     GmrTrajectorySource,
@@ -15,6 +16,7 @@ from lfd_drake.systems.controllers.position_controller import PidGains, TaskSpac
 from lfd_drake.systems.controllers.potential_field_force import (
     PotentialFieldForce,
     PotentialFieldForce_,
+    PotentialFieldForceLaw,
 )
 from lfd_drake.systems.controllers.tangential_normal_impedance import (
     ImpedanceLaw,
@@ -33,11 +35,13 @@ from lfd_drake.systems.controllers.velocity_field_controller import (
     TankParameters,
     VelocityFieldController,
     VelocityFieldController_,
+    VelocityFieldControllerLaw,
 )
 from lfd_drake.systems.environment.friction import (
     FrictionParameters,
     JointFriction,
     JointFriction_,
+    JointFrictionLaw,
 )
 from lfd_drake.systems.environment.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.environment.pick_and_place import (
@@ -83,6 +87,7 @@ from lfd_drake.systems.safety.passivity_monitor import (
 from lfd_drake.systems.safety.plausibility import (
     PlausibleReading,
     PlausibleReading_,
+    PlausibleReadingLaw,
     ReadingBounds,
 )
 from lfd_drake.systems.task_space import (
@@ -122,6 +127,7 @@ __all__ = [
     "ImpedanceParameters",
     "JointFriction",
     "JointFriction_",
+    "JointFrictionLaw",
     "MasterToSlave",
     "MasterToSlave_",
     "PassivityMonitor",
@@ -132,8 +138,10 @@ __all__ = [
     "PidGains",
     "PlausibleReading",
     "PlausibleReading_",
+    "PlausibleReadingLaw",
     "PotentialFieldForce",
     "PotentialFieldForce_",
+    "PotentialFieldForceLaw",
     "ReadingBounds",
     "SafetyLimits",
     "SpeedLimit",
@@ -155,11 +163,14 @@ __all__ = [
     "Tnvic",
     "Tnvic_",
     "TnvicLaw",
+    "TankFlows",
+    "TankFlows_",
     "Tremor",
     "TremorForce",
     "TremorForce_",
     "VelocityFieldController",
     "VelocityFieldController_",
+    "VelocityFieldControllerLaw",
     "ViscousEnvironment",
     "ViscousEnvironment_",
     "WireLoopMonitor",

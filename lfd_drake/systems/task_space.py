@@ -155,12 +155,12 @@ class _Evaluated:
     """A Context's scratch plant Context and the kinematics last computed on it."""
 
     def __init__(self, plant_context) -> None:
-        self.plant_context, self.result = plant_context, None
+        self.plant_context, self.result, self.state = plant_context, None, None
 
     def __deepcopy__(self, memo):
         # A cloned Context gets its own scratch, and the result its cache may still hold.
         copy = _Evaluated(self.plant_context.Clone())
-        copy.result = self.result
+        copy.result, copy.state = self.result, self.state
         return copy
 
 
@@ -168,7 +168,9 @@ class ContextKinematics:
     """On ``system``: the ``plant_state`` input and (p, J, v) at it, each Context computing on
     its own scratch plant Context, held where Drake caches per Context:
 
-    - ``"entry"``: a cache entry of the system (the passivity monitor's, read in its update);
+    - ``"entry"``: computed inside the system's own callbacks (the passivity monitor's update)
+      on a scratch held in a cache entry that Drake never invalidates, and kept while the
+      plant state it was computed at is unchanged: no call from Drake of its own;
     - ``"output"``: the system's abstract ``kinematics`` output
       (:class:`EndEffectorKinematics`).
 
@@ -200,13 +202,21 @@ class ContextKinematics:
             )
             self._holder = self.port
         else:
-            self.port = None
+            self.port, self._read = None, read
             self._holder = system.DeclareCacheEntry(
-                "end-effector kinematics", ValueProducer(allocate=allocate, calc=calc), needs
+                "scratch plant Context",
+                ValueProducer(allocate=allocate, calc=lambda context, abstract_value: None),
+                {system.nothing_ticket()},
             )
 
     def at(self, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self._holder.Eval(context).result
+        evaluated = self._holder.Eval(context)
+        if self.mode == "entry":
+            state = self._read(context)
+            if evaluated.state is None or not np.array_equal(evaluated.state, state):
+                evaluated.result = self.kinematics.evaluate(evaluated.plant_context, state)
+                evaluated.state = np.array(state, copy=True)
+        return evaluated.result
 
     def scratch(self, context):
         """The scratch plant Context holding the plant state ``at`` computed at."""

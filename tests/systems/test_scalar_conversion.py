@@ -245,20 +245,23 @@ def test_potential_field_force(fields):
     system = PotentialFieldForce(potential)
     state = _near_the_path(potential)
     drake = check_derivatives(system, {"end_effector_state": state, "sensor_fault": [0.0]})
-    force_rows = drake[1:3, :2]  # ∂F/∂x (the value port [U, F] comes first)
+    force_rows = drake[0:2, :2]  # ∂F/∂x (the force comes first)
     np.testing.assert_allclose(force_rows, force_rows.T, rtol=1e-6, atol=1e-9)  # a Hessian
 
 
 @pytest.mark.parametrize("level", [19.98, 10.0, 0.02])  # nearly full, half, nearly empty
 def test_velocity_field_controller(fields, level):
-    """F_vel, the per-step record and the tank's rate (continuous state), against finite
+    """F_vel, the per-step record (held: S̄ − S_k ends it) and the tank's rate (the
+    Integrator's continuous state), against finite
     differences, with the tank in its full switch band, half full and in its empty band."""
     potential, velocity = fields
     tank = TankParameters(capacity=20.0, initial_level=min(level, 20.0))
     system = VelocityFieldController(velocity, tank)
     state = _near_the_path(potential)
     x_k = state[:2] - 1e-3 * state[2:]
-    record = np.concatenate([x_k, [-0.6, -0.2], [0.5, 0.1], [1.0, -2.0], [0.01, level, 1.0, 1.0]])
+    record = np.concatenate(
+        [x_k, [-0.6, -0.2], [0.5, 0.1], [1.0, -2.0], [0.01, level, 1.0, 1.0, 20.0 - level]]
+    )
     inputs = {
         "end_effector_state": state,
         "sensor_fault": [0.0],

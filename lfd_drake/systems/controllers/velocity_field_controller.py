@@ -28,7 +28,6 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.symbolic import Expression, MakeVectorVariable, Variable, if_then_else, logical_and
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.primitives import Integrator, ZeroOrderHold
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -36,9 +35,9 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
 from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
-from lfd_drake.systems.ports import OutputGroups, StateOutputs, concatenate, split
+from lfd_drake.systems.controllers.energy_tank import TankFlows, record_size
+from lfd_drake.systems.ports import OutputGroups, StateOutputs, split
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
-from lfd_drake.systems.task_space import expression_system
 from lfd_drake.systems.templates import float_system
 
 
@@ -140,10 +139,10 @@ def VelocityFieldController_(T):
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
             # [F_vel, ẋ_d, fault] and this step's record, functions of the inputs (S among
             # them) and not of time: one Python call per step. The record, held in C++ over
-            # the step, gives the tank's flows (see :func:`tank_flows`).
+            # the step, gives the tank's flows (:mod:`.energy_tank`).
             self._state = OutputGroups(
                 self,
-                (("force", n), ("desired_velocity", n), ("fault", 1), ("step", _record_size(n))),
+                (("force", n), ("desired_velocity", n), ("fault", 1), ("step", record_size(n))),
                 self._calc_outputs,
                 {
                     self.end_effector_state_port.ticket(),
@@ -239,7 +238,7 @@ def VelocityFieldController_(T):
                 ]
             )
             if not is_finite(record):
-                record = np.zeros(_record_size(n))  # not valid: no flow over this step
+                record = np.zeros(record_size(n))  # not valid: no flow over this step
             return [*terms[:n], *terms[3 * n : 4 * n], terms[4 * n], *record]
 
     return Impl
@@ -248,48 +247,15 @@ def VelocityFieldController_(T):
 VelocityFieldControllerLaw = float_system(VelocityFieldController_)
 
 
-def _record_size(n: int) -> int:
-    return 4 * n + 5
-
-
-def tank_flows(n: int, period: float):
-    """(inputs, outputs) of the tank's flows over a plant step as Drake expressions (see the
-    module note): inputs the record of step k (held over the step), the reading x_{k+1}, the
-    fault and U(x_{k+1}); outputs [α·harvested, spent, Ṡ] in W, zero when the step does not
-    book (a fault, a non-finite reading or record). Evaluated in C++."""
-    record = MakeVectorVariable(_record_size(n), "record")
-    reading, fault, potential = MakeVectorVariable(2 * n, "x"), Variable("fault"), Variable("U")
-    x_k, dissipative, tracking = record[:n], record[n : 2 * n], record[2 * n : 3 * n]
-    potential_force = record[3 * n : 4 * n]
-    u_k, level, alpha, valid, room = record[4 * n :]
-    dx = [a - b for a, b in zip(reading[:n], x_k, strict=True)]
-
-    def dot(a, b):
-        return sum((u * w for u, w in zip(a, b, strict=True)), Expression(0.0))
-
-    def positive(e):
-        return if_then_else(e > 0.0, e, 0.0)
-
-    e_d, e_t = -dot(dissipative, dx), dot(tracking, dx)
-    e_p = potential - u_k + dot(potential_force, dx)
-    gain = positive(e_d) + positive(-e_t) + positive(-e_p)
-    cost = positive(-e_d) + positive(e_t) + positive(e_p)
-    raw = alpha * gain - cost
-    change = if_then_else(raw < -level, -level, if_then_else(raw > room, room, raw))
-    books = logical_and(valid != 0.0, fault == 0.0, dot(reading, reading) < np.inf)
-    flows = [alpha * gain / period, cost / period, change / period]
-    inputs = np.concatenate([record, reading, [fault, potential]])
-    return inputs, [if_then_else(books, f, 0.0) for f in flows]
-
-
 class VelocityFieldController(TunedLaw, StateOutputs):
     """The velocity-field controller as a system to wire: :class:`VelocityFieldController_`
     with its inputs ``end_effector_state``, ``sensor_fault``, ``potential`` and
     ``potential_force``, its outputs ``force``, ``desired_velocity`` and ``fault`` split in
-    C++ off one Python output, and the tank: its step record held by Drake's
-    ``ZeroOrderHold``, its flows (:func:`tank_flows`, output ``tank_flows`` [harvested,
-    spent]) and its level S (output ``tank_level``) by Drake's ``Integrator``, all in C++.
-    The rate is held over the step, so the level is exact whatever the integrator."""
+    C++ off one Python output, and the energy tank: its step record held by Drake's
+    ``ZeroOrderHold``, its flows (:class:`~lfd_drake.systems.controllers.energy_tank.TankFlows`,
+    one Python call per step; output ``tank_flows`` [harvested, spent]) and its level S
+    (output ``tank_level``), Drake's ``Integrator``. The rate is held over the step, so the
+    level is exact whatever the integrator."""
 
     def __init__(
         self,
@@ -306,17 +272,12 @@ class VelocityFieldController(TunedLaw, StateOutputs):
 
     def _wire(self, builder, law, parts) -> None:
         n = law._n
-        record = builder.AddNamedSystem("step_record", ZeroOrderHold(law.period, _record_size(n)))
+        record = builder.AddNamedSystem("step_record", ZeroOrderHold(law.period, record_size(n)))
         builder.Connect(parts["step"], record.get_input_port())
-        inputs, outputs = tank_flows(n, law.period)
-        together = builder.AddNamedSystem(
-            "flows_inputs", concatenate([_record_size(n), 2 * n, 1, 1])
-        )
-        builder.Connect(record.get_output_port(), together.get_input_port(0))
-        for i, name in ((1, "end_effector_state"), (2, "sensor_fault"), (3, "potential")):
-            builder.ConnectInput(name, together.get_input_port(i))
-        flows = builder.AddNamedSystem("tank_flows", expression_system(inputs, outputs))
-        builder.Connect(together.get_output_port(), flows.get_input_port())
+        flows = builder.AddNamedSystem("tank_flows", TankFlows(n, law.period))
+        builder.Connect(record.get_output_port(), flows.record_port)
+        for name in ("end_effector_state", "sensor_fault", "potential"):
+            builder.ConnectInput(name, flows.GetInputPort(name))
         split_flows = builder.AddNamedSystem("flows_parts", split([2, 1]))
         builder.Connect(flows.get_output_port(), split_flows.get_input_port())
         tank = builder.AddNamedSystem("tank", Integrator(1))

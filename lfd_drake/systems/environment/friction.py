@@ -22,6 +22,7 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS
+from lfd_drake.systems.ports import OutputGroups, StateOutputs
 from lfd_drake.systems.templates import float_system
 
 
@@ -65,8 +66,9 @@ class FrictionParameters:
 def JointFriction_(T):
     class Impl(LeafSystem_[T]):
         """Input ``plant_state`` [q; q̇] of a plant with ``nq`` positions and ``nv`` velocities;
-        outputs ``torque`` τ (nv), to be summed into the plant's generalized forces, and
-        ``power`` q̇ᵀτ (1, W, never positive) for energy accounting. Scalar-convertible."""
+        one output ``outputs`` whose parts are ``torque`` τ (nv), to be summed into the
+        plant's generalized forces, and ``power`` q̇ᵀτ (1, W, never positive) for energy
+        accounting. Scalar-convertible."""
 
         def _construct(
             self,
@@ -81,34 +83,38 @@ def JointFriction_(T):
             self.plant_state_port = self.DeclareVectorInputPort(
                 "plant_state", num_positions + num_velocities
             )
-            needs = {self.plant_state_port.ticket()}
-            self.torque_port = self.DeclareVectorOutputPort(
-                "torque", num_velocities, self._calc_torque, prerequisites_of_calc=needs
-            )
-            self.power_port = self.DeclareVectorOutputPort(  # q̇ᵀτ from the torque computed
-                "power",
-                1,
-                self._calc_power,
-                prerequisites_of_calc={self.torque_port.cache_entry().ticket()},
+            # [τ; q̇ᵀτ]: one Python call per step, split in C++ by the Diagram.
+            self._state = OutputGroups(
+                self,
+                (("torque", num_velocities), ("power", 1)),
+                self._calc_outputs,
+                {self.plant_state_port.ticket()},
+                ("torque", "power"),
             )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.parameters, other._nq, other._nv, converter=converter)
 
-        @classmethod
-        def for_plant(cls, plant, parameters: FrictionParameters):
-            return cls(parameters, plant.num_positions(), plant.num_velocities())
-
-        def _speeds(self, context) -> NDArray[np.float64]:
-            return self.plant_state_port.Eval(context)[self._nq :]
-
-        def _calc_torque(self, context, output) -> None:
-            output.SetFromVector(self.parameters.torque(self._speeds(context)))
-
-        def _calc_power(self, context, output) -> None:
-            output.SetAtIndex(0, self._speeds(context) @ self.torque_port.Eval(context))
+        def _calc_outputs(self, context) -> list:
+            speeds = self.plant_state_port.Eval(context)[self._nq :]
+            torque = self.parameters.torque(speeds)
+            return [*torque, speeds @ torque]
 
     return Impl
 
 
-JointFriction = float_system(JointFriction_)
+JointFrictionLaw = float_system(JointFriction_)
+
+
+class JointFriction(StateOutputs):
+    """Joint friction as a system to wire: :class:`JointFriction_` with its input
+    ``plant_state`` and its outputs ``torque`` τ (nv) and ``power`` q̇ᵀτ (1, W, never
+    positive), split in C++ off one Python output."""
+
+    def __init__(self, parameters: FrictionParameters, num_positions: int, num_velocities: int):
+        super().__init__(JointFrictionLaw(parameters, num_positions, num_velocities))
+        self.parameters = parameters
+
+    @classmethod
+    def for_plant(cls, plant, parameters: FrictionParameters):
+        return cls(parameters, plant.num_positions(), plant.num_velocities())

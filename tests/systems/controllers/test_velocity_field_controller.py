@@ -92,9 +92,7 @@ def test_force_is_the_dissipative_field_plus_the_tank_limited_push(controller):
     assert stored == pytest.approx(velocity @ damping @ step / 1e-3)  # −F_D·Δx / h
     tracking = gamma * 30.0 * desired @ step / 1e-3
     assert spent == pytest.approx(max(tracking, 0.0))
-    assert stored - spent == pytest.approx(
-        system.tank_rate(context)
-    )
+    assert stored - spent == pytest.approx(system.tank_rate(context))
 
 
 def test_the_limit_is_shared_with_the_potential_force(controller):
