@@ -75,8 +75,16 @@ def main(args) -> int:
         if refusal is not None:
             raise ValueError(f"--patient-forces: {refusal}")
         from lfd_drake.io.force_profile import load_force_profile
+        from lfd_drake.io.units import parse_units_option
 
-        patient_forces = load_force_profile(args.patient_forces, 2)
+        patient_forces = load_force_profile(
+            args.patient_forces,
+            2,
+            parse_units_option(args.units),
+            config.simulation.trial_duration,
+        )
+    elif args.units is not None:
+        raise ValueError("--units applies to --patient-forces; give the profile too")
     options = RunOptions(trials=trials, patient_forces=patient_forces, logs=args.logs)
     try:
         with output_folder(args.out, "run", config.experiment) as folder:
@@ -147,7 +155,16 @@ def add_parser(commands) -> None:
         default=None,
         metavar="FILE.csv",
         help="in the assisted trials, replace the simulated patient's force by this recorded "
-        "profile (columns t, f1 … fn in s and N, held between samples; chapters 4 and 5)",
+        "profile (columns t, f1, f2 or time, fx, fy; s and N unless the header, a units row or "
+        "--units says otherwise; from t = 0 to at least the trial's duration, each sample "
+        "held until the next; chapters 4 and 5)",
+    )
+    parser.add_argument(
+        "--units",
+        default=None,
+        metavar="Q=UNIT,…",
+        help="with --patient-forces: units of columns whose header declares none, e.g. "
+        "t=ms,f=kN (t: s ms min; f: N mN kN); default SI",
     )
     parser.add_argument(
         "--logs",

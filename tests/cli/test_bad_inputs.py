@@ -513,6 +513,44 @@ def test_a_bad_log_or_learn_option_is_refused_with_how_to_fix_it(
     assert not out.exists()
 
 
+PROFILES = [  # recorded patient forces for `run --patient-forces` (the trial lasts 1 s)
+    ("newton_million.csv", "t,f1,f2\n0,1e6,0\n1,0,0\n", [], "too strong"),
+    ("kilonewton_as_n.csv", "t,f1,f2\n0,1500,0\n1,0,0\n", [], "too strong"),
+    ("huge.csv", "t,f1,f2\n0,1e300,0\n1,0,0\n", [], "too strong"),
+    ("times_in_ms.csv", "t,f1,f2\n0,1,0\n1000,0,0\n", [], "spans 1000 s, too long"),
+    ("ms_undeclared.csv", "t,f1,f2\n0,1,0\n20000,0,0\n", [], "if it is in ms"),
+    ("late_start.csv", "t,f1,f2\n5,1,0\n6,0,0\n", [], "starts at t = 5 s"),
+    ("one_row.csv", "t,f1,f2\n0,1,0\n", [], "needs at least two"),
+    ("short.csv", "t,f1,f2\n0,1,0\n0.5,0,0\n", [], "ends at t = 0.5 s"),
+    ("positions.csv", "t,x1,x2\n0,1,0\n1,0,0\n", [], "a force profile has the columns"),
+    ("third_axis.csv", "t,f1,f2,f3\n0,1,0,0\n1,0,0,0\n", [], "a force profile has"),
+    ("bad_unit.csv", "t,f1 [lbf],f2\n0,1,0\n1,0,0\n", [], "unknown unit 'lbf'"),
+    ("bad_option.csv", "t,f1,f2\n0,1,0\n1,0,0\n", ["--units", "f=lbf"], "unknown unit"),
+    ("not_csv.txt", "t,f1,f2\n0,1,0\n1,0,0\n", [], "a force profile is a .csv file"),
+    ("backwards.csv", "t,f1,f2\n0,1,0\n1,0,0\n0.5,0,0\n", [], "must increase strictly"),
+    ("latin1.csv", "t,f1,f2\n0,1,0\n1,0,0\n# caf\xe9\n", [], "not a UTF-8 text file"),
+]
+
+
+@pytest.mark.parametrize(
+    "name, contents, options, message", PROFILES, ids=[case[0] for case in PROFILES]
+)
+def test_a_bad_force_profile_is_refused_before_the_run(
+    tmp_path, capsys, name, contents, options, message
+):
+    data = yaml.safe_load((DIAGRAMS / "ch5_exp1_reaching.yaml").read_text())
+    data["simulation"]["trial_duration"] = 1.0
+    config = tmp_path / "short.yaml"
+    config.write_text(yaml.safe_dump(data))
+    path = tmp_path / name
+    path.write_bytes(contents.encode("latin-1"))
+    out = tmp_path / "out"
+    _check_one_line(
+        ["run", config, "--out", out, "--patient-forces", path, *options], capsys, message
+    )
+    assert not out.exists()
+
+
 def _cli_cases(tmp_path: Path, models) -> list[tuple[list, str]]:
     config = DIAGRAMS / "ch5_exp1_reaching.yaml"
     a_file = tmp_path / "a_file"
@@ -608,6 +646,7 @@ def test_the_corpus_holds_over_a_hundred_bad_inputs():
         "model arrays": len(MODEL_CHANGES),
         "model files": len(MODEL_FILES),
         "logs and learn options": len(LOGS),
+        "force profiles": len(PROFILES),
         "paths and options": CLI_COUNT + 1,
     }
     print(json.dumps(counts))

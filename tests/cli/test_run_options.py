@@ -31,7 +31,7 @@ def strict(path):
 @pytest.mark.slow
 def test_trials_patient_forces_and_logs(tmp_path):
     profile = tmp_path / "forces.csv"
-    profile.write_text("t,f1,f2\n0.0,1.5,-0.5\n0.5,-2.0,1.0\n")
+    profile.write_text("t,f1,f2\n0.0,1.5,-0.5\n0.5,-2.0,1.0\n1.0,-2.0,1.0\n")
     out = tmp_path / "out"
     code = main(
         [
@@ -85,16 +85,58 @@ def test_unknown_trials_and_bad_profiles_are_one_line_errors(tmp_path, capsys):
     assert "no trial named 'nope'" in capsys.readouterr().err
     bad = tmp_path / "bad.csv"
     for text, message in (
-        ("time,f1,f2\n0,1,2\n", "expected t, f1, f2"),
-        ("t,f1,f2\n", "no samples"),
-        ("t,f1,f2\n0,1,2\n0,1,2\n", "increase strictly"),
-        ("t,f1,f2\n0,nan,2\n", "not finite"),
-        ("t,f1,f2\n0,1\n", "row 2 has 2 values"),
-        ("t,f1,f2\n0,a,2\n", "not a number"),
+        ("time,f1\n0,1\n1,2\n", "a force profile has the columns t, f1, f2"),
+        ("t,x1,f2\n0,1,2\n1,1,2\n", "a force profile has the columns t, f1, f2"),
+        ("t,f1,f2\n", "no data rows"),
+        ("t,f1,f2\n0,1,2\n", "1 sample; a profile needs at least two"),
+        ("t,f1,f2\n0,1,2\n0,1,2\n", "must increase strictly"),
+        ("t,f1,f2\n0,nan,2\n1,1,2\n", "column 'f1' is not finite"),
+        ("t,f1,f2\n0,1\n1,1,2\n", "line 2 has 2 fields"),
+        ("t,f1,f2\n0,a,2\n1,1,2\n", "'a' is not a number"),
+        ("t,f1,f2\n0,1e6,2\n1,1,2\n", "too strong for a rehabilitation task"),
+        ("t,f1,f2\n0,1e300,2\n1,1,2\n", "too strong"),
+        ("t,f1,f2\n0,1,2\n20000,1,2\n", "if it is in ms, declare it"),
+        ("t,f1,f2\n5,1,2\n6,1,2\n", "starts at t = 5 s"),
+        ("t,f1 [kN],f2\n0,2,2\n1,1,2\n", "too strong"),  # 2 kN: 2000 N, over 1000 N
     ):
         bad.write_text(text)
         with pytest.raises(ValueError, match=message):
             load_force_profile(bad, 2)
+    bad.write_text("t,f1,f2\n0,1,2\n0.5,1,2\n")
+    with pytest.raises(ValueError, match="ends at t = 0.5 s and the trial lasts 1 s"):
+        load_force_profile(bad, 2, duration=1.0)
+
+
+def test_a_profile_is_read_as_learn_reads_a_log(tmp_path):
+    """Spreadsheet exports, aliases, units in the header, a units row or --units: the same
+    profile in SI every time."""
+    want_t, want_f = np.array([0.0, 0.5, 1.0]), np.array([[1.5, -0.5], [-2.0, 1.0], [0.0, 0.0]])
+    forms = {
+        "plain.csv": ("t,f1,f2\n0,1.5,-0.5\n0.5,-2,1\n1,0,0\n", None),
+        "excel.csv": ("\ufefftime;fx;fy\r\n0;1,5;-0,5\r\n0,5;-2;1\r\n1;0;0\r\n", None),
+        "header_units.csv": ("t [ms],fx [mN],fy [N]\n0,1500,-0.5\n500,-2000,1\n1000,0,0\n", None),
+        "units_row.csv": ("# exported\nt,f1,f2\nms,N,N\n0,1.5,-0.5\n500,-2,1\n1000,0,0\n", None),
+        "option.csv": ("f2,t,f1\n-0.5,0,1.5\n1,500,-2\n0,1000,0\n", {"t": "ms"}),
+    }
+    for name, (text, units) in forms.items():
+        path = tmp_path / name
+        path.write_text(text, encoding="utf-8")
+        times, forces = load_force_profile(path, 2, units, duration=1.0)
+        np.testing.assert_allclose(times, want_t, err_msg=name)
+        np.testing.assert_allclose(forces, want_f, err_msg=name)
+
+
+def test_a_bad_profile_stops_the_run_before_it_starts(tmp_path, capsys):
+    config = short_reaching(tmp_path)
+    profile = tmp_path / "forces.csv"
+    profile.write_text("t,f1,f2\n0,1,2\n0.5,1,2\n")  # the trial lasts 1 s
+    out = tmp_path / "o"
+    args = ["run", str(config), "--out", str(out), "--patient-forces", str(profile)]
+    assert main(args) == 2
+    assert "ends at t = 0.5 s and the trial lasts 1 s" in capsys.readouterr().err
+    assert main([*args[:4], "--units", "t=ms"]) == 2
+    assert "--units applies to --patient-forces" in capsys.readouterr().err
+    assert not out.exists()
     assert main(["run", str(config), "--out", str(tmp_path / "o"), "--patient-forces", "x"]) == 2
     assert "no such file" in capsys.readouterr().err
 
