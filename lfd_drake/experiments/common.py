@@ -147,6 +147,47 @@ def fault_events(times, flags: dict[str, NDArray[np.float64]]) -> list[dict]:
     return sorted(events, key=lambda e: (e["start_s"], e["signal"]))
 
 
+AFTER_FAULT_S = 0.1  # s: how long after an injected fault its effect is looked for
+
+
+def injected_fault_report(times, faults, events: list[dict], speed, margin=None) -> list[dict]:
+    """Per injected fault (``faults``, :class:`SignalFault`s): ``{signal, start_s, end_s,
+    detected, peak_speed_mps, worst_margin_J}`` — detected when a fault event of any stage
+    overlaps the fault or the :data:`AFTER_FAULT_S` after it; its effect over that window,
+    the robot's peak speed (``speed`` (N,)) and, with ``margin`` (N,), the passivity
+    margin's least value (None without one)."""
+    times = np.asarray(times)
+    report = []
+    for fault in faults:
+        start, end = fault.start, fault.start + fault.duration
+        window = (times >= start) & (times <= end + AFTER_FAULT_S)
+        detected = any(e["start_s"] <= end + AFTER_FAULT_S and e["end_s"] >= start for e in events)
+        worst = None
+        if margin is not None and window.any():
+            worst = finite_or_null(float(np.min(margin[window])), "the booking is not finite")
+        report.append(
+            {
+                "signal": fault.signal,
+                "start_s": float(start),
+                "end_s": float(end),
+                "detected": bool(detected),
+                "peak_speed_mps": float(np.max(speed[window])) if window.any() else 0.0,
+                "worst_margin_J": worst,
+            }
+        )
+    return report
+
+
+def injected_fault_keys(log) -> dict:
+    """A trial's ``injected_faults`` (:func:`injected_fault_report`) and how many of them no
+    stage detected (``undetected_faults``)."""
+    injected = log.outcome.get("injected_faults", [])
+    return {
+        "injected_faults": injected,
+        "undetected_faults": sum(1 for fault in injected if not fault["detected"]),
+    }
+
+
 def finite_or_null(value: float, reason: str) -> dict | float:
     """``value`` when finite, else ``{"value": null, "reason": reason}`` (strict JSON)."""
     return float(value) if np.isfinite(value) else {"value": None, "reason": reason}

@@ -33,6 +33,8 @@ from lfd_drake.experiments.common import (
     check_model,
     deviation_metrics,
     fault_events,
+    injected_fault_keys,
+    injected_fault_report,
     learn,
     no_chatter,
     run_and_write_experiment,
@@ -204,6 +206,13 @@ def simulate_trial(
             if key in logs
         },
     )
+    applied = config.faults if kind == "assisted" else ()  # where the Diagram injects them
+    outcome["injected_faults"] = injected_fault_report(
+        logs["master"].sample_times(),
+        applied,
+        outcome["fault_events"],
+        np.linalg.norm(master[:, 2:], axis=1),
+    )
     return TrialLog(
         name=name,
         kind=kind,
@@ -371,6 +380,7 @@ def run(
             **chatter_metrics(log, ("therapist_force",)),
             "faults": int(log.faults),
             "fault_events": log.outcome["fault_events"],
+            **injected_fault_keys(log),
         }
         trials.append(summary)
     summary = {

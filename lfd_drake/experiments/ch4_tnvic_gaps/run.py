@@ -24,6 +24,8 @@ from lfd_drake.experiments.common import (
     check_model,
     deviation_metrics,
     fault_events,
+    injected_fault_keys,
+    injected_fault_report,
     learn,
     no_chatter,
     run_and_write_experiment,
@@ -182,6 +184,13 @@ def simulate_trial(
             if key in logs
         },
     )
+    applied = config.faults if kind in ("assisted", "worst_case") else ()  # as the Diagram does
+    outcome["injected_faults"] = injected_fault_report(
+        logs["state"].sample_times(),
+        applied,
+        outcome["fault_events"],
+        np.linalg.norm(states[:, 2:4], axis=1),
+    )
     return TrialLog(
         name=name,
         kind=kind,
@@ -218,6 +227,7 @@ def trial_summary(log: TrialLog, gmr: Gmr, time_range: tuple[float, float], goal
         **chatter_metrics(log, ("therapist_force",)),
         "faults": int(log.faults),
         "fault_events": log.outcome["fault_events"],
+        **injected_fault_keys(log),
     }
 
 

@@ -50,6 +50,8 @@ from lfd_drake.experiments.common import (
     check_model,
     fault_events,
     finite_or_null,
+    injected_fault_keys,
+    injected_fault_report,
     no_chatter,
     run_and_write_experiment,
     therapist_arguments,
@@ -342,7 +344,17 @@ def simulate_assistance(
         position=state[:, :n],
         velocity=state[:, n:],
         patient_force=series["patient_force"],
-        outcome={"wire_touches": touches, "fault_events": events},
+        outcome={
+            "wire_touches": touches,
+            "fault_events": events,
+            "injected_faults": injected_fault_report(
+                times,
+                config.faults,
+                events,
+                np.linalg.norm(state[:, n:], axis=1),
+                series["energy"][:, 2],
+            ),
+        },
         faults=int(np.count_nonzero(faulted)),
         series=series,
         replay_html=visualizer.finish(trial.name) if visualizer is not None else None,
@@ -400,6 +412,7 @@ def trial_summary(log: TrialLog, config: Ch5Config, fields: FieldModel, demo: Tr
         **chatter_metrics(log),
         "faults": log.faults,
         "fault_events": log.outcome["fault_events"],
+        **injected_fault_keys(log),
     }
 
 

@@ -46,7 +46,9 @@ def test_every_fault_is_detected_or_harmless(ch5_setup, signal, value, duration)
     log = ch5.simulate_assistance(config, trial, model, np.random.default_rng(0), duration=0.8)
     speed = float(np.max(np.linalg.norm(log.velocity, axis=1)))
     margin = float(log.series["energy"][:, 2].min())
-    detected = log.faults > 0 and any(e["signal"] == signal for e in log.outcome["fault_events"])
+    (reported,) = log.outcome["injected_faults"]  # what result.json says of it
+    detected = reported["detected"]
+    assert reported["peak_speed_mps"] <= speed and reported["signal"] == signal
     assert np.all(np.isfinite(log.position)) and np.all(np.isfinite(log.series["tank"]))
     assert speed < HARMLESS_SPEED, (detected, speed)  # detected or not, the robot stays slow
     if not detected:  # then it must have done no harm to the energy either
