@@ -87,3 +87,16 @@ class TunedLaw:
 
     def set_parameters(self, context, parameters) -> None:
         self.law.set_parameters(self.law_context(context), parameters)
+
+
+class FieldLaw:
+    """Mixin for a :class:`~lfd_drake.systems.ports.StateOutputs` Diagram whose ``law`` holds
+    a learned field in its Context: the law's ``get_field`` and ``set_field``, taking this
+    Diagram's Context."""
+
+    def get_field(self, context):
+        return self.law.get_field(self.GetSubsystemContext(self.law, context))
+
+    def set_field(self, context, field) -> None:
+        """Use ``field`` in ``context`` from the next evaluation on (the law's ``set_field``)."""
+        self.law.set_field(self.law_context(context), field)

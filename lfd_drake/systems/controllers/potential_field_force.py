@@ -17,7 +17,7 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.learning.bounded_potential import BoundedPotential
 from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.context_parameters import ContextParameters
+from lfd_drake.systems.context_parameters import ContextParameters, FieldLaw
 from lfd_drake.systems.ports import OutputGroups, StateOutputs
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
 from lfd_drake.systems.templates import float_system
@@ -123,7 +123,7 @@ def PotentialFieldForce_(T):
 PotentialFieldForceLaw = float_system(PotentialFieldForce_)
 
 
-class PotentialFieldForce(StateOutputs):
+class PotentialFieldForce(FieldLaw, StateOutputs):
     """The potential-field force as a system to wire: :class:`PotentialFieldForce_` with its
     inputs ``end_effector_state`` and ``sensor_fault``, its outputs ``force``, ``potential``,
     ``fault``, ``potential_and_force`` and ``potential_at`` split in C++ off one Python
@@ -140,10 +140,3 @@ class PotentialFieldForce(StateOutputs):
     def field(self):
         """The default field (each Context holds its own: :meth:`get_field`)."""
         return self.law.field
-
-    def get_field(self, context):
-        return self.law.get_field(self.GetSubsystemContext(self.law, context))
-
-    def set_field(self, context, field) -> None:
-        """The law's :meth:`~PotentialFieldForce_.set_field`, in this system's ``context``."""
-        self.law.set_field(self.law_context(context), field)

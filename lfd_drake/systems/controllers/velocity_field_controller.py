@@ -34,7 +34,12 @@ from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake import scalar
 from lfd_drake.learning.velocity_field import VelocityField
-from lfd_drake.systems.context_parameters import ContextParameters, TunedLaw, TunedSystem
+from lfd_drake.systems.context_parameters import (
+    ContextParameters,
+    FieldLaw,
+    TunedLaw,
+    TunedSystem,
+)
 from lfd_drake.systems.controllers.energy_tank import TankFlows, record_size
 from lfd_drake.systems.ports import OutputGroups, StateOutputs, split
 from lfd_drake.systems.safety.limits import ForceLimit, is_finite
@@ -247,7 +252,7 @@ def VelocityFieldController_(T):
 VelocityFieldControllerLaw = float_system(VelocityFieldController_)
 
 
-class VelocityFieldController(TunedLaw, StateOutputs):
+class VelocityFieldController(FieldLaw, TunedLaw, StateOutputs):
     """The velocity-field controller as a system to wire: :class:`VelocityFieldController_`
     with its inputs ``end_effector_state``, ``sensor_fault``, ``potential`` and
     ``potential_force``, its outputs ``force``, ``desired_velocity`` and ``fault`` split in
@@ -287,13 +292,6 @@ class VelocityFieldController(TunedLaw, StateOutputs):
         builder.ExportOutput(tank.get_output_port(), "tank_level")
         builder.ExportOutput(split_flows.get_output_port(0), "tank_flows")
         self._tank = tank
-
-    def get_field(self, context) -> VelocityField:
-        return self.law.get_field(self.GetSubsystemContext(self.law, context))
-
-    def set_field(self, context, field: VelocityField) -> None:
-        """The law's :meth:`~VelocityFieldController_.set_field`, in this system's Context."""
-        self.law.set_field(self.law_context(context), field)
 
     def tank_rate(self, context) -> float:
         """Ṡ (W) over the current step in this system's ``context``: the Integrator's input."""
