@@ -109,9 +109,10 @@ TNVIC_INPUTS = {
 
 
 def tnvic_state(start: bool = False):
-    state = np.zeros(13)
+    state = np.zeros(16)
     state[:6] = [0.004, -0.002, 0.025, 0.012, 0.1, -0.05]
     state[11], state[12] = NEVER, float(start)
+    state[13:16] = [2.99, -2.01, 1.0]  # the last plausible force, near this one (3, −2)
     return state
 
 
@@ -123,9 +124,10 @@ def test_tnvic(start):
 
 
 def test_tangential_normal_impedance():
-    state = np.zeros(11)
+    state = np.zeros(14)
     state[:8] = [0.01, 0.005, -0.02, 0.03, 0.03, 0.02, 0.1, -0.05]  # x̃_TN, ẋ̃_TN, x_des, ẋ_des
     state[9] = NEVER
+    state[11:14] = [2.99, -2.01, 1.0]  # the last plausible force, near this one (3, −2)
     inputs = {k: TNVIC_INPUTS[k] for k in ("patient_force", "target", "frame")}
     check_derivatives(
         TangentialNormalImpedance(ImpedanceParameters.table_3_1("N<T", 2.0)), inputs, state

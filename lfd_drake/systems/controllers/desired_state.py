@@ -11,12 +11,13 @@ from lfd_drake.systems.ports import StateOutputs
 class DesiredStateController(TunedLaw, StateOutputs):
     """``law`` (a T–N controller's LeafSystem) with its inputs and its named outputs, and
     ``desired_position`` (the first two of ``desired_state``); the law's ``period``,
-    ``workspace``, ``force_range`` and ``hold_time``."""
+    ``workspace``, ``force_range``, ``hold_time`` and ``force_rate``."""
 
     def __init__(self, law) -> None:
         super().__init__(law, parts=(("desired_position", "desired_state", slice(0, 2)),))
         self.period, self.workspace = law.period, law.workspace
         self.force_range, self.hold_time = law.force_range, law.hold_time
+        self.force_rate = law.force_rate
 
     def set_initial_position(self, context, position) -> None:
         """Start with the desired position at ``position`` (the law's

@@ -19,7 +19,14 @@ from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups
-from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
+from lfd_drake.systems.safety.limits import (
+    FORCE_RATE,
+    NEVER,
+    WorkspaceBox,
+    force_reading_check,
+    held_fault,
+    is_finite,
+)
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
 
@@ -68,6 +75,7 @@ LAYOUT = (
     ("desired_state", 4),
     ("fault", 1),
     ("bookkeeping", 2),
+    ("last_force", 3),
 )
 OUTPUTS = ("deviation", "desired_state", "fault")
 
@@ -97,21 +105,26 @@ def TangentialNormalImpedance_(T):
             workspace: WorkspaceBox = WorkspaceBox(),
             force_range: float = 200.0,
             hold_time: float = 0.05,
+            force_rate: float = FORCE_RATE,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
+            if not (np.isfinite(force_rate) and force_rate > 0.0):
+                raise ValueError(f"force_rate must be a finite rate > 0 N/s, got {force_rate}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
+            self.force_rate = force_rate
             self.workspace = workspace
             # m, c, k per axis in the Context; each axis's exact discretisation derived from them.
             self._tuned = ContextParameters(self, parameters, self._discretised)
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, last bad time, and whether
-            # the deviation is still to be set from a start position.
-            initial = np.concatenate([np.zeros(9), [NEVER, 0.0]])
+            # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, last bad time, whether the
+            # deviation is still to be set from a start position, and the last plausible
+            # patient force with whether there is one yet.
+            initial = np.concatenate([np.zeros(9), [NEVER, 0.0], np.zeros(3)])
             self._state = StateGroups(self, LAYOUT, initial, OUTPUTS)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
@@ -131,6 +144,7 @@ def TangentialNormalImpedance_(T):
                 other.workspace,
                 other.force_range,
                 other.hold_time,
+                other.force_rate,
                 converter,
             )
 
@@ -138,7 +152,7 @@ def TangentialNormalImpedance_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂) at rest, so a start away from the target is
             approached along the virtual mass–spring–damper instead of snapped to."""
-            state = np.zeros(11)
+            state = np.zeros(14)
             state[4:6] = position
             state[9], state[10] = NEVER, 1.0
             self._state.set(context, state)
@@ -149,12 +163,15 @@ def TangentialNormalImpedance_(T):
             cos, sin = self.frame_port.Eval(context)
             state = context.get_discrete_state(self._state.index).CopyToVector()
             new = state.copy()
-            bad = not (
-                is_finite(force)
-                and all(abs(value(f)) <= self.force_range for f in force)
-                and is_finite(target)
-                and is_finite([cos, sin])
+            implausible, last = force_reading_check(
+                force,
+                state[11:13] if value(state[13]) != 0.0 else None,
+                self.force_range,
+                self.force_rate * self.period,
             )
+            if last is not None:
+                new[11:14] = [*last, 1.0]
+            bad = implausible or not (is_finite(target) and is_finite([cos, sin]))
             faulted, new[9] = held_fault(bad, context.get_time(), state[9], self.hold_time)
             if faulted:
                 new[6:8] = 0.0
@@ -183,7 +200,8 @@ class TangentialNormalImpedance(DesiredStateController):
     with its inputs ``patient_force``, ``target``, ``frame`` and its outputs
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2)
     and ``fault`` (1), split off its state in C++. A patient-force reading outside
-    ±``force_range`` (N per axis) or a non-finite input holds the last good desired position
+    ±``force_range`` (N per axis), one that changed by more than ``force_rate`` (N/s) since
+    the last plausible sample, or a non-finite input holds the last good desired position
     (zero desired velocity, the deviation frozen) and sets ``fault`` until ``hold_time``
     after the last bad reading; the desired position is clamped to ``workspace``."""
 
@@ -194,5 +212,8 @@ class TangentialNormalImpedance(DesiredStateController):
         workspace: WorkspaceBox = WorkspaceBox(),
         force_range: float = 200.0,
         hold_time: float = 0.05,
+        force_rate: float = FORCE_RATE,
     ) -> None:
-        super().__init__(ImpedanceLaw(parameters, period, workspace, force_range, hold_time))
+        super().__init__(
+            ImpedanceLaw(parameters, period, workspace, force_range, hold_time, force_rate)
+        )

@@ -21,7 +21,14 @@ from lfd_drake.scalar import SCALARS
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups
-from lfd_drake.systems.safety.limits import NEVER, WorkspaceBox, held_fault, is_finite
+from lfd_drake.systems.safety.limits import (
+    FORCE_RATE,
+    NEVER,
+    WorkspaceBox,
+    force_reading_check,
+    held_fault,
+    is_finite,
+)
 from lfd_drake.systems.templates import float_system
 
 
@@ -44,12 +51,16 @@ def Tnvic_(T):
             workspace: WorkspaceBox = WorkspaceBox(),
             force_range: float = 200.0,
             hold_time: float = 0.05,
+            force_rate: float = FORCE_RATE,
             converter=None,
         ) -> None:
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
+            if not (math.isfinite(force_rate) and force_rate > 0.0):
+                raise ValueError(f"force_rate must be a finite rate > 0 N/s, got {force_rate}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
+            self.force_rate = force_rate
             self._tuned = ContextParameters(self, parameters)  # k_max, F_P,max, τ
             self.workspace = workspace
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
@@ -57,15 +68,17 @@ def Tnvic_(T):
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
             # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
-            # time, and whether the deviation is still to be set from a start position.
+            # time, whether the deviation is still to be set from a start position, and the
+            # last plausible patient force with whether there is one yet.
             outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
             self._state = StateGroups(
                 self,
                 (
                     *((name, size) for name, size in zip(outputs, (2, 4, 2, 2, 1), strict=True)),
                     ("bookkeeping", 2),
+                    ("last_force", 3),
                 ),
-                np.concatenate([np.zeros(11), [NEVER, 0.0]]),
+                np.concatenate([np.zeros(11), [NEVER, 0.0], np.zeros(3)]),
                 outputs,
             )
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
@@ -78,6 +91,7 @@ def Tnvic_(T):
                 other.workspace,
                 other.force_range,
                 other.hold_time,
+                other.force_rate,
                 converter,
             )
 
@@ -85,7 +99,7 @@ def Tnvic_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
             the target is approached gently instead of snapped to."""
-            state = np.zeros(13)
+            state = np.zeros(16)
             state[2:4] = position
             state[11], state[12] = NEVER, 1.0
             self._state.set(context, state)
@@ -103,8 +117,15 @@ def Tnvic_(T):
                 if T is float
                 else is_finite([cos, sin, *target, *covariance])
             )
-            # NaN fails the comparison: implausible as well.
-            bad = not (abs(f0) <= self.force_range and abs(f1) <= self.force_range and finite)
+            implausible, last = force_reading_check(
+                (f0, f1),
+                state[13:15] if state[15] != 0.0 else None,
+                self.force_range,
+                self.force_rate * self.period,
+            )
+            if last is not None:
+                state[13:16] = [*last, 1.0]
+            bad = implausible or not finite
             faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
             if faulted:
                 state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
@@ -138,7 +159,17 @@ def Tnvic_(T):
             ]
             self._state.write(
                 discrete_state,
-                [*deviation, *desired, *velocity, *sigma, *stiffness, 0.0, state[11], 0.0],
+                [
+                    *deviation,
+                    *desired,
+                    *velocity,
+                    *sigma,
+                    *stiffness,
+                    0.0,
+                    state[11],
+                    0.0,
+                    *state[13:16],
+                ],
             )
 
     return Impl
@@ -152,10 +183,12 @@ class Tnvic(DesiredStateController):
     ``patient_force``, ``target``, ``frame``, ``covariance`` and its outputs
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2),
     ``standard_deviation`` σ_TN (2), ``stiffness`` k_TN (2) and ``fault`` (1), each split off
-    the law's state in C++. A patient-force reading outside ±``force_range`` (N per axis) or
-    any non-finite input holds the last good desired position (zero desired velocity, the
-    deviation frozen) and sets ``fault``, until ``hold_time`` after the last bad reading; the
-    desired position is clamped to ``workspace``. Scalar-convertible (``ToAutoDiffXd``)."""
+    the law's state in C++. A patient-force reading outside ±``force_range`` (N per axis),
+    one that changed by more than ``force_rate`` (N/s) since the last plausible sample
+    (:func:`~lfd_drake.systems.safety.limits.force_reading_check`), or any non-finite input
+    holds the last good desired position (zero desired velocity, the deviation frozen) and
+    sets ``fault``, until ``hold_time`` after the last bad reading; the desired position is
+    clamped to ``workspace``. Scalar-convertible (``ToAutoDiffXd``)."""
 
     def __init__(
         self,
@@ -164,5 +197,8 @@ class Tnvic(DesiredStateController):
         workspace: WorkspaceBox = WorkspaceBox(),
         force_range: float = 200.0,
         hold_time: float = 0.05,
+        force_rate: float = FORCE_RATE,
     ) -> None:
-        super().__init__(TnvicLaw(parameters, period, workspace, force_range, hold_time))
+        super().__init__(
+            TnvicLaw(parameters, period, workspace, force_range, hold_time, force_rate)
+        )

@@ -26,6 +26,11 @@ def test_linearised_closed_loop_has_table_3_1_damping_ratio_and_frequency(orderi
     parameters = ImpedanceParameters.table_3_1(ordering, scale)
     system = TangentialNormalImpedance(parameters, period=1e-3, workspace=WIDE)
     context = fixed_context(system)
+    # An operating point holds its force reading: the last plausible sample (zero) is known.
+    own = system.law_context(context)
+    held = own.get_discrete_state(0).CopyToVector()
+    held[-1] = 1.0
+    own.SetDiscreteState(0, held)
     linear = Linearize(
         system,
         context,
