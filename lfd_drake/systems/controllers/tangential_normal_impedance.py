@@ -93,8 +93,9 @@ def TangentialNormalImpedance_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """The T–N impedance's LeafSystem (:class:`TangentialNormalImpedance` is the system to
         use: this with its named outputs). Inputs ``patient_force`` (2, world), ``target``
-        (2), ``frame`` [cos θ, sin θ]; output ``state`` (11, in C++): x̃_TN (2), its rate (2),
-        [x_des; ẋ_des] (4), fault (1) and two bookkeeping values (:data:`LAYOUT`). Faults
+        (2), ``frame`` [cos θ, sin θ]; output ``state`` (14, in C++): x̃_TN (2), its rate (2),
+        [x_des; ẋ_des] (4), fault (1), two bookkeeping values and the last patient force
+        within range with whether there is one (3) (:data:`LAYOUT`). Faults
         and the workspace clamp: see :class:`TangentialNormalImpedance`.
         """
 

@@ -37,9 +37,10 @@ def Tnvic_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """The TNVIC's LeafSystem (:class:`Tnvic` is the system to use: this with its named
         outputs). Inputs ``patient_force`` (2, world), ``target`` (2), ``frame``
-        [cos θ, sin θ], ``covariance`` (4, row-major Σ̂); output ``state`` (13, in C++):
-        x̃_TN (2), [x_des; ẋ_des] (4), σ_TN (2), k_TN (2), fault (1) and two bookkeeping
-        values. Scalar-convertible (float, AutoDiffXd).
+        [cos θ, sin θ], ``covariance`` (4, row-major Σ̂); output ``state`` (16, in C++):
+        x̃_TN (2), [x_des; ẋ_des] (4), σ_TN (2), k_TN (2), fault (1), two bookkeeping
+        values and the last patient force within range with whether there is one (3).
+        Scalar-convertible (float, AutoDiffXd).
 
         Faults and the workspace clamp: see :class:`Tnvic`.
         """
