@@ -70,7 +70,6 @@ def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float 
     from pydrake.systems.primitives import ConstantVectorSource
 
     from lfd_drake.systems.controllers.tangential_normal_impedance import TangentialNormalImpedance
-    from lfd_drake.systems.safety.limits import NEVER
 
     m, k = np.asarray(parameters.mass), np.asarray(parameters.stiffness)
     runs = []
@@ -87,10 +86,9 @@ def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float 
         simulator = Simulator(diagram)
         law = impedance.law
         context = law.GetMyMutableContextFromRoot(simulator.get_mutable_context())
-        state = np.zeros(11)
+        state = np.array(law._state.read(context))  # its default: no fault, no force yet
         drawn = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])  # x̃_T, ẋ̃_T, x̃_N, ẋ̃_N
         state[:4] = drawn[[0, 2, 1, 3]]  # the law's layout: x̃_TN, then ẋ̃_TN
-        state[9] = NEVER
         law._state.set(context, state)
 
         def storage(root, law=law):

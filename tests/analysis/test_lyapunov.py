@@ -55,7 +55,7 @@ def test_tn_impedance_energy_never_increases_unforced(ordering, scale):
     rng = np.random.default_rng(int(10 * scale) + len(ordering))
     for _ in range(3):
         impedance = TangentialNormalImpedance(parameters, H)
-        state = np.zeros(11)
+        state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
         state[:4] = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])
         state[9] = -1e9
         builder_ports = [

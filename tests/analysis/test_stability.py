@@ -81,7 +81,7 @@ def impedance_on_a_spring(spring: float):
         builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    state = np.zeros(11)
+    state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
     state[:4] = [0.01, -0.02, 0.005, 0.03]
     state[4:6] = [0.01, 0.004]
     state[9] = -1e9  # no fault seen
@@ -105,7 +105,7 @@ def impedance_with_the_child():
         builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    state = np.zeros(11)
+    state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
     state[:4] = [0.01, -0.02, 0.005, 0.03]
     state[4:8] = [0.03, 0.02, 0.1, -0.05]
     state[9] = -1e9
