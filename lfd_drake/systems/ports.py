@@ -44,12 +44,6 @@ def split(sizes) -> Selector:
     return selector([sum(sizes)], outputs)
 
 
-def concatenate(sizes) -> Selector:
-    """Inputs of ``sizes`` stacked into one output (a ``Multiplexer`` whose output depends on
-    its inputs alone: :func:`selector`)."""
-    return selector(sizes, [[(k, i) for k, size in enumerate(sizes) for i in range(size)]])
-
-
 def declare_state_slice_output(system, name: str, state_index, indices: slice):
     """An output port copying ``indices`` of a discrete state group; it depends on state only."""
     size = len(range(*indices.indices(indices.stop)))
@@ -134,7 +128,7 @@ class StateOutputs(Diagram):
     its state, or an :class:`OutputGroups`, one computed output) with its inputs exported by
     name (but the ``held`` input and those named in ``internal``, which :meth:`_wire`
     connects) and each named output part an output of this Diagram, split off in C++ by
-    a C++ :func:`split`: reading them costs no Python call. ``parts`` adds outputs that
+    :func:`split`: reading them costs no Python call. ``parts`` adds outputs that
     are sub-slices of one part: (name, part, slice).
 
     Every port is also an attribute ``<name>_port``. The law's methods take the law's

@@ -155,30 +155,27 @@ class _Evaluated:
     """A Context's scratch plant Context and the kinematics last computed on it."""
 
     def __init__(self, plant_context) -> None:
-        self.plant_context, self.result, self.state = plant_context, None, None
+        self.plant_context, self.result = plant_context, None
 
     def __deepcopy__(self, memo):
         # A cloned Context gets its own scratch, and the result its cache may still hold.
         copy = _Evaluated(self.plant_context.Clone())
-        copy.result, copy.state = self.result, self.state
+        copy.result = self.result
         return copy
 
 
 class ContextKinematics:
-    """On ``system``: the ``plant_state`` input and (p, J, v) at it, each Context computing on
-    its own scratch plant Context, held where Drake caches per Context:
+    """On ``system``: the ``plant_state`` input and (p, J, v) at a plant state, each Context
+    computing on its own scratch plant Context, held where Drake caches per Context:
 
-    - ``"entry"``: computed inside the system's own callbacks (the passivity monitor's update)
-      on a scratch held in a cache entry that Drake never invalidates, and kept while the
-      plant state it was computed at is unchanged: no call from Drake of its own;
-    - ``"output"``: the system's abstract ``kinematics`` output
+    - ``"entry"``: :meth:`evaluate`, called inside the system's own callbacks (the passivity
+      monitor's update, once per update) on a scratch held in a cache entry that Drake never
+      invalidates: no call from Drake of its own;
+    - ``"output"``: :meth:`at`, the system's abstract ``kinematics`` output at the input
       (:class:`EndEffectorKinematics`).
-
-    ``read_state`` (context → [q; v]) replaces reading the input as it is (a monitor books
-    float values).
     """
 
-    def __init__(self, system, kinematics: FrameKinematics, mode: str, read_state=None) -> None:
+    def __init__(self, system, kinematics: FrameKinematics, mode: str) -> None:
         if mode not in ("entry", "output"):
             raise ValueError(f"mode must be 'entry' or 'output', got {mode!r}")
         self.kinematics, self.mode = kinematics, mode
@@ -186,23 +183,23 @@ class ContextKinematics:
         self.plant_state_port = system.DeclareVectorInputPort(
             "plant_state", plant.num_multibody_states()
         )
-        read = read_state or self.plant_state_port.Eval
 
         def allocate():
             return AbstractValue.Make(_Evaluated(plant.CreateDefaultContext()))
 
         def calc(context, abstract_value) -> None:
             evaluated = abstract_value.get_mutable_value()
-            evaluated.result = kinematics.evaluate(evaluated.plant_context, read(context))
+            evaluated.result = kinematics.evaluate(
+                evaluated.plant_context, self.plant_state_port.Eval(context)
+            )
 
-        needs = {self.plant_state_port.ticket()}
         if mode == "output":
             self.port = system.DeclareAbstractOutputPort(
-                "kinematics", allocate, calc, prerequisites_of_calc=needs
+                "kinematics", allocate, calc, prerequisites_of_calc={self.plant_state_port.ticket()}
             )
             self._holder = self.port
         else:
-            self.port, self._read = None, read
+            self.port = None
             self._holder = system.DeclareCacheEntry(
                 "scratch plant Context",
                 ValueProducer(allocate=allocate, calc=lambda context, abstract_value: None),
@@ -210,16 +207,17 @@ class ContextKinematics:
             )
 
     def at(self, context) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p, J, v) at the ``plant_state`` input ("output": Drake's cached value)."""
+        return self._holder.Eval(context).result
+
+    def evaluate(self, context, state) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(p, J, v) at the plant ``state`` [q; v], computed now on ``context``'s scratch."""
         evaluated = self._holder.Eval(context)
-        if self.mode == "entry":
-            state = self._read(context)
-            if evaluated.state is None or not np.array_equal(evaluated.state, state):
-                evaluated.result = self.kinematics.evaluate(evaluated.plant_context, state)
-                evaluated.state = np.array(state, copy=True)
+        evaluated.result = self.kinematics.evaluate(evaluated.plant_context, state)
         return evaluated.result
 
     def scratch(self, context):
-        """The scratch plant Context holding the plant state ``at`` computed at."""
+        """The scratch plant Context holding the plant state last computed at."""
         return self._holder.Eval(context).plant_context
 
 

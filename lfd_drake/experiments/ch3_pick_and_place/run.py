@@ -21,6 +21,7 @@ from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 from lfd_drake.experiments.ch3_pick_and_place import MODEL_KIND
 from lfd_drake.experiments.ch3_pick_and_place.trial_diagram import (
     PickAndPlaceDiagram,
+    injected_faults,
     pick_and_place_diagram,
     teleoperation_rig,
 )
@@ -206,10 +207,9 @@ def simulate_trial(
             if key in logs
         },
     )
-    applied = config.faults if kind == "assisted" else ()  # where the Diagram injects them
     outcome["injected_faults"] = injected_fault_report(
         logs["master"].sample_times(),
-        applied,
+        injected_faults(config, kind),
         outcome["fault_events"],
         np.linalg.norm(master[:, 2:], axis=1),
     )

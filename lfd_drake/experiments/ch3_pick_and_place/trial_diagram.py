@@ -210,8 +210,13 @@ def kind_of(config, kind: PickAndPlaceKind | str) -> str:
         config.game,
         config.learning.covariance,
         config.table_3_1.frame_rest_fraction,
-        config.faults if kind == PickAndPlaceKind.ASSISTED else (),
+        injected_faults(config, kind),
     )
+
+
+def injected_faults(config, kind: PickAndPlaceKind | str) -> tuple:
+    """The faults a trial of ``kind`` injects: the file's, in the assisted trials."""
+    return config.faults if trial_kind(PickAndPlaceKind, kind) == PickAndPlaceKind.ASSISTED else ()
 
 
 def pick_and_place_diagram(config, kind: PickAndPlaceKind | str, **defaults) -> PickAndPlaceDiagram:

@@ -14,7 +14,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake.experiments.ch4_tnvic_gaps import MODEL_KIND
-from lfd_drake.experiments.ch4_tnvic_gaps.trial_diagram import GapTrialDiagram, gap_trial_diagram
+from lfd_drake.experiments.ch4_tnvic_gaps.trial_diagram import (
+    GapTrialDiagram,
+    gap_trial_diagram,
+    injected_faults,
+)
 from lfd_drake.experiments.common import (
     LearningConfig,
     RunOptions,
@@ -184,10 +188,9 @@ def simulate_trial(
             if key in logs
         },
     )
-    applied = config.faults if kind in ("assisted", "worst_case") else ()  # as the Diagram does
     outcome["injected_faults"] = injected_fault_report(
         logs["state"].sample_times(),
-        applied,
+        injected_faults(config, kind),
         outcome["fault_events"],
         np.linalg.norm(states[:, 2:4], axis=1),
     )

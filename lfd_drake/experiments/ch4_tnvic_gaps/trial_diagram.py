@@ -200,10 +200,16 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
     return assistance
 
 
+def injected_faults(config, kind: GapTrialKind | str) -> tuple:
+    """The faults a trial of ``kind`` injects: the file's, where the TNVIC reads the force."""
+    kind = trial_kind(GapTrialKind, kind)
+    return config.faults if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE) else ()
+
+
 def kind_of(config, kind: GapTrialKind | str) -> str:
     """What shapes a chapter 4 trial's Diagram (everything else is in its Context)."""
     kind = trial_kind(GapTrialKind, kind)
-    faults = config.faults if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE) else ()
+    faults = injected_faults(config, kind)
     return kind_key(config, kind.value, config.controller, config.learning.covariance, faults)
 
 

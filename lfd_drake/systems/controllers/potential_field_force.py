@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import sys
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -104,9 +103,8 @@ def PotentialFieldForce_(T):
             if not is_finite(x):
                 return [0.0] * (n + 1) + [1.0] + [0.0] * (n + 1) + x.tolist() + [0.0]
             potential, force = self._field.get(context).potential_and_force(x)
-            force = list(force)
             faulted = self.sensor_fault_port.Eval(context)[0] != 0.0
-            applied = [0.0] * n if faulted else list(self.limit.clamp(np.array(force)))
+            applied = [0.0] * n if faulted else self.limit.clamp(force)
             return [
                 *applied,
                 potential,

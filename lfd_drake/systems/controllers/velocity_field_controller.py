@@ -176,27 +176,23 @@ def VelocityFieldController_(T):
                 )
             self._field.set(context, field)
 
-        def _calc_terms(self, context):
-            n, p = self._n, self._tuned.get(context)
-            state = self.end_effector_state_port.Eval(context)
-            faulted = self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state)
-            if faulted:
+        def _terms(self, context, p, state, level, potential_force):
+            """(F_vel, F_D, F_γ, ẋ_d, fault) after the limit (5.20–5.23, 5.27)."""
+            n = self._n
+            if self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state):
                 velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
                 damping = -p.normal_damping * velocity
-                damping *= self._budget_scale(damping, context)
-                return np.concatenate([damping, damping, np.zeros(2 * n), [1.0]])
-            damped, tracking, desired = self._nominal(
-                state, self.tank_level_port.Eval(context)[0], p, self._field.get(context)
-            )
-            scale = self._budget_scale(damped + tracking, context)
+                damping *= self._budget_scale(damping, potential_force)
+                return damping, damping, np.zeros(n), np.zeros(n), 1.0
+            damped, tracking, desired = self._nominal(state, level, p, self._field.get(context))
+            scale = self._budget_scale(damped + tracking, potential_force)
             damped, tracking = scale * damped, scale * tracking
-            return np.concatenate([damped + tracking, damped, tracking, desired, [0.0]])
+            return damped + tracking, damped, tracking, desired, 0.0
 
-        def _budget_scale(self, force, context) -> float:
+        def _budget_scale(self, force, potential_force) -> float:
             """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit −
             |F_pot|)."""
-            potential = self.potential_force_port.Eval(context)
-            budget = max(self.limit.max_norm - scalar.sqrt(potential @ potential), 0.0)
+            budget = max(self.limit.max_norm - scalar.sqrt(potential_force @ potential_force), 0.0)
             norm = scalar.sqrt(force @ force)
             return budget / norm if norm > budget else 1.0
 
@@ -225,26 +221,31 @@ def VelocityFieldController_(T):
             """[F_vel, ẋ_d, fault] and the record of this step: x_k, the forces delivered over
             it (F_D, F_γ, F_pot), U_k, S_k, α(S_k) (5.25), whether it books, and S̄ − S_k."""
             n, p = self._n, self._tuned.get(context)
-            terms = self._calc_terms(context)
+            state = self.end_effector_state_port.Eval(context)
             level = self.tank_level_port.Eval(context)[0]
+            potential_force = self.potential_force_port.Eval(context)
+            force, damped, tracking, desired, fault = self._terms(
+                context, p, state, level, potential_force
+            )
             alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)
             record = np.concatenate(
                 [
-                    self.end_effector_state_port.Eval(context)[:n],
-                    terms[n : 3 * n],
-                    self.potential_force_port.Eval(context),
+                    state[:n],
+                    damped,
+                    tracking,
+                    potential_force,
                     [
                         self.potential_port.Eval(context)[0],
                         level,
                         alpha,
-                        1.0 - terms[4 * n],
+                        1.0 - fault,
                         p.capacity - level,
                     ],
                 ]
             )
             if not is_finite(record):
                 record = np.zeros(record_size(n))  # not valid: no flow over this step
-            return [*terms[:n], *terms[3 * n : 4 * n], terms[4 * n], *record]
+            return [*force, *desired, fault, *record]
 
     return Impl
 

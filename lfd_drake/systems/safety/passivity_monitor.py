@@ -53,14 +53,9 @@ def PassivityMonitor_(T):
             self._kinematics = kinematics
             nq, nv = plant.num_positions(), plant.num_velocities()
             self._nq = nq
-            # p, J at the plant state, in a cache entry evaluated inside the update (no call
-            # from Drake of its own); a converted copy books the same float values.
-            self._at_state = ContextKinematics(
-                self,
-                kinematics,
-                "entry",
-                read_state=lambda c: self._values(self.plant_state_port, c),
-            )
+            # p, J at the plant state, computed inside the update on a scratch Context (no
+            # call from Drake of its own); a converted copy books the same float values.
+            self._at_state = ContextKinematics(self, kinematics, "entry")
             self.plant_state_port = self._at_state.plant_state_port
             self.port_force_port = self.DeclareVectorInputPort("port_force", len(kinematics.axes))
             self.tank_level_port = self.DeclareVectorInputPort("tank_level", 1)
@@ -93,15 +88,17 @@ def PassivityMonitor_(T):
             values = port.Eval(context)
             return values if T is float else np.array([value(v) for v in values])
 
-        def storage_terms(self, context) -> list[float]:
-            """[kinetic energy, U, S] at the context's instant; V is their sum."""
-            position = self._at_state.at(context)[0]
+        def _booked(self, context, state) -> tuple[list[float], np.ndarray]:
+            """[kinetic energy, U, S] at the plant ``state`` (V is their sum) and τ = Jᵀ F
+            there, the kinematics evaluated once."""
+            position, jacobian, _ = self._at_state.evaluate(context, state)
             kinetic = self._plant.CalcKineticEnergy(self._at_state.scratch(context))
-            return [
+            terms = [
                 float(kinetic),
                 self._potential(context, position),
                 float(value(self.tank_level_port.Eval(context)[0])),
             ]
+            return terms, jacobian.T @ self._values(self.port_force_port, context)
 
         def _potential(self, context, position) -> float:
             evaluated = self._values(self.potential_at_port, context)
@@ -109,20 +106,12 @@ def PassivityMonitor_(T):
                 return float(evaluated[-1])
             return float(self.field_port.Eval(context).potential_and_force(position)[0])
 
-        def _torque(self, context) -> np.ndarray:
-            jacobian = self._at_state.at(context)[1]
-            return jacobian.T @ self._values(self.port_force_port, context)
-
         def _start(self, context, discrete_state) -> None:
             state = self._values(self.plant_state_port, context)
-            terms = self.storage_terms(context)
+            terms, torque = self._booked(context, state)
             storage = sum(terms)
             values = np.concatenate(
-                [
-                    [storage, 0.0, 0.0, storage, *terms],
-                    state[: self._nq],
-                    self._torque(context),
-                ]
+                [[storage, 0.0, 0.0, storage, *terms], state[: self._nq], torque]
             )
             self._state.write(discrete_state, as_vector(T, values))
 
@@ -133,14 +122,10 @@ def PassivityMonitor_(T):
             state = self._values(self.plant_state_port, context)
             q = state[:nq]
             work = previous[1] + float(previous[_Q + nq :] @ (q - previous[_Q : _Q + nq]))
-            terms = self.storage_terms(context)
+            terms, torque = self._booked(context, state)
             storage, initial = sum(terms), previous[3]
             values = np.concatenate(
-                [
-                    [storage, work, work - (storage - initial), initial, *terms],
-                    q,
-                    self._torque(context),
-                ]
+                [[storage, work, work - (storage - initial), initial, *terms], q, torque]
             )
             self._state.write(discrete_state, as_vector(T, values))
 

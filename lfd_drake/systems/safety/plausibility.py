@@ -139,14 +139,13 @@ def PlausibleReading_(T):
                 converter,
             )
 
-        def _plausible(self, values, context) -> list[bool]:
+        def _plausible(self, values, others) -> list[bool]:
             # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
             inside = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
             if self.consistency is None:
                 return inside
-            # A reading the plant's own joints contradict is no reading of this robot: a
-            # plausible-looking but wrong value (a sensor stuck at 0, an offset, a jump).
-            others = self.fallback_port.Eval(context).tolist()
+            # A reading the plant's own joints (``others``, the fallback) contradict is no
+            # reading of this robot: a plausible-looking but wrong value (stuck, offset, jump).
             return [
                 ok
                 and not (
@@ -158,13 +157,10 @@ def PlausibleReading_(T):
                 )
             ]
 
-        def _safe(self, context, values, plausible, last) -> list[float]:
+        def _safe(self, values, plausible, last, others) -> list[float]:
             stand_in = [0.0] * self._n
-            if self.fallback and not all(plausible):
-                stand_in = [
-                    v if math.isfinite(scalar.value(v)) else 0.0
-                    for v in self.fallback_port.Eval(context).tolist()
-                ]
+            if others is not None and not all(plausible):
+                stand_in = [v if math.isfinite(scalar.value(v)) else 0.0 for v in others]
             return [
                 v if ok else (other if zero else held)
                 for v, ok, held, other, (_, _, zero) in zip(
@@ -177,19 +173,15 @@ def PlausibleReading_(T):
             held state: one judgement per step, whatever reads it."""
             n = self._n
             values = self.measured_port.Eval(context).tolist()
-            held = self._state.held_port.Eval(context).tolist()
-            plausible = self._plausible(values, context)
+            others = self.fallback_port.Eval(context).tolist() if self.fallback else None
+            held = self._state.held_port.Eval(context).tolist()  # all zeros before the first step
+            plausible = self._plausible(values, others)
             bad = not all(plausible)
-            if scalar.value(held[n + 1]) == 0.0:  # the first step: no earlier reading
-                last, since = (
-                    [v if ok else 0.0 for v, ok in zip(values, plausible, strict=True)],
-                    NEVER_STEPS,
-                )
-            else:
-                last, since = held[:n], scalar.value(held[n])
+            started = scalar.value(held[n + 1]) != 0.0
+            since = scalar.value(held[n]) if started else NEVER_STEPS
             # The hold after the last implausible reading (held_fault, counted in steps).
             holds = (since + 1.0) * self.period < self.hold_time - 1e-12
-            reading = self._safe(context, values, plausible, last)
+            reading = self._safe(values, plausible, held[:n], others)
             return [
                 *reading,
                 1.0 if bad or holds else 0.0,
