@@ -160,12 +160,13 @@ def closed_loop(repeats: int) -> list[Figure]:
     config5, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
     config5 = replace(config5, simulation=replace(config5.simulation, trial_duration=duration))
     fields = ch5.learn_fields(ch5.demonstrate(config5, np.random.default_rng(0)), config5)
+    potential = ch5.bounded_field(fields.potential, config5.safety)  # once, as a run does
     trials = {
         "TNVIC gap trial": lambda: ch4.simulate_trial(
             config4, "bench", "assisted", np.random.default_rng(0), gmr_source=(gmr, time_range)
         ),
         "chapter 5 reaching trial": lambda: ch5.simulate_assistance(
-            config5, config5.trials[0], fields, np.random.default_rng(0)
+            config5, config5.trials[0], fields, np.random.default_rng(0), potential=potential
         ),
     }
     integrators = {
@@ -329,7 +330,7 @@ def fields(repeats: int) -> list[Figure]:
                     f"field query (force + desired velocity), M = {m}",
                     1e6 * query,
                     "µs",
-                    25.0 if m == 200 else 80.0,
+                    5.0 if m == 200 else 20.0,  # issue 27's targets
                 )
             )
     figures.append(

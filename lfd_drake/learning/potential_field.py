@@ -9,7 +9,6 @@ normal force (5.13). u0 is chosen so that −∇U reproduces the assistive tange
 
 from __future__ import annotations
 
-import operator
 import warnings
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -18,9 +17,10 @@ import numpy as np
 import scipy.sparse as sparse
 from numpy.typing import ArrayLike, NDArray
 
+from lfd_drake.learning import field_kernels
 from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.frames import tangent_normal_bases
-from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights, weights_any_scalar
+from lfd_drake.learning.kernel import normalised_weights, weights_any_scalar
 
 if TYPE_CHECKING:
     import cvxpy
@@ -89,18 +89,12 @@ class PotentialField:
         return self
 
     def __init__(self, samples, stiffness, u0, sigma: float, target) -> None:
-        self.samples = np.asarray(samples, dtype=float)
-        self.stiffness = np.asarray(stiffness, dtype=float)
-        self.u0 = np.asarray(u0, dtype=float)
+        self.samples = np.ascontiguousarray(samples, dtype=float)
+        self.stiffness = np.ascontiguousarray(stiffness, dtype=float)
+        self.u0 = np.ascontiguousarray(u0, dtype=float)
         self.sigma = float(sigma)
         self.target = np.asarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
-        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
-        self._inverse_sigma_squared = 1.0 / (self.sigma * self.sigma)
-        self._centre = self.samples.mean(axis=0)
-        self._one_point_table = _one_point_table(
-            self.samples - self._centre, self.stiffness, self.u0
-        )
         self._one_point_shape = (self.dimension,)
         nearest = int(np.argmin(np.linalg.norm(self.samples - self.target, axis=1)))
         self.residual_force = float(np.linalg.norm(self.force(self.target)))
@@ -112,7 +106,7 @@ class PotentialField:
     def _points(self, x) -> tuple[NDArray[np.float64], bool]:
         points = np.asarray(x, dtype=float)
         single = points.ndim == 1
-        points = np.atleast_2d(points)
+        points = np.ascontiguousarray(np.atleast_2d(points))
         if points.shape[1] != self.dimension:
             raise ValueError(f"x must have {self.dimension} columns, got shape {points.shape}")
         return points, single
@@ -126,48 +120,17 @@ class PotentialField:
         points, single = self._points(x)
         if single:
             return self._at_one_point(points[0])
-        weights, _ = normalised_weights(points, self.samples, self.sigma)
-        offsets = points[:, None, :] - self.samples[None]  # (N, M, n)
-        spring = np.einsum("mij,nmj->nmi", self.stiffness, offsets)  # K^i (x − x^i)
-        u = self.u0[None] + 0.5 * np.einsum("nmi,nmi->nm", offsets, spring)
-        potential = np.sum(weights * u, axis=1)
-        gradient = np.einsum("nm,nmi->ni", weights, spring) - np.einsum(
-            "nm,nmi->ni", weights * (u - potential[:, None]), offsets
-        ) / (self.sigma**2)
-        if single:
-            return potential[0], -gradient[0]
-        return potential, -gradient
+        rows = field_kernels.for_dimension(self.dimension).potential_and_force_rows(
+            points, self.samples, self.stiffness, self.u0, self.sigma
+        )
+        return rows[:, 0], rows[:, 1:]
 
     def _at_one_point(self, x: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
-        """The same at one point from one (M,) @ (M, ·) product (see :func:`_one_point_table`),
-        the rest in scalar arithmetic."""
-        weights, total, _ = self._kernel.unnormalised(x)
-        sums = (weights @ self._one_point_table).tolist()
-        y = (x - self._centre).tolist()
-        phi = [1.0, *y, *[a * b for a in y for b in y]]
-        n, p = len(y), len(phi)
-        scale = 1.0 / total
-        potential = sum(map(operator.mul, sums[:p], phi)) * scale
-        stiffness, stiffness_samples, centre, moments = (
-            sums[p : p + n * n],
-            sums[p + n * n : p + n * n + n],
-            sums[p + n * n + n : p + n * n + 2 * n],
-            sums[p + n * n + 2 * n :],
+        """The same at one float ``x``, compiled (:mod:`~lfd_drake.learning.field_kernels`)."""
+        result = field_kernels.for_dimension(self.dimension).potential_and_force(
+            x, self.samples, self.stiffness, self.u0, self.sigma
         )
-        force = [
-            (
-                stiffness_samples[i]
-                - sum(map(operator.mul, stiffness[i * n : (i + 1) * n], y))
-                - (
-                    sum(map(operator.mul, moments[i * p : (i + 1) * p], phi))
-                    - potential * centre[i]
-                )
-                * self._inverse_sigma_squared
-            )
-            * scale
-            for i in range(n)
-        ]
-        return potential, np.array(force)
+        return float(result[0]), result[1:]
 
     def _at_one_point_any_scalar(self, x):
         """U and F_pot at one ``x`` of AutoDiffXd entries (a scalar-converted controller)."""
@@ -185,29 +148,6 @@ class PotentialField:
 
     def force(self, x):
         return self.potential_and_force(x)[1]
-
-
-def _one_point_table(centred, stiffness, u0) -> NDArray[np.float64]:
-    """Per-sample rows whose w̃-weighted sum gives U(x) and F_pot(x) at one x (5.9, 5.16),
-    from the samples ``centred`` on their mean.
-
-    About the samples' centre (U, F are unchanged by a common shift of x and xᵢ), with
-    y = x − centre and φ(y) = [1, y, vec(y yᵀ)]: uᵢ = u0ᵢ + ½ (y − yᵢ)ᵀKᵢ(y − yᵢ) = Aᵢ·φ with
-    Aᵢ = [u0ᵢ + ½ yᵢᵀKᵢyᵢ, −Kᵢyᵢ (Kᵢ symmetric), ½ vec Kᵢ]. The columns are [A | vec K | K y |
-    y | y ⊗ A], so F = −(K̄ y − Σ w̃ Kᵢyᵢ) − (Σ w̃ uᵢ yᵢ − U ȳ)/σ², since Σ w̃ᵢ (uᵢ − U) = 0.
-    """
-    m, n = centred.shape
-    stiffness_samples = np.einsum("mij,mj->mi", stiffness, centred)
-    flat = stiffness.reshape(m, n * n)
-    a = np.column_stack(
-        [
-            u0 + 0.5 * np.einsum("mi,mi->m", centred, stiffness_samples),
-            -stiffness_samples,
-            0.5 * flat,
-        ]
-    )
-    moments = (centred[:, :, None] * a[:, None, :]).reshape(m, -1)
-    return np.column_stack([a, flat, stiffness_samples, centred, moments])
 
 
 def _affine_gradient(points, samples, stiffness, sigma, cutoff_sigmas):

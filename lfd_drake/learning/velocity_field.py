@@ -6,17 +6,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lfd_drake import scalar
+from lfd_drake.learning import field_kernels
 from lfd_drake.learning.arc_length import Demonstration
-from lfd_drake.learning.kernel import (
-    KernelAtOnePoint,
-    normalised_weights,
-    weights_any_scalar,
-)
-
-
-def transition(distance, lim: float):
-    """Π_0^Lim(d) = ½ − ½ tanh(6 (d − Lim/2) / Lim) (5.19 with a = 0, b = Lim)."""
-    return 0.5 - 0.5 * np.tanh(6.0 * (np.asarray(distance) - 0.5 * lim) / lim)
+from lfd_drake.learning.kernel import weights_any_scalar
 
 
 class VelocityField:
@@ -28,12 +20,11 @@ class VelocityField:
             raise ValueError(f"sigma must be > 0, got {sigma}")
         if not lim > 0.0:
             raise ValueError(f"Lim must be > 0, got {lim}")
-        self.samples = np.asarray(samples, dtype=float)
-        self.velocities = np.asarray(velocities, dtype=float)
+        self.samples = np.ascontiguousarray(samples, dtype=float)
+        self.velocities = np.ascontiguousarray(velocities, dtype=float)
         self.sigma, self.lim = float(sigma), float(lim)
-        self.target = np.asarray(target, dtype=float)
+        self.target = np.ascontiguousarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
-        self._kernel = KernelAtOnePoint(self.samples, self.sigma)
 
     @classmethod
     def from_demonstrations(cls, resampled: list[Demonstration], sigma: float, lim: float):
@@ -45,20 +36,25 @@ class VelocityField:
 
     def desired_velocity(self, x) -> NDArray[np.float64]:
         """ẋ_d for ``x (n,)`` or ``(N, n)``; one ``x`` may hold AutoDiffXd entries."""
+        if type(x) is np.ndarray and x.ndim == 1 and x.dtype == float:
+            return self._at_one_point(x)  # a controller's query, as fast as it goes
         if np.ndim(x) == 1 and np.asarray(x).dtype == object:
             return self._at_one_point_any_scalar(np.asarray(x))
         if np.ndim(x) == 1:
             return self._at_one_point(np.asarray(x, dtype=float))
-        points = np.atleast_2d(np.asarray(x, dtype=float))
-        weights, squared = normalised_weights(points, self.samples, self.sigma)
-        distance = np.sqrt(squared.min(axis=1))
-        to_target = np.minimum(np.linalg.norm(points - self.target, axis=1) / self.lim, 1.0)
-        taper = to_target * to_target * (3.0 - 2.0 * to_target)  # smoothstep: 0 at the target
-        velocity = (transition(distance, self.lim) * taper)[:, None] * (weights @ self.velocities)
+        points = np.ascontiguousarray(np.atleast_2d(np.asarray(x, dtype=float)))
+        if points.shape[1] != self.dimension:
+            raise ValueError(f"x must have {self.dimension} columns, got shape {points.shape}")
+        velocity = field_kernels.for_dimension(self.dimension).desired_velocity_rows(
+            points, self.samples, self.velocities, self.sigma, self.lim, self.target
+        )
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
 
     def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        return self._blended(x, *self._kernel.unnormalised(x))
+        """The same at one float ``x``, compiled (:mod:`~lfd_drake.learning.field_kernels`)."""
+        return field_kernels.for_dimension(self.dimension).desired_velocity(
+            x, self.samples, self.velocities, self.sigma, self.lim, self.target
+        )
 
     def _at_one_point_any_scalar(self, x):
         """The same in any scalar (AutoDiffXd for a scalar-converted controller)."""

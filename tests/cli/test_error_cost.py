@@ -1,6 +1,6 @@
 """A mistyped key in an experiment file is reported before the heavy imports: the figures
-(matplotlib.pyplot), scikit-learn and cvxpy (about 2 s of imports on this box) wait for a run
-that will happen. (pydrake's parsing imports matplotlib itself, not pyplot.)"""
+(matplotlib.pyplot), scikit-learn, cvxpy and numba (about 2.4 s of imports on this box) wait
+for a run that will happen. (pydrake's parsing imports matplotlib itself, not pyplot.)"""
 
 import subprocess
 import sys
@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
-HEAVY = ("matplotlib.pyplot", "sklearn", "cvxpy", "lfd_drake.reporting.plotting")
+HEAVY = ("matplotlib.pyplot", "sklearn", "cvxpy", "numba", "lfd_drake.reporting.plotting")
 PROBE = """
 import sys
 from lfd_drake.cli import main

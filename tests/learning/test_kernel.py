@@ -1,27 +1,77 @@
 import numpy as np
+import pytest
+from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
 
-from lfd_drake.learning.kernel import KernelAtOnePoint, normalised_weights
-
-
-def test_one_point_weights_match_the_batch_weights_and_follow_x():
-    rng = np.random.default_rng(0)
-    samples = rng.uniform(-0.1, 0.1, (50, 2))
-    kernel = KernelAtOnePoint(samples, 0.02)
-    points = np.vstack([rng.uniform(-0.2, 0.2, (30, 2)), [[50.0, -50.0]], samples[:3]])
-    batch, squared = normalised_weights(points, samples, 0.02)
-    for point, weights, distances in zip(points, batch, squared, strict=True):
-        one, nearest = kernel.weights(point)
-        np.testing.assert_allclose(one, weights, atol=1e-12)
-        np.testing.assert_allclose(nearest, distances.min(), rtol=1e-9, atol=1e-15)
+from lfd_drake.learning import field_kernels
+from lfd_drake.learning.kernel import normalised_weights
+from lfd_drake.learning.potential_field import PotentialField
+from lfd_drake.learning.velocity_field import VelocityField
 
 
-def test_the_kernel_keeps_nothing_between_calls():
-    """Asked at x, then y, then x again (as two Contexts stepped alternately would), it gives
-    x's weights each time: no last value is kept."""
-    samples = np.random.default_rng(1).uniform(-0.1, 0.1, (20, 2))
-    kernel = KernelAtOnePoint(samples, 0.02)
-    x, y = np.array([0.01, 0.02]), np.array([-0.05, 0.0])
-    first = kernel.weights(x)[0].copy()
-    kernel.weights(y)
-    np.testing.assert_array_equal(kernel.weights(x)[0], first)
-    assert vars(kernel).keys() == {"samples", "_scale", "_scaled_norms", "_scaled_samples"}
+def fields(rng, n):
+    samples = np.cumsum(rng.normal(scale=0.01, size=(60, n)), axis=0)  # along a path
+    factors = rng.normal(size=(60, n, n))
+    stiffness = 100 * (factors @ np.swapaxes(factors, 1, 2) + np.eye(n))
+    potential = PotentialField(samples, stiffness, rng.uniform(0, 2, 60), 0.02, samples[-1])
+    velocity = VelocityField(samples, rng.normal(size=(60, n)), 0.02, 0.03, samples[-1])
+    return potential, velocity
+
+
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_the_compiled_queries_equal_the_numpy_and_autodiff_paths(n):
+    """Float queries are compiled, one point at a time and in rows; AutoDiffXd queries are
+    numpy (written separately): all three agree near the path, on a sample, at the target and
+    1 km away."""
+    rng = np.random.default_rng(n)
+    potential, velocity = fields(rng, n)
+    points = np.vstack(
+        [
+            potential.samples[::7] + rng.normal(scale=0.01, size=(9, n)),
+            potential.samples[:2],
+            potential.target[None],
+            np.full((1, n), 1e3),
+        ]
+    )
+    batch_u, batch_f = potential.potential_and_force(points)
+    batch_v = velocity.desired_velocity(points)
+    for point, u, f, v in zip(points, batch_u, batch_f, batch_v, strict=True):
+        one_u, one_f = potential.potential_and_force(point)
+        scale = max(1.0, abs(u), np.abs(f).max())
+        assert type(one_u) is float and abs(one_u - u) <= 1e-12 * scale
+        np.testing.assert_allclose(one_f, f, rtol=0, atol=1e-12 * scale)
+        np.testing.assert_allclose(velocity.desired_velocity(point), v, rtol=0, atol=1e-12)
+        ad_u, ad_f = potential.potential_and_force(InitializeAutoDiff(point).ravel())
+        assert abs(ad_u.value() - one_u) <= 1e-12 * scale
+        np.testing.assert_allclose(ExtractValue(ad_f).ravel(), one_f, atol=1e-12 * scale)
+        ad_v = velocity.desired_velocity(InitializeAutoDiff(point).ravel())
+        np.testing.assert_allclose(ExtractValue(ad_v).ravel(), v, rtol=0, atol=1e-12)
+
+
+def test_a_strided_point_gives_the_same_answer():
+    """x as a column of a matrix (not contiguous) is the same point."""
+    potential, velocity = fields(np.random.default_rng(5), 2)
+    matrix = np.zeros((2, 3))
+    matrix[:, 0] = potential.samples[10] + 0.003
+    strided, copy = matrix[:, 0], np.array(matrix[:, 0])
+    assert not strided.flags.c_contiguous
+    np.testing.assert_array_equal(
+        potential.potential_and_force(strided)[1], potential.potential_and_force(copy)[1]
+    )
+    np.testing.assert_array_equal(
+        velocity.desired_velocity(strided), velocity.desired_velocity(copy)
+    )
+
+
+def test_far_from_every_sample_the_nearest_still_has_weight_one():
+    """1e3 m away, exp(−d²/2σ²) underflows for every sample; relative to the nearest it
+    does not, so the blend is finite and the nearest sample's velocity."""
+    samples = np.array([[0.0, 0.0], [0.05, 0.0]])
+    velocities = np.array([[1.0, 0.0], [0.0, 1.0]])
+    velocity = VelocityField(samples, velocities, 0.02, 0.03, np.array([5.0, 5.0]))
+    far = np.array([1e3 + 0.05, 0.0])
+    weights, _ = normalised_weights(far[None], samples, 0.02)
+    np.testing.assert_array_equal(weights, [[0.0, 1.0]])
+    out = field_kernels.for_dimension(2).desired_velocity(
+        far, samples, velocities, 0.02, 0.03, velocity.target
+    )
+    assert np.all(np.isfinite(out)) and out[0] == 0.0 and out[1] == pytest.approx(0.0, abs=1e-300)

@@ -2,14 +2,21 @@ import numpy as np
 import pytest
 
 from lfd_drake.learning.arc_length import resample_by_arc_length
-from lfd_drake.learning.velocity_field import VelocityField, transition
+from lfd_drake.learning.velocity_field import VelocityField
 
 
-def test_transition_function_5_19():
+@pytest.mark.parametrize("batch", [False, True])
+def test_the_field_fades_with_the_distance_to_the_path_as_5_19(batch):
+    """One sample far from the target: ẋ_d = Π(dis) ẋ¹ with Π(d) = ½ − ½ tanh(6 (d − Lim/2)/Lim),
+    at distances 0, Lim/2 and Lim from the sample, one point at a time and in a batch."""
     lim = 0.03
-    assert transition(0.0, lim) == pytest.approx(0.5 - 0.5 * np.tanh(-3.0))
-    assert transition(lim / 2, lim) == pytest.approx(0.5)
-    assert transition(lim, lim) == pytest.approx(0.5 - 0.5 * np.tanh(3.0))
+    field = VelocityField(np.zeros((1, 2)), np.array([[0.2, 0.0]]), 0.02, lim, np.array([5.0, 0.0]))
+    distances = np.array([0.0, lim / 2, lim])
+    points = np.column_stack([np.zeros(3), distances])
+    got = field.desired_velocity(points) if batch else [field.desired_velocity(p) for p in points]
+    expected = 0.5 - 0.5 * np.tanh(6.0 * (distances - lim / 2) / lim)
+    np.testing.assert_allclose(np.asarray(got)[:, 0], 0.2 * expected, rtol=1e-14)
+    np.testing.assert_array_equal(np.asarray(got)[:, 1], 0.0)
 
 
 @pytest.fixture(scope="module")

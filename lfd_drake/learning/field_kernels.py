@@ -1,0 +1,165 @@
+"""The learned fields at one point, compiled (numba): what a 1 kHz controller asks for.
+
+U(x) and F_pot(x) = −∇U(x) of the potential field (5.9, 5.16) and the desired velocity ẋ_d(x)
+(5.18–5.19), in one pass over the samples each, in float64, at one point or at each row of
+a batch (a grid for the bounded potential or a figure). The same formulas as the
+vectorised numpy paths in :mod:`~lfd_drake.learning.potential_field` and
+:mod:`~lfd_drake.learning.velocity_field` (which also serve AutoDiffXd); the tests hold the
+two within 1e-12 of each other.
+
+The kernel weights are taken relative to the nearest sample's (w = exp(−(dᵢ² − d²_min)/2σ²),
+so a query far from every sample still blends its nearest, as the log-sum-exp of
+:func:`~lfd_drake.learning.kernel.normalised_weights` does), and weights below e^−37 ≈ 8.5e-17
+of the nearest's are skipped: they change no sum by more than its rounding.
+
+The kernels are compiled for each dimension n (a constant, so that the loops over
+coordinates unroll: 1.5× faster at M = 2000 than with n read from the arrays). numba compiles
+them at their first call in a process (about 1 s) and keeps the machine
+code in ``__pycache__`` (or numba's user cache when that is not writable), after which a
+process loads it in about 0.2 s. Importing this module imports numba (about 0.3 s); nothing
+on the command line's path to a configuration error imports it.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+SKIPPED_EXPONENT = 37.0  # weights below e^-37 of the nearest sample's are skipped
+
+# The bodies below are inlined into each dimension's kernels, where n is a constant. (A
+# compiled function held in a closure would keep numba from finding its cached machine code.)
+_inlined = njit(cache=True, error_model="numpy", nogil=True, inline="always")
+
+
+@_inlined
+def _squared_distances(x, samples, squared, n):
+    """‖x − xᵢ‖² into ``squared (M,)``; returns the smallest."""
+    nearest = np.inf
+    for i in range(samples.shape[0]):
+        s = 0.0
+        for a in range(n):
+            d = x[a] - samples[i, a]
+            s += d * d
+        squared[i] = s
+        nearest = min(nearest, s)
+    return nearest
+
+
+@_inlined
+def _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result):
+    """``result`` = [U(x), F_pot(x)...] (n + 1,) at one ``x (n,)`` (5.9, 5.16):
+    U = Σ w̃ᵢ uᵢ with uᵢ = u0ᵢ + ½ (x − xᵢ)ᵀKᵢ(x − xᵢ), and
+    ∇U = Σ w̃ᵢ Kᵢ(x − xᵢ) − Σ w̃ᵢ (uᵢ − U)(x − xᵢ)/σ²."""
+    nearest = _squared_distances(x, samples, squared, n)
+    scale = 0.5 / (sigma * sigma)
+    total, weighted_u = 0.0, 0.0
+    springs, moments, offsets = np.zeros(n), np.zeros(n), np.zeros(n)  # Σw K d, Σw u d, Σw d
+    d = np.empty(n)
+    for i in range(samples.shape[0]):
+        exponent = (squared[i] - nearest) * scale
+        if exponent > SKIPPED_EXPONENT:
+            continue
+        w = math.exp(-exponent)
+        for a in range(n):
+            d[a] = x[a] - samples[i, a]
+        u = u0[i]
+        for a in range(n):
+            spring = 0.0
+            for b in range(n):
+                spring += stiffness[i, a, b] * d[b]
+            u += 0.5 * d[a] * spring
+            springs[a] += w * spring
+        total += w
+        weighted_u += w * u
+        for a in range(n):
+            moments[a] += w * u * d[a]
+            offsets[a] += w * d[a]
+    potential = weighted_u / total
+    result[0] = potential
+    for a in range(n):
+        moment = moments[a] - potential * offsets[a]
+        result[1 + a] = -(springs[a] - moment / (sigma * sigma)) / total
+
+
+@_inlined
+def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result):
+    """``result`` = ẋ_d(x) = Π(dis(x)) · taper · Σ w̃ᵢ ẋᵢ (5.18, 5.19 with a = 0, b = Lim) at
+    one ``x (n,)``, with the smoothstep taper that brings it to zero at the target (docs §6.2)."""
+    nearest = _squared_distances(x, samples, squared, n)
+    scale = 0.5 / (sigma * sigma)
+    total = 0.0
+    for a in range(n):
+        result[a] = 0.0
+    for i in range(samples.shape[0]):
+        exponent = (squared[i] - nearest) * scale
+        if exponent > SKIPPED_EXPONENT:
+            continue
+        w = math.exp(-exponent)
+        total += w
+        for a in range(n):
+            result[a] += w * velocities[i, a]
+    to_target = 0.0
+    for a in range(n):
+        to_target += (x[a] - target[a]) ** 2
+    to_target = min(math.sqrt(to_target) / lim, 1.0)
+    taper = to_target * to_target * (3.0 - 2.0 * to_target)
+    transition = 0.5 - 0.5 * math.tanh(6.0 * (math.sqrt(nearest) - 0.5 * lim) / lim)
+    for a in range(n):
+        result[a] *= transition * taper / total
+
+
+class Kernels(NamedTuple):
+    """The compiled queries for one dimension n: at one point ``x (n,)`` and at each row of
+    ``points (N, n)``."""
+
+    potential_and_force: object  # (x, samples, stiffness, u0, σ) → [U, F...] (n + 1,)
+    potential_and_force_rows: object  # (points, …) → (N, n + 1)
+    desired_velocity: object  # (x, samples, velocities, σ, Lim, target) → ẋ_d (n,)
+    desired_velocity_rows: object  # (points, …) → (N, n)
+
+
+@functools.cache
+def for_dimension(n: int) -> Kernels:
+    """The kernels for points of ``n`` coordinates, compiled at their first call."""
+    compiled = njit(cache=True, error_model="numpy", nogil=True)
+
+    @compiled
+    def potential_and_force(x, samples, stiffness, u0, sigma):
+        result = np.empty(n + 1)
+        squared = np.empty(samples.shape[0])
+        _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result)
+        return result
+
+    @compiled
+    def potential_and_force_rows(points, samples, stiffness, u0, sigma):
+        result = np.empty((points.shape[0], n + 1))
+        squared = np.empty(samples.shape[0])
+        for j in range(points.shape[0]):
+            _potential_and_force(points[j], samples, stiffness, u0, sigma, n, squared, result[j])
+        return result
+
+    @compiled
+    def desired_velocity(x, samples, velocities, sigma, lim, target):
+        result = np.empty(n)
+        squared = np.empty(samples.shape[0])
+        _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result)
+        return result
+
+    @compiled
+    def desired_velocity_rows(points, samples, velocities, sigma, lim, target):
+        result = np.empty((points.shape[0], n))
+        squared = np.empty(samples.shape[0])
+        for j in range(points.shape[0]):
+            _desired_velocity(
+                points[j], samples, velocities, sigma, lim, target, n, squared, result[j]
+            )
+        return result
+
+    return Kernels(
+        potential_and_force, potential_and_force_rows, desired_velocity, desired_velocity_rows
+    )
