@@ -20,6 +20,7 @@ from fnmatch import fnmatchcase
 from pydrake.systems.analysis import GetIntegrationSchemes
 
 from lfd_drake.io.config_file import drake_config_fields, is_drake_struct
+from lfd_drake.io.model_checks import KERNEL_WIDTH, STIFFNESS
 
 # Drake's names for SimulatorConfig, but CENIC, which integrates a continuous plant (this
 # project's plants are discrete).
@@ -97,9 +98,9 @@ RULES: tuple[tuple[str, Range | None], ...] = (
     ("learning.k_max", Range(1, 50)),
     ("criteria.max_k", Range(1, 50)),
     ("learning.samples", Range(2, 10_000)),
-    ("learning.sigma", Range(1e-4, 1.0, "m")),  # below 0.1 mm a kernel resolves nothing
-    ("learning.lim", Range(1e-4, 1.0, "m")),
-    ("learning.*_stiffness", Range(1e-3, 1e5, "N/m")),
+    ("learning.sigma", Range(*KERNEL_WIDTH, "m")),  # as a model file's (io/model_checks.py)
+    ("learning.lim", Range(*KERNEL_WIDTH, "m")),
+    ("learning.*_stiffness", Range(*STIFFNESS, "N/m")),
     ("*muscle_stiffness", non_negative(1e5, "N/m")),
     ("*stiffness_scale", positive(100.0)),
     ("*stiffness", positive(1e5, "N/m")),

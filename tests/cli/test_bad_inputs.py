@@ -276,6 +276,16 @@ def _asymmetric_first(a, key):
     a[key][0, 0, 1] += 1.0
 
 
+def _scaled(a, key, factor):
+    a[key] = a[key] * factor
+
+
+def _scaled_positions(a, key, factor):
+    """Positions (every column but time's) ×``factor``: metres written as millimetres."""
+    a[key] = a[key].copy()
+    a[key][:, :-1] *= factor
+
+
 def _nan_first(a, key):
     a[key] = a[key].astype(float).copy()
     a[key].flat[0] = np.nan
@@ -315,6 +325,17 @@ MODEL_CHANGES = [
     ("field", lambda a: a.pop("potential_u0"), "incomplete potential model, missing"),
     ("field", lambda a: a.update(potential_u0=np.array(["a"] * 30)), "potential_u0 must be num"),
     ("field", lambda a: a.pop("format"), "not an lfd_drake model file"),
+    ("field", lambda a: a.update(potential_sigma=np.array(1e-300)), "potential_sigma: 1e-300 m"),
+    ("field", lambda a: a.update(velocity_sigma=np.array(2e4)), "velocity_sigma: 20000 m is"),
+    ("field", lambda a: a.update(velocity_lim=np.array(1e-9)), "velocity_lim: 1e-09 m is"),
+    ("field", lambda a: _scaled(a, "potential_stiffness", 1e6), "potential_stiffness: "),
+    ("field", lambda a: _scaled(a, "potential_samples", 1e3), "potential_samples: "),
+    ("field", lambda a: _scaled(a, "potential_u0", 1e12), "potential_u0: "),
+    ("field", lambda a: _scaled(a, "velocity_velocities", 1e3), "velocity_velocities (speed)"),
+    ("field", lambda a: _scaled(a, "velocity_target", 1e3), "velocity_target: "),
+    ("field", lambda a: _scaled(a, "demonstration_0_times", 1e3), "times (its span)"),
+    ("field", lambda a: _scaled(a, "demonstration_0_forces", 1e6), "forces (magnitude)"),
+    ("field", lambda a: _scaled(a, "demonstration_0_positions", 1e3), "_positions: "),
     ("gmr", lambda a: a.update(weights=a["weights"] * 2.0), "weights must be ≥ 0 and sum to 1"),
     ("gmr", lambda a: a.update(weights=-a["weights"]), "weights must be ≥ 0 and sum to 1"),
     ("gmr", lambda a: _negated_first(a, "covariances"), "covariances[0] is not positive"),
@@ -327,6 +348,10 @@ MODEL_CHANGES = [
     ("gmr", lambda a: a.update(bic_value=np.zeros(9)), "bic_value must have shape"),
     ("gmr", lambda a: a.pop("weights"), "incomplete gmr model, missing 'weights'"),
     ("gmr", lambda a: a.update(weights=np.array([])), "the mixture has no component"),
+    ("gmr", lambda a: a.update(time_range=np.array([0.0, 1e6])), "time_range (its span)"),
+    ("gmr", lambda a: _scaled_positions(a, "means", 1e3), "means: "),
+    ("gmr", lambda a: _scaled_positions(a, "data", 1e3), "data: "),
+    ("gmr", lambda a: _scaled(a, "covariances", 1e12), "covariances (position spread)"),
 ]
 
 
