@@ -134,6 +134,8 @@ def load_model(path: str | Path, kind: str | None = None) -> GmrModel | FieldMod
         raise ModelFileError(f"{path}: incomplete {name} model, missing {error}") from None
     except (ValueError, TypeError, np.linalg.LinAlgError) as error:
         raise ModelFileError(f"{path}: inconsistent {name} model: {error}") from None
+    except RecursionError:
+        raise ModelFileError(f"{path}: its parameters are nested too deeply") from None
 
 
 def _gmr_arrays(model: GmrModel) -> dict:

@@ -322,6 +322,7 @@ MODEL_CHANGES = [
     ("field", lambda a: a.update(kind=np.array("gmr")), ("incomplete gmr model", "is a 'gmr'")),
     ("field", lambda a: a.update(parameters=np.array("{not json")), "inconsistent potential"),
     ("field", lambda a: a.update(parameters=np.array("[1, 2]")), "must be a JSON object"),
+    ("field", lambda a: a.update(parameters=np.array("[" * 100_000)), "nested too deeply"),
     ("field", lambda a: a.pop("potential_u0"), "incomplete potential model, missing"),
     ("field", lambda a: a.update(potential_u0=np.array(["a"] * 30)), "potential_u0 must be num"),
     ("field", lambda a: a.pop("format"), "not an lfd_drake model file"),
