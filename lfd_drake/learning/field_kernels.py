@@ -13,30 +13,35 @@ so a query far from every sample still blends its nearest, as the log-sum-exp of
 of the nearest's are skipped: they change no sum by more than its rounding.
 
 The kernels are compiled for each dimension n (a constant, so that the loops over
-coordinates unroll: 1.5× faster at M = 2000 than with n read from the arrays). numba compiles
-them at their first call in a process (about 1 s) and keeps the machine
-code in ``__pycache__`` (or numba's user cache when that is not writable), after which a
-process loads it in about 0.2 s. Importing this module imports numba (about 0.3 s); nothing
-on the command line's path to a configuration error imports it.
+coordinates unroll: 1.5× faster at M = 2000 than with n read from the arrays). numba is
+imported at the first kernel asked for (about 0.35 s), not with this module, so the command
+line's path to a configuration error never waits for it; numba compiles the kernels at their
+first call (about 1.7 s in a new clone) and keeps the machine code in ``__pycache__`` (or
+numba's user cache when that is not writable), from where a later process loads it in about
+0.3 s.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import functools
 import math
+import tempfile
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 SKIPPED_EXPONENT = 37.0  # weights below e^-37 of the nearest sample's are skipped
 
-# The bodies below are inlined into each dimension's kernels, where n is a constant. (A
-# compiled function held in a closure would keep numba from finding its cached machine code.)
-_inlined = njit(cache=True, error_model="numpy", nogil=True, inline="always")
+# The bodies below are inlined into each dimension's kernels, where n is a constant. They are
+# compiled into this module's globals at the first kernel asked for (a compiled function
+# held in a closure would keep numba from finding its cached machine code), so that importing
+# this module does not import numba.
+_BODIES = ("_squared_distances", "_potential_and_force", "_desired_velocity")
 
 
-@_inlined
 def _squared_distances(x, samples, squared, n):
     """‖x − xᵢ‖² into ``squared (M,)``; returns the smallest."""
     nearest = np.inf
@@ -50,7 +55,6 @@ def _squared_distances(x, samples, squared, n):
     return nearest
 
 
-@_inlined
 def _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result):
     """``result`` = [U(x), F_pot(x)...] (n + 1,) at one ``x (n,)`` (5.9, 5.16):
     U = Σ w̃ᵢ uᵢ with uᵢ = u0ᵢ + ½ (x − xᵢ)ᵀKᵢ(x − xᵢ), and
@@ -86,7 +90,6 @@ def _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result):
         result[1 + a] = -(springs[a] - moment / (sigma * sigma)) / total
 
 
-@_inlined
 def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result):
     """``result`` = ẋ_d(x) = Π(dis(x)) · taper · Σ w̃ᵢ ẋᵢ (5.18, 5.19 with a = 0, b = Lim) at
     one ``x (n,)``, with the smoothstep taper that brings it to zero at the target (docs §6.2)."""
@@ -124,8 +127,51 @@ class Kernels(NamedTuple):
 
 
 @functools.cache
+def _numba():
+    """numba's ``njit`` and the kernels' signatures, imported at the first kernel asked for;
+    the bodies compiled into this module's globals."""
+    from numba import njit, types
+
+    inlined = njit(cache=True, error_model="numpy", nogil=True, inline="always")
+    for name in _BODIES:
+        globals()[name] = inlined(globals()[name])
+    f8 = types.float64
+    point, points = types.Array(f8, 1, "A", readonly=True), types.Array(f8, 2, "A", readonly=True)
+    vector, table = types.Array(f8, 1, "C", readonly=True), types.Array(f8, 2, "C", readonly=True)
+    stiffness = types.Array(f8, 3, "C", readonly=True)
+    signatures = Kernels(
+        (point, table, stiffness, vector, f8),
+        (points, table, stiffness, vector, f8),
+        (point, table, table, f8, f8, vector),
+        (points, table, table, f8, f8, vector),
+    )
+    return njit, signatures
+
+
+@contextlib.contextmanager
+def _compiling():
+    """One process at a time compiles or loads kernels: numba's cache index is read, added
+    to and written back without a lock, so two processes compiling two dimensions at once
+    could each file its machine code under the other's entry."""
+    try:
+        lock = open(Path(tempfile.gettempdir()) / "lfd_drake-numba.lock", "a")  # noqa: SIM115
+    except OSError:  # no shared temporary folder: compile unlocked
+        yield
+        return
+    with lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+
+
+@functools.cache
 def for_dimension(n: int) -> Kernels:
-    """The kernels for points of ``n`` coordinates, compiled at their first call."""
+    """The kernels for points of ``n`` coordinates, compiled (or loaded from numba's cache)
+    now, for float64 arrays only: a C-contiguous table of samples, any point or rows of points.
+    Nothing else is compiled later."""
+    njit, signatures = _numba()
     compiled = njit(cache=True, error_model="numpy", nogil=True)
 
     @compiled
@@ -160,6 +206,11 @@ def for_dimension(n: int) -> Kernels:
             )
         return result
 
-    return Kernels(
+    kernels = Kernels(
         potential_and_force, potential_and_force_rows, desired_velocity, desired_velocity_rows
     )
+    with _compiling():
+        for kernel, signature in zip(kernels, signatures, strict=True):
+            kernel.compile(signature)
+            kernel.disable_compile()
+    return kernels

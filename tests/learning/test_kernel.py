@@ -1,3 +1,11 @@
+import fcntl
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
 import numpy as np
 import pytest
 from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
@@ -75,3 +83,46 @@ def test_far_from_every_sample_the_nearest_still_has_weight_one():
         far, samples, velocities, 0.02, 0.03, velocity.target
     )
     assert np.all(np.isfinite(out)) and out[0] == 0.0 and out[1] == pytest.approx(0.0, abs=1e-300)
+
+
+CHECK = """
+import sys
+import numpy as np
+from pydrake.autodiffutils import ExtractValue, InitializeAutoDiff
+from lfd_drake.learning.potential_field import PotentialField
+print("ready", flush=True)
+worst = 0.0
+for n in map(int, sys.argv[1:]):
+    rng = np.random.default_rng(n)
+    samples = np.cumsum(rng.normal(scale=0.01, size=(40, n)), axis=0)
+    factors = rng.normal(size=(40, n, n))
+    stiffness = 100 * (factors @ np.swapaxes(factors, 1, 2) + np.eye(n))
+    field = PotentialField(samples, stiffness, rng.uniform(0, 2, 40), 0.02, samples[-1])
+    x = samples[7] + 0.003
+    autodiff = ExtractValue(field.potential_and_force(InitializeAutoDiff(x).ravel())[1]).ravel()
+    worst = max(worst, float(np.abs(field.potential_and_force(x)[1] - autodiff).max()))
+print(worst, flush=True)
+"""
+
+
+def test_kernels_are_compiled_and_loaded_under_a_file_lock(tmp_path):
+    """numba's cache index is read, added to and written back without a lock, so two
+    processes compiling two dimensions at once could file one's machine code under the
+    other's entry. field_kernels compiles and loads under a file lock: while another process
+    holds it, a process that asks for a kernel (its machine code already cached, a 0.3 s
+    load) waits, and goes on when it is released."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    run = [sys.executable, "-c", CHECK]
+    warm = subprocess.run([*run, "2", "3"], env=env, capture_output=True, text=True, timeout=600)
+    assert warm.returncode == 0 and float(warm.stdout.split()[-1]) < 1e-9, warm.stderr
+    with open(Path(tempfile.gettempdir()) / "lfd_drake-numba.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            waiting = subprocess.Popen([*run, "3", "2"], env=env, stdout=subprocess.PIPE, text=True)
+            assert waiting.stdout.readline().strip() == "ready"
+            time.sleep(3.0)
+            assert waiting.poll() is None  # still waiting for the lock
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    out, _ = waiting.communicate(timeout=600)
+    assert waiting.returncode == 0 and float(out) < 1e-9
