@@ -12,9 +12,7 @@ so a query far from every sample still blends its nearest, as the log-sum-exp of
 :func:`~lfd_drake.learning.kernel.normalised_weights` does), and weights below e^−37 ≈ 8.5e-17
 of the nearest's are skipped: they change no sum by more than its rounding.
 
-The kernels are compiled for each dimension n (a constant, so that the loops over
-coordinates unroll: 1.5× faster at M = 2000 than with n read from the arrays). numba is
-imported at the first kernel asked for (about 0.35 s), not with this module, so the command
+numba is imported at the first kernel asked for (about 0.35 s), not with this module, so the command
 line's path to a configuration error never waits for it; numba compiles the kernels at their
 first call (about 1.7 s in a new clone) and keeps the machine code in ``__pycache__`` (or
 numba's user cache when that is not writable), from where a later process loads it in about
@@ -23,22 +21,16 @@ numba's user cache when that is not writable), from where a later process loads 
 
 from __future__ import annotations
 
-import contextlib
-import fcntl
 import functools
 import math
-import tempfile
-from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 
 SKIPPED_EXPONENT = 37.0  # weights below e^-37 of the nearest sample's are skipped
 
-# The bodies below are inlined into each dimension's kernels, where n is a constant. They are
-# compiled into this module's globals at the first kernel asked for (a compiled function
-# held in a closure would keep numba from finding its cached machine code), so that importing
-# this module does not import numba.
+# The bodies below are inlined into the kernels. They are compiled into this module's globals
+# at the first kernel asked for, so that importing this module does not import numba.
 _BODIES = ("_squared_distances", "_potential_and_force", "_desired_velocity")
 
 
@@ -117,8 +109,7 @@ def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, re
 
 
 class Kernels(NamedTuple):
-    """The compiled queries for one dimension n: at one point ``x (n,)`` and at each row of
-    ``points (N, n)``."""
+    """The compiled queries: at one point ``x (n,)`` and at each row of ``points (N, n)``."""
 
     potential_and_force: object  # (x, samples, stiffness, u0, σ) → [U, F...] (n + 1,)
     potential_and_force_rows: object  # (points, …) → (N, n + 1)
@@ -129,7 +120,7 @@ class Kernels(NamedTuple):
 @functools.cache
 def _numba():
     """numba's ``njit`` and the kernels' signatures, imported at the first kernel asked for;
-    the bodies compiled into this module's globals."""
+    the bodies compiled into this module's globals (where the kernels find them)."""
     from numba import njit, types
 
     inlined = njit(cache=True, error_model="numpy", nogil=True, inline="always")
@@ -148,69 +139,55 @@ def _numba():
     return njit, signatures
 
 
-@contextlib.contextmanager
-def _compiling():
-    """One process at a time compiles or loads kernels: numba's cache index is read, added
-    to and written back without a lock, so two processes compiling two dimensions at once
-    could each file its machine code under the other's entry."""
-    try:
-        lock = open(Path(tempfile.gettempdir()) / "lfd_drake-numba.lock", "a")  # noqa: SIM115
-    except OSError:  # no shared temporary folder: compile unlocked
-        yield
-        return
-    with lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+def _potential_and_force_at(x, samples, stiffness, u0, sigma):
+    n = samples.shape[1]
+    result = np.empty(n + 1)
+    _potential_and_force(x, samples, stiffness, u0, sigma, n, np.empty(samples.shape[0]), result)
+    return result
+
+
+def _potential_and_force_rows(points, samples, stiffness, u0, sigma):
+    n = samples.shape[1]
+    result = np.empty((points.shape[0], n + 1))
+    squared = np.empty(samples.shape[0])
+    for j in range(points.shape[0]):
+        _potential_and_force(points[j], samples, stiffness, u0, sigma, n, squared, result[j])
+    return result
+
+
+def _desired_velocity_at(x, samples, velocities, sigma, lim, target):
+    n = samples.shape[1]
+    result = np.empty(n)
+    squared = np.empty(samples.shape[0])
+    _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result)
+    return result
+
+
+def _desired_velocity_rows(points, samples, velocities, sigma, lim, target):
+    n = samples.shape[1]
+    result = np.empty((points.shape[0], n))
+    squared = np.empty(samples.shape[0])
+    for j in range(points.shape[0]):
+        _desired_velocity(points[j], samples, velocities, sigma, lim, target, n, squared, result[j])
+    return result
 
 
 @functools.cache
-def for_dimension(n: int) -> Kernels:
-    """The kernels for points of ``n`` coordinates, compiled (or loaded from numba's cache)
-    now, for float64 arrays only: a C-contiguous table of samples, any point or rows of points.
-    Nothing else is compiled later."""
+def kernels() -> Kernels:
+    """The kernels, compiled (or loaded from numba's cache) now, for float64 arrays only: a
+    C-contiguous table of samples, any point or rows of points. Each has this one signature,
+    so numba's cache holds one entry per kernel (its index is updated without a lock: two
+    signatures compiled at once by two processes could swap their machine code)."""
     njit, signatures = _numba()
-    compiled = njit(cache=True, error_model="numpy", nogil=True)
-
-    @compiled
-    def potential_and_force(x, samples, stiffness, u0, sigma):
-        result = np.empty(n + 1)
-        squared = np.empty(samples.shape[0])
-        _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result)
-        return result
-
-    @compiled
-    def potential_and_force_rows(points, samples, stiffness, u0, sigma):
-        result = np.empty((points.shape[0], n + 1))
-        squared = np.empty(samples.shape[0])
-        for j in range(points.shape[0]):
-            _potential_and_force(points[j], samples, stiffness, u0, sigma, n, squared, result[j])
-        return result
-
-    @compiled
-    def desired_velocity(x, samples, velocities, sigma, lim, target):
-        result = np.empty(n)
-        squared = np.empty(samples.shape[0])
-        _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result)
-        return result
-
-    @compiled
-    def desired_velocity_rows(points, samples, velocities, sigma, lim, target):
-        result = np.empty((points.shape[0], n))
-        squared = np.empty(samples.shape[0])
-        for j in range(points.shape[0]):
-            _desired_velocity(
-                points[j], samples, velocities, sigma, lim, target, n, squared, result[j]
-            )
-        return result
-
-    kernels = Kernels(
-        potential_and_force, potential_and_force_rows, desired_velocity, desired_velocity_rows
+    plain = (
+        _potential_and_force_at,
+        _potential_and_force_rows,
+        _desired_velocity_at,
+        _desired_velocity_rows,
     )
-    with _compiling():
-        for kernel, signature in zip(kernels, signatures, strict=True):
-            kernel.compile(signature)
-            kernel.disable_compile()
-    return kernels
+    return Kernels(
+        *(
+            njit(signature, cache=True, error_model="numpy", nogil=True)(function)
+            for function, signature in zip(plain, signatures, strict=True)
+        )
+    )

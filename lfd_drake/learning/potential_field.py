@@ -120,14 +120,14 @@ class PotentialField:
         points, single = self._points(x)
         if single:
             return self._at_one_point(points[0])
-        rows = field_kernels.for_dimension(self.dimension).potential_and_force_rows(
+        rows = field_kernels.kernels().potential_and_force_rows(
             points, self.samples, self.stiffness, self.u0, self.sigma
         )
         return rows[:, 0], rows[:, 1:]
 
     def _at_one_point(self, x: NDArray[np.float64]) -> tuple[float, NDArray[np.float64]]:
         """The same at one float ``x``, compiled (:mod:`~lfd_drake.learning.field_kernels`)."""
-        result = field_kernels.for_dimension(self.dimension).potential_and_force(
+        result = field_kernels.kernels().potential_and_force(
             x, self.samples, self.stiffness, self.u0, self.sigma
         )
         return float(result[0]), result[1:]

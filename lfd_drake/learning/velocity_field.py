@@ -45,14 +45,14 @@ class VelocityField:
         points = np.ascontiguousarray(np.atleast_2d(np.asarray(x, dtype=float)))
         if points.shape[1] != self.dimension:
             raise ValueError(f"x must have {self.dimension} columns, got shape {points.shape}")
-        velocity = field_kernels.for_dimension(self.dimension).desired_velocity_rows(
+        velocity = field_kernels.kernels().desired_velocity_rows(
             points, self.samples, self.velocities, self.sigma, self.lim, self.target
         )
         return velocity[0] if np.asarray(x).ndim == 1 else velocity
 
     def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """The same at one float ``x``, compiled (:mod:`~lfd_drake.learning.field_kernels`)."""
-        return field_kernels.for_dimension(self.dimension).desired_velocity(
+        return field_kernels.kernels().desired_velocity(
             x, self.samples, self.velocities, self.sigma, self.lim, self.target
         )
 

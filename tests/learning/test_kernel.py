@@ -1,10 +1,6 @@
-import fcntl
 import os
 import subprocess
 import sys
-import tempfile
-import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -79,7 +75,7 @@ def test_far_from_every_sample_the_nearest_still_has_weight_one():
     far = np.array([1e3 + 0.05, 0.0])
     weights, _ = normalised_weights(far[None], samples, 0.02)
     np.testing.assert_array_equal(weights, [[0.0, 1.0]])
-    out = field_kernels.for_dimension(2).desired_velocity(
+    out = field_kernels.kernels().desired_velocity(
         far, samples, velocities, 0.02, 0.03, velocity.target
     )
     assert np.all(np.isfinite(out)) and out[0] == 0.0 and out[1] == pytest.approx(0.0, abs=1e-300)
@@ -105,24 +101,19 @@ print(worst, flush=True)
 """
 
 
-def test_kernels_are_compiled_and_loaded_under_a_file_lock(tmp_path):
-    """numba's cache index is read, added to and written back without a lock, so two
-    processes compiling two dimensions at once could file one's machine code under the
-    other's entry. field_kernels compiles and loads under a file lock: while another process
-    holds it, a process that asks for a kernel (its machine code already cached, a 0.3 s
-    load) waits, and goes on when it is released."""
+def test_kernels_from_numba_s_cache_answer_in_every_dimension(tmp_path):
+    """Two processes compile the kernels at once into one fresh cache, each asking for other
+    dimensions; a third loads them from it and asks for 1-, 2- and 3-D fields: each answer
+    equals the AutoDiffXd path (numpy)."""
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
     run = [sys.executable, "-c", CHECK]
-    warm = subprocess.run([*run, "2", "3"], env=env, capture_output=True, text=True, timeout=600)
-    assert warm.returncode == 0 and float(warm.stdout.split()[-1]) < 1e-9, warm.stderr
-    with open(Path(tempfile.gettempdir()) / "lfd_drake-numba.lock", "a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            waiting = subprocess.Popen([*run, "3", "2"], env=env, stdout=subprocess.PIPE, text=True)
-            assert waiting.stdout.readline().strip() == "ready"
-            time.sleep(3.0)
-            assert waiting.poll() is None  # still waiting for the lock
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
-    out, _ = waiting.communicate(timeout=600)
-    assert waiting.returncode == 0 and float(out) < 1e-9
+    at_once = [
+        subprocess.Popen([*run, *dims], env=env, stdout=subprocess.PIPE, text=True)
+        for dims in (["2", "3"], ["3", "1"])
+    ]
+    for process in at_once:
+        out, _ = process.communicate(timeout=600)
+        assert process.returncode == 0 and float(out.split()[-1]) < 1e-9
+    assert any(tmp_path.rglob("*.nbc"))  # the cache was written
+    loaded = subprocess.run([*run, "3", "2", "1"], env=env, capture_output=True, text=True)
+    assert loaded.returncode == 0 and float(loaded.stdout.split()[-1]) < 1e-9, loaded.stderr
