@@ -4,9 +4,11 @@ wrong, and exit code 2: never a traceback, a hang or a silent run."""
 
 from __future__ import annotations
 
+import faulthandler
 import fcntl
 import io
 import json
+import sys
 import time
 import zipfile
 from pathlib import Path
@@ -461,8 +463,16 @@ LOGS = [
 
 
 def _check_one_line(argv, capsys, message, seconds: float = 10.0):
+    """One error line naming ``message``, exit code 2, within ``seconds``. A command still
+    running at 3 × ``seconds`` ends the test process (faulthandler's watchdog, which a
+    simulation paced in C++ cannot hold up): a bound that let a run start fails the suite
+    there and then, instead of hanging it."""
+    faulthandler.dump_traceback_later(3.0 * seconds, exit=True, file=sys.__stderr__)
     start = time.monotonic()
-    code = main([str(a) for a in argv])
+    try:
+        code = main([str(a) for a in argv])
+    finally:
+        faulthandler.cancel_dump_traceback_later()
     elapsed = time.monotonic() - start
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2, err

@@ -9,6 +9,7 @@ def test_rotation_maps_the_tangent_onto_the_first_axis():
         tangent = np.array([np.cos(theta), np.sin(theta)])
         np.testing.assert_allclose(rotation(theta) @ tangent, [1.0, 0.0], atol=1e-15)
         np.testing.assert_allclose(rotation(theta) @ rotation(theta).T, np.eye(2), atol=1e-15)
+        assert np.linalg.det(rotation(theta)) == pytest.approx(1.0)  # a rotation, not a reflection
     assert rotation(np.zeros(4)).shape == (4, 2, 2)
 
 

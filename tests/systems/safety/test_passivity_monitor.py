@@ -8,10 +8,12 @@ delivered over each step: the margin is ≥ 0 to rounding (TOL = 1e-9 J) at ever
 
 import numpy as np
 import pytest
+from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.multibody.tree import PrismaticJoint, SpatialInertia, UnitInertia
+from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
-from pydrake.systems.primitives import LogVectorOutput
+from pydrake.systems.primitives import ConstantValueSource, ConstantVectorSource, LogVectorOutput
 
 from lfd_drake.learning.arc_length import resample_by_arc_length
 from lfd_drake.learning.potential_field import PotentialFieldParameters, learn_potential_field
@@ -21,6 +23,7 @@ from lfd_drake.station.quanser_rig import QuanserRig, configured_simulator
 from lfd_drake.systems.controllers.velocity_field_controller import TankParameters
 from lfd_drake.systems.environment.walls import ViscousEnvironment
 from lfd_drake.systems.safety.limits import ForceLimit, SafetyLimits, WorkspaceBox
+from lfd_drake.systems.safety.passivity_monitor import PassivityMonitor
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 
 TOL = 1e-9
@@ -212,3 +215,53 @@ def test_the_tank_pays_for_a_clipped_potential_force(fields):
     assert clipped.mean() > 0.5  # the clamp was engaged most of the time
     assert tank_level[-1] < tank_level[0] - 0.01  # and the tank paid for it
     assert energy.FindLog(context).data()[2].min() >= -TOL
+
+
+class Wave(LeafSystem):
+    """A force that changes at every step: 3-D sinusoids (N)."""
+
+    def __init__(self):
+        super().__init__()
+        amplitude, frequency = np.array([3.0, -2.0, 1.0]), np.array([7.0, 11.0, 5.0])
+        self.DeclareVectorOutputPort(
+            "force", 3, lambda c, o: o.SetFromVector(amplitude * np.sin(frequency * c.get_time()))
+        )
+
+
+class Flat:
+    """A field with U = 0 everywhere: the storage is the kinetic energy alone."""
+
+    def potential_and_force(self, x):
+        return 0.0, np.zeros(3)
+
+
+def test_the_monitor_books_each_step_s_force_over_that_step():
+    """On three prismatic joints (J = I, so τ = F), the work the monitor books up to step m is
+    Σ_{k < m} F_kᵀ (q_k+1 − q_k) with F_k the force the plant held over step k, to rounding:
+    the force of the step after (one step out of phase) is off by ≈ 1e-3 J here."""
+    h = 1e-3
+    builder = DiagramBuilder()
+    rig = PointMassRig(builder, h)
+    wave = builder.AddSystem(Wave())
+    builder.Connect(wave.get_output_port(), rig.plant.get_actuation_input_port())
+    monitor = builder.AddSystem(PassivityMonitor(rig.plant, rig.end_effector.kinematics, h))
+    builder.Connect(rig.plant.get_state_output_port(), monitor.plant_state_port)
+    builder.Connect(wave.get_output_port(), monitor.port_force_port)
+    for port, source in (
+        (monitor.tank_level_port, ConstantVectorSource([0.0])),
+        (monitor.field_port, ConstantValueSource(AbstractValue.Make(Flat()))),
+        (monitor.potential_at_port, ConstantVectorSource([np.nan] * 4)),  # never the true x
+    ):
+        builder.Connect(builder.AddSystem(source).get_output_port(), port)
+    logs = [
+        LogVectorOutput(port, builder, h)
+        for port in (rig.plant.get_state_output_port(), wave.get_output_port(), monitor.energy_port)
+    ]
+    simulator = Simulator(builder.Build())
+    simulator.AdvanceTo(0.5)
+    state, force, energy = (log.FindLog(simulator.get_context()).data().T for log in logs)
+    steps = np.einsum("ki,ki->k", force[:-1], np.diff(state[:, :3], axis=0))
+    booked = np.concatenate([[0.0], np.cumsum(steps)])  # through q_m
+    work = energy[1:, 1]  # logged at t_m+1: the update at t_m booked through q_m
+    assert np.abs(work).max() > 0.1
+    np.testing.assert_allclose(work, booked[:-1], rtol=0, atol=1e-12)
