@@ -4,8 +4,12 @@
 Chapter 5 loop (the Quanser robot, the bounded potential, the velocity field and its tank):
 each case is booked independently of the passivity monitor, from the logged plant state and
 the logged force of the humans and the environment: W_k = (J(q_k)ᵀ F_k)ᵀ (q_k+1 − q_k) and
-V_k = kinetic energy (the plant's) + U_b(x_k) + S_k, up to the first step at which a reading
-left its bounds. Time-indexed loops (the TNVIC of chapter 4, the T–N impedance of chapter 3,
+V_k = kinetic energy (the plant's) + U_b(x_k) + S_k, over the whole case: a reading out of its
+bounds or inconsistent with the joints is a fault, and the joint path stands in for it, so the
+storage stays valid; only a blind step (no finite estimate) would end the booking. A second
+class injects plausible sensor faults (stuck, offset, jump, delayed readings of the end
+effector's position or velocity) into such cases: each is found or reported as unseen, with
+its effect. Time-indexed loops (the TNVIC of chapter 4, the T–N impedance of chapter 3,
 on the Quanser robot): the same patients, for bounded speed and finite states.
 """
 
@@ -17,6 +21,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from lfd_drake.experiments.common import AFTER_FAULT_S, fault_events, injected_fault_report
 from lfd_drake.experiments.kept_diagrams import KeptDiagrams
 from lfd_drake.learning.arc_length import Demonstration, resample_by_arc_length
 from lfd_drake.learning.potential_field import PotentialFieldParameters, learn_potential_field
@@ -31,6 +36,7 @@ from lfd_drake.systems.adversarial_patient import (
 )
 from lfd_drake.systems.controllers.velocity_field_controller import TankParameters
 from lfd_drake.systems.environment.walls import EnvironmentDamping, ViscousEnvironment
+from lfd_drake.systems.safety.fault_injection import PLAUSIBLE_KINDS, SignalFault
 from lfd_drake.systems.safety.limits import SafetyLimits
 
 
@@ -48,7 +54,8 @@ class FieldCaseDiagram:
     logs: dict
 
     @classmethod
-    def build(cls, fields, time_step: float) -> FieldCaseDiagram:
+    def build(cls, fields, time_step: float, faults=()) -> FieldCaseDiagram:
+        """With ``faults`` (:class:`SignalFault` objects: the end effector's readings) injected."""
         potential, velocity = fields
         builder = DiagramBuilder()
         rig = QuanserRig.add_to(builder, time_step, sampled_output_ports=False)
@@ -57,13 +64,17 @@ class FieldCaseDiagram:
         environment = builder.AddSystem(ViscousEnvironment(0.0))
         builder.Connect(rig.state_port, environment.end_effector_state_port)
         port = rig.connect_human_forces(builder, patient.get_output_port(), environment.force_port)
-        assistance = add_field_assistance(builder, rig, potential, velocity, TankParameters(), port)
+        assistance = add_field_assistance(
+            builder, rig, potential, velocity, TankParameters(), port, faults=tuple(faults)
+        )
         logged = {
             "plant": rig.plant_state_port,
             "force": port,
             "patient": patient.get_output_port(),
             "tank": assistance.velocity.tank_level_port,
             "fault": assistance.reading.fault_port,
+            "implausible": assistance.reading.implausible_port,
+            "blind": assistance.reading.blind_port,
             "state": rig.state_port,
             "monitor": assistance.monitor.energy_port,
             "command": assistance.command.torque_port,
@@ -97,7 +108,9 @@ class FieldCaseDiagram:
 FIELD_CASES = KeptDiagrams()  # per process: one Diagram per step
 
 
-def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
+def run_case(fields, seed: int, time_step: float, duration: float = DURATION, faults=None):
+    """One seeded adversarial case; with ``faults`` (a function of the case's rng giving
+    :class:`SignalFault` objects) those are injected too (the Diagram then is built for it)."""
     rng = np.random.default_rng(seed)
     kind = KINDS[seed % len(KINDS)]
     path = fields[0].samples
@@ -112,30 +125,38 @@ def run_case(fields, seed: int, time_step: float, duration: float = DURATION):
     )
     law = AdversarialForce.draw(kind, rng, path)
     damping = rng.uniform(0.0, 10.0)
-    built = FIELD_CASES.get(
-        repr(float(time_step)), lambda: FieldCaseDiagram.build(fields, time_step)
-    )
+    if faults is None:
+        built = FIELD_CASES.get(
+            repr(float(time_step)), lambda: FieldCaseDiagram.build(fields, time_step)
+        )
+    else:
+        built = FieldCaseDiagram.build(fields, time_step, faults(rng))
     data = built.run(fields, start, law, damping, tank, duration)
     return kind, built.rig, data, tank
 
 
-def independent_margin(rig, potential, data) -> tuple[float, int]:
-    """(min_k Σ W − (V_k − V_0), its step k) up to the first fault, booked from the logs
+def independent_margins(rig, potential, data) -> np.ndarray:
+    """Σ W − (V_k − V_0) at each logged step k up to the first blind one, booked from the logs
     alone."""
     plant, kinematics = rig.plant, rig.end_effector.kinematics
     plant_context = plant.CreateDefaultContext()
     states, forces, tank = data["plant"], data["force"], data["tank"][:, 0]
-    end = first_fault(data)
-    work, margins, initial = 0.0, [0.0], None
+    end = first_blind(data)
+    work, margins, initial = 0.0, [], None
     for k in range(end):
         position, jacobian, _ = kinematics.evaluate(plant_context, states[k])
         storage = plant.CalcKineticEnergy(plant_context) + potential.potential(position) + tank[k]
         if initial is None:
             initial = storage
-        else:
-            margins.append(work - (storage - initial))
+        margins.append(work - (storage - initial))
         if k + 1 < end:
             work += float((jacobian.T @ forces[k]) @ (states[k + 1][:2] - states[k][:2]))
+    return np.array(margins)
+
+
+def independent_margin(rig, potential, data) -> tuple[float, int]:
+    """(min_k Σ W − (V_k − V_0), its step k) up to the first blind step."""
+    margins = independent_margins(rig, potential, data)
     worst = int(np.argmin(margins))
     return float(margins[worst]), worst
 
@@ -152,21 +173,27 @@ class CaseResult:
     peak_assistance_N: float
     peak_speed_mps: float
     peak_patient_force_N: float
-    booked_fraction: float = 1.0  # of the case's steps, before the first fault
+    booked_fraction: float = 1.0  # of the case's steps, before the first blind one
     speed_limit_energy_J: float = 0.0  # what the station's speed limit removed
+    fault_steps: int = 0  # steps with a reading fault (the joint path standing in)
 
 
 def field_case(fields, seed: int, time_step: float, duration: float = DURATION) -> CaseResult:
     """One seeded adversarial case on the chapter 5 loop, booked independently."""
     kind, rig, data, _ = run_case(fields, seed, time_step, duration)
-    margin, worst = independent_margin(rig, fields[0], data)
+    return case_result(kind, seed, time_step, data, independent_margins(rig, fields[0], data))
+
+
+def case_result(kind: str, seed: int, time_step: float, data, margins) -> CaseResult:
+    """A case's figures from its logs ``data`` and its independent ``margins``."""
+    worst = int(np.argmin(margins))
     level = data["tank"][:, 0]
     assistance = data["potential_force"] + data["velocity_force"]
     return CaseResult(
         kind,
         seed,
         time_step,
-        margin,
+        float(margins[worst]),
         worst,
         float(level.min()),
         float(level.max()),
@@ -175,19 +202,118 @@ def field_case(fields, seed: int, time_step: float, duration: float = DURATION) 
         float(np.linalg.norm(data["patient"], axis=1).max()),
         booked_fraction(data),
         float(0.0 - data["speed_limit_power"][:, 0].sum() * time_step),
+        int(np.count_nonzero(data["fault"][:, 0])),
     )
 
 
-def first_fault(data) -> int:
-    """The first logged step with a reading out of its bounds (the number of steps when
-    none): where a case's independent booking ends."""
-    faulted = np.flatnonzero(data["fault"][:, 0] > 0.0)
-    return int(faulted[0]) if len(faulted) else len(data["fault"])
+def first_blind(data) -> int:
+    """The first logged step at which the guard had no finite estimate of a faulted reading
+    (the number of steps when none): where a case's independent booking ends."""
+    blind = np.flatnonzero(data["blind"][:, 0] > 0.0)
+    return int(blind[0]) if len(blind) else len(data["blind"])
 
 
 def booked_fraction(data) -> float:
     """The fraction of a case's logged steps that its independent booking covers."""
-    return first_fault(data) / len(data["fault"])
+    return first_blind(data) / len(data["blind"])
+
+
+FAULT_START = (0.05, 0.4)  # s into a case
+FAULT_DURATION = (0.01, 0.15)  # s
+FAULT_SIZE = {  # per kind and signal: the range of |value| drawn (m, m/s, or s of delay)
+    ("offset", "end_effector_position"): (0.002, 0.03),
+    ("offset", "end_effector_velocity"): (0.02, 0.5),
+    ("jump", "end_effector_position"): (0.002, 0.05),
+    ("jump", "end_effector_velocity"): (0.02, 1.0),
+    ("delayed", "end_effector_position"): (0.005, 0.2),
+    ("delayed", "end_effector_velocity"): (0.005, 0.2),
+}
+FAULT_SIGNALS = ("end_effector_position", "end_effector_velocity")
+# J: what a faulted reading accepted within the consistency tolerances (the tank books on it,
+# the plant moves by the truth) may unbalance in a plausible-fault case; measured 2.1e-5 J
+FAULT_TOLERANCE_J = 1e-4
+
+
+def plausible_fault(index: int):
+    """The fault of plausible-fault case ``index``: its kind and signal cycle through
+    :data:`~lfd_drake.systems.safety.fault_injection.PLAUSIBLE_KINDS` × the two readings;
+    start, duration and size are drawn from the case's rng (a function of it)."""
+    kind = PLAUSIBLE_KINDS[index % len(PLAUSIBLE_KINDS)]
+    signal = FAULT_SIGNALS[(index // len(PLAUSIBLE_KINDS)) % len(FAULT_SIGNALS)]
+
+    def draw(rng) -> tuple[SignalFault]:
+        start, duration = rng.uniform(*FAULT_START), rng.uniform(*FAULT_DURATION)
+        value = 0.0
+        if kind != "stuck":
+            value = rng.uniform(*FAULT_SIZE[(kind, signal)])
+            value *= rng.choice([-1.0, 1.0]) if kind != "delayed" else 1.0
+        return (SignalFault(signal, start, duration, value, kind),)
+
+    return draw
+
+
+@dataclass(frozen=True)
+class FaultCaseResult:
+    """A plausible-fault case: the adversarial case's figures and its injected fault's
+    report (``injected_fault_report``: detected, peak speed and worst independent margin
+    over the fault and the :data:`AFTER_FAULT_S` after it), and the peak speed of the same
+    case without the fault over that window (the fault's own effect is the difference)."""
+
+    case: CaseResult
+    fault: SignalFault
+    detected: bool
+    peak_speed_mps: float
+    worst_margin_J: float
+    unfaulted_peak_speed_mps: float  # the same case without the fault, over the same window
+
+
+def plausible_fault_case(fields, seed: int, time_step: float, index: int) -> FaultCaseResult:
+    """Adversarial case ``seed`` with plausible fault ``index`` (:func:`plausible_fault`)
+    injected into the end effector's readings, booked independently over the whole case."""
+    draw = plausible_fault(index)
+    injected = []
+
+    def faults(rng):
+        injected.extend(draw(rng))
+        return tuple(injected)
+
+    kind, rig, data, _ = run_case(fields, seed, time_step, faults=faults)
+    margins = independent_margins(rig, fields[0], data)
+    times = np.arange(len(margins)) * time_step
+    n = data["state"].shape[1] // 2
+    events = fault_events(
+        times,
+        {
+            "end_effector_position": data["implausible"][: len(times), :n],
+            "end_effector_velocity": data["implausible"][: len(times), n:],
+        },
+    )
+    speed = np.linalg.norm(data["state"][: len(times), n:], axis=1)
+    (report,) = injected_fault_report(times, injected, events, speed, margins)
+    case = case_result(kind, seed, time_step, data, margins)
+    _, _, unfaulted, _ = run_case(fields, seed, time_step)
+    fault = injected[0]
+    window = (times >= fault.start) & (times <= fault.end + AFTER_FAULT_S)
+    unfaulted_speed = np.linalg.norm(unfaulted["state"][: len(times), n:], axis=1)[window]
+    return FaultCaseResult(
+        case,
+        injected[0],
+        report["detected"],
+        report["peak_speed_mps"],
+        float(report["worst_margin_J"]),
+        float(unfaulted_speed.max()),
+    )
+
+
+def run_fault_campaign(cases: int, time_step: float = 1e-3, progress=None) -> list:
+    """``cases`` plausible-fault cases at ``time_step``, seeds 7000 + i (fault i)."""
+    fields = learned_fields()
+    rows = []
+    for i in range(cases):
+        rows.append(plausible_fault_case(fields, 7000 + i, time_step, i))
+        if progress is not None:
+            progress(rows[-1])
+    return rows
 
 
 def time_indexed_case(

@@ -151,7 +151,7 @@ AFTER_FAULT_S = 0.1  # s: how long after an injected fault its effect is looked 
 
 
 def injected_fault_report(times, faults, events: list[dict], speed, margin=None) -> list[dict]:
-    """Per injected fault (``faults``, :class:`SignalFault`s): ``{signal, start_s, end_s,
+    """Per injected fault (``faults``, :class:`SignalFault`s): ``{signal, kind, start_s, end_s,
     detected, peak_speed_mps, worst_margin_J}`` — detected when a fault event of any stage
     overlaps the fault or the :data:`AFTER_FAULT_S` after it; its effect over that window,
     the robot's peak speed (``speed`` (N,)) and, with ``margin`` (N,), the passivity
@@ -168,6 +168,7 @@ def injected_fault_report(times, faults, events: list[dict], speed, margin=None)
         report.append(
             {
                 "signal": fault.signal,
+                "kind": fault.kind,
                 "start_s": float(start),
                 "end_s": float(end),
                 "detected": bool(detected),

@@ -67,6 +67,7 @@ def add_field_assistance(
         faults,
         {"end_effector_position": slice(0, n), "end_effector_velocity": slice(n, 2 * n)},
         "end_effector_faults",
+        rig.time_step,
     )
     # Where the robot can be at all: leaving the workspace is a state of the robot (the
     # fields act there too and return it), not a fault of its position reading.
@@ -83,6 +84,8 @@ def add_field_assistance(
             fallback=True,
             # checked against the plant's own joints: a wrong but plausible-looking reading
             consistency=(safety.position_consistency,) * n + (safety.velocity_consistency,) * n,
+            # and against each other: a position jump its velocity does not explain
+            rate=safety.velocity_consistency,
         ),
     )
     builder.Connect(measured, reading.measured_port)
@@ -91,9 +94,12 @@ def add_field_assistance(
     velocity = builder.AddNamedSystem(
         "velocity_field", VelocityFieldController(velocity_field, tank, limit, rig.time_step)
     )
+    # A fault the joints stand in for changes nothing downstream: the controllers act on the
+    # estimate as healthy and the storage KE + U + S stays valid; they hold their safe output
+    # only while the guard is blind (no estimate).
     for system in (potential, velocity):
         builder.Connect(reading.reading_port, system.end_effector_state_port)
-        builder.Connect(reading.fault_port, system.sensor_fault_port)
+        builder.Connect(reading.blind_port, system.sensor_fault_port)
     builder.Connect(potential.potential_port, velocity.potential_port)
     builder.Connect(potential.force_port, velocity.potential_force_port)
     total = builder.AddNamedSystem("assistance_force", Adder(2, n))

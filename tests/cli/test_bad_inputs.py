@@ -184,6 +184,40 @@ EXPERIMENT_VALUES = [
         "faults[0].start: 25 s is not inside the trial",
     ),
     (
+        "ch5_exp1_reaching",
+        "faults",
+        [{"signal": "end_effector_velocity", "start": 1.0, "duration": 0.1, "kind": "drift"}],
+        "faults[0]: kind must be one of",
+    ),
+    (
+        "ch5_exp1_reaching",
+        "faults",
+        [
+            {
+                "signal": "end_effector_position",
+                "start": 1.0,
+                "duration": 0.1,
+                "value": 5.0,
+                "kind": "delayed",
+            }
+        ],
+        "faults[0]: a delayed reading's value is its delay in s",
+    ),
+    (
+        "ch4_tnvic_gaps",
+        "faults",
+        [
+            {
+                "signal": "patient_force",
+                "start": 1.0,
+                "duration": 0.1,
+                "value": float("nan"),
+                "kind": "offset",
+            }
+        ],
+        "faults[0]: an offset's value must be finite",
+    ),
+    (
         "ch4_tnvic_gaps",
         "faults",
         [
@@ -673,6 +707,26 @@ def test_an_injected_fault_may_read_nan_on_purpose(tmp_path):
 
     config, _ = load_experiment(path)
     assert np.isnan(config.faults[0].value)
+
+
+def test_a_stuck_fault_needs_no_value_and_each_kind_is_read(tmp_path):
+    data = yaml.safe_load((DIAGRAMS / "ch5_exp1_reaching.yaml").read_text())
+    data["faults"] = [
+        {"signal": "end_effector_position", "start": 1.0, "duration": 0.1, "kind": "stuck"},
+        {
+            "signal": "end_effector_velocity",
+            "start": 1.0,
+            "duration": 0.1,
+            "value": 0.02,
+            "kind": "delayed",
+        },
+    ]
+    path = tmp_path / "fault.yaml"
+    path.write_text(yaml.safe_dump(data))
+    from lfd_drake.experiments import load_experiment
+
+    config, _ = load_experiment(path)
+    assert [(f.kind, f.value) for f in config.faults] == [("stuck", 0.0), ("delayed", 0.02)]
 
 
 def test_the_corpus_holds_over_a_hundred_bad_inputs():

@@ -134,7 +134,12 @@ class PickAndPlaceDiagram:
                 ),
             )
             measured_force = faulted_reading(
-                builder, child.force_port, config.faults, {"patient_force": slice(0, 2)}, "faults"
+                builder,
+                child.force_port,
+                config.faults,
+                {"patient_force": slice(0, 2)},
+                "faults",
+                sim.time_step,
             )
             builder.Connect(measured_force, impedance_system.patient_force_port)
             builder.Connect(source.GetOutputPort("target"), impedance_system.target_port)

@@ -172,7 +172,12 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
     sim, c = config.simulation, config.controller
     gmr, time_range = gmr_source
     measured_force = faulted_reading(
-        builder, patient_force, config.faults, {"patient_force": slice(0, 2)}, "faults"
+        builder,
+        patient_force,
+        config.faults,
+        {"patient_force": slice(0, 2)},
+        "faults",
+        sim.time_step,
     )
     assistance = rig.add_tnvic_assistance(
         builder,

@@ -147,6 +147,7 @@ class AssistanceDiagram:
             "velocity_force": assistance.velocity.force_port,
             "implausible_reading": assistance.reading.implausible_port,
             "fault_reading": assistance.reading.fault_port,
+            "blind_reading": assistance.reading.blind_port,
             "fault_potential": assistance.potential.fault_port,
             "fault_velocity": assistance.velocity.fault_port,
             "fault_command": assistance.command.fault_port,

@@ -1,13 +1,17 @@
 """Plausible readings only: a measured signal checked against stated physical bounds
 (docs/passivity_and_safety.md, "Sensor faults").
 
-A reading outside its bounds (or not finite) is a fault: the output holds a safe value
-(per component, the last plausible reading, or for a velocity or force the ``fallback``
-reading when one is connected and finite — the plant's own joint path, J q̇ — and zero
-otherwise), ``fault`` = 1 while any component is
+A reading outside its bounds (or not finite) is a fault: the output holds a safe value, per
+component the ``fallback`` reading when one is connected and finite (an estimate of the same
+signal: in the station, the plant's own joint path p(q), J q̇), else the last plausible
+reading (a position) or zero (a velocity or force). ``fault`` = 1 while any component is
 implausible and for ``hold_time`` after the last implausible sample, and then the system
-recovers by itself. The controllers downstream read ``fault`` and hold their safe output.
-Nothing implausible ever reaches a controller's state.
+recovers by itself. A reading may also be judged against the fallback (``consistency``) and,
+for a state [x; ẋ], its position's change against its velocity (``rate``): a stuck, offset,
+jumping or late reading within range. ``blind`` = 1 while ``fault`` is set and the reading
+is not an estimate of the robot (no fallback, or a fallback that is not finite where it is
+needed): the controllers downstream read ``blind`` and hold their safe output; with an
+estimate they act on it, as healthy. Nothing implausible ever reaches a controller's state.
 """
 
 from __future__ import annotations
@@ -71,12 +75,18 @@ def PlausibleReading_(T):
         """Input ``measured`` (n), and with ``fallback=True`` the input ``fallback`` (n: an
         independent reading of the same signal); one output ``outputs`` whose parts are ``reading``
         (n, the measured value or its safe value), ``fault`` (1), ``implausible`` (n: which
-        components are out of bounds now) and ``next`` (n + 2: the state for the next step,
+        components are out of bounds now), ``blind`` (1: faulted without an estimate) and
+        ``next`` (n + 2: the state for the next step,
         the last plausible reading and the steps since the last implausible one), which the
         Diagram holds every ``period`` and feeds back as the input ``held``. No output
         depends on time: within a step every output is a function of the inputs and the held
         state, so Drake evaluates it once for all the integrator's stages. Scalar-convertible:
         a plausible reading passes with its derivative.
+
+        With ``consistency`` (n tolerances) a reading further than its tolerance from the
+        fallback is implausible; with ``rate`` (m/s, for a state [x; ẋ]) so is a position
+        that moved since the last reading by more than its velocity explains, to ``rate``.
+        Both need the fallback.
         """
 
         def _construct(
@@ -86,6 +96,7 @@ def PlausibleReading_(T):
             period: float = 1e-3,
             fallback: bool = False,
             consistency: tuple[float, ...] | None = None,
+            rate: float | None = None,
             converter=None,
         ):
             LeafSystem_[T].__init__(self, converter)
@@ -106,6 +117,14 @@ def PlausibleReading_(T):
                         f"consistency tolerances must be finite and > 0: {consistency}"
                     )
             self.consistency = None if consistency is None else tuple(map(float, consistency))
+            if rate is not None and not (
+                fallback and n % 2 == 0 and math.isfinite(rate) and rate > 0.0
+            ):
+                raise ValueError(
+                    "rate needs the fallback reading, a state [x; ẋ] and a tolerance that is "
+                    f"finite and > 0 m/s, got {rate!r} (fallback={fallback}, size {n})"
+                )
+            self.rate = None if rate is None else float(rate)
             self._checks = list(
                 zip(bounds.lower, bounds.upper, bounds.zero_when_implausible, strict=True)
             )
@@ -120,10 +139,16 @@ def PlausibleReading_(T):
                 judged.add(self.fallback_port.ticket())
             self._state = OutputGroups(
                 self,
-                (("reading", n), ("fault", 1), ("implausible", n), ("next", n + 2)),
+                (
+                    ("reading", n),
+                    ("fault", 1),
+                    ("implausible", n),
+                    ("blind", 1),
+                    ("next", n + 2),
+                ),
                 self._calc_outputs,
                 judged,
-                ("reading", "fault", "implausible"),
+                ("reading", "fault", "implausible", "blind"),
                 held="next",
                 period=period,
             )
@@ -136,37 +161,57 @@ def PlausibleReading_(T):
                 other.period,
                 other.fallback,
                 other.consistency,
+                other.rate,
                 converter,
             )
 
-        def _plausible(self, values, others) -> list[bool]:
+        def _plausible(self, values, others, last) -> list[bool]:
             # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
-            inside = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
-            if self.consistency is None:
-                return inside
-            # A reading the plant's own joints (``others``, the fallback) contradict is no
-            # reading of this robot: a plausible-looking but wrong value (stuck, offset, jump).
-            return [
-                ok
-                and not (
-                    math.isfinite(scalar.value(other))
-                    and abs(scalar.value(v) - scalar.value(other)) > tolerance
-                )
-                for ok, v, other, tolerance in zip(
-                    inside, values, others, self.consistency, strict=True
-                )
-            ]
+            plausible = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+            if self.consistency is not None:
+                # A reading the plant's own joints (``others``, the fallback) contradict is no
+                # reading of this robot: a plausible-looking but wrong value (stuck, offset).
+                plausible = [
+                    ok
+                    and not (
+                        math.isfinite(scalar.value(other))
+                        and abs(scalar.value(v) - scalar.value(other)) > tolerance
+                    )
+                    for ok, v, other, tolerance in zip(
+                        plausible, values, others, self.consistency, strict=True
+                    )
+                ]
+            if self.rate is not None and last is not None:
+                self._judge_rate(values, others, last, plausible)
+            return plausible
 
-        def _safe(self, values, plausible, last, others) -> list[float]:
-            stand_in = [0.0] * self._n
-            if others is not None and not all(plausible):
-                stand_in = [v if math.isfinite(scalar.value(v)) else 0.0 for v in others]
-            return [
-                v if ok else (other if zero else held)
-                for v, ok, held, other, (_, _, zero) in zip(
-                    values, plausible, last, stand_in, self._checks, strict=True
-                )
-            ]
+        def _judge_rate(self, values, others, last, plausible) -> None:
+            """A position that moved since the last reading (``last``) by more than its
+            velocity explains (the velocity's reading, or its stand-in when that is faulted):
+            a jump no motion makes. Marks such components implausible in ``plausible``."""
+            half = self._n // 2
+            for i in range(half):
+                j = i + half
+                velocity = scalar.value(values[j] if plausible[j] else others[j])
+                moved = (scalar.value(values[i]) - scalar.value(last[i])) / self.period
+                if math.isfinite(velocity) and not abs(moved - velocity) <= self.rate:
+                    plausible[i] = False
+
+        def _safe(self, values, plausible, last, others) -> tuple[list, bool]:
+            """The reading with each implausible component replaced by its safe value, and
+            whether every replaced component is an estimate (a finite fallback)."""
+            reading, estimated = [], True
+            for i, (v, ok, (_, _, zero)) in enumerate(
+                zip(values, plausible, self._checks, strict=True)
+            ):
+                if ok:
+                    reading.append(v)
+                elif others is not None and math.isfinite(scalar.value(others[i])):
+                    reading.append(others[i])
+                else:
+                    reading.append(0.0 if zero else last[i])
+                    estimated = False
+            return reading, estimated
 
         def _calc_outputs(self, context) -> list:
             """[reading, fault, implausible, next held state] from the measured values and the
@@ -175,17 +220,22 @@ def PlausibleReading_(T):
             values = self.measured_port.Eval(context).tolist()
             others = self.fallback_port.Eval(context).tolist() if self.fallback else None
             held = self._state.held_port.Eval(context).tolist()  # all zeros before the first step
-            plausible = self._plausible(values, others)
-            bad = not all(plausible)
             started = scalar.value(held[n + 1]) != 0.0
+            plausible = self._plausible(values, others, held[:n] if started else None)
+            bad = not all(plausible)
             since = scalar.value(held[n]) if started else NEVER_STEPS
             # The hold after the last implausible reading (held_fault, counted in steps).
             holds = (since + 1.0) * self.period < self.hold_time - 1e-12
-            reading = self._safe(values, plausible, held[:n], others)
+            reading, estimated = self._safe(values, plausible, held[:n], others)
+            fault = bad or holds
+            # With a fallback, a step is blind only while a component has no estimate; without
+            # one, for as long as the fault (and its hold) lasts.
+            blind = (bad and not estimated) if self.fallback else fault
             return [
                 *reading,
-                1.0 if bad or holds else 0.0,
+                1.0 if fault else 0.0,
                 *[0.0 if ok else 1.0 for ok in plausible],
+                1.0 if blind else 0.0,
                 *reading,
                 0.0 if bad else since + 1.0,
                 1.0,
@@ -199,8 +249,8 @@ PlausibleReadingLaw = float_system(PlausibleReading_)
 
 class PlausibleReading(StateOutputs):
     """The plausibility guard as a system to wire: :class:`PlausibleReading_` with its inputs
-    ``measured`` (and ``fallback``) and its outputs ``reading``, ``fault`` and
-    ``implausible``, split in C++ off one Python output; its state (the last plausible
+    ``measured`` (and ``fallback``) and its outputs ``reading``, ``fault``, ``implausible``
+    and ``blind``, split in C++ off one Python output; its state (the last plausible
     reading and the steps since the last implausible one) held by Drake's ``ZeroOrderHold``
     every ``period``."""
 
@@ -211,7 +261,10 @@ class PlausibleReading(StateOutputs):
         period: float = 1e-3,
         fallback: bool = False,
         consistency: tuple[float, ...] | None = None,
+        rate: float | None = None,
     ) -> None:
-        super().__init__(PlausibleReadingLaw(bounds, hold_time, period, fallback, consistency))
+        super().__init__(
+            PlausibleReadingLaw(bounds, hold_time, period, fallback, consistency, rate)
+        )
         self.bounds, self.hold_time, self.period = bounds, hold_time, period
-        self.fallback, self.consistency = fallback, self.law.consistency
+        self.fallback, self.consistency, self.rate = fallback, self.law.consistency, rate

@@ -4,9 +4,11 @@ end-effector reading replaced by a constant (stuck at a plausible value, out of 
 it is not, harmless: the robot stays slow and the monitor's margin stays ≥ −tolerance.
 
 Measured: 47 detected, 4 not (a velocity stuck at 0 or 0.05 m/s for 1–10 ms, within 0.1 m/s
-of the true one), none harmful; the fastest the robot went was 0.198 m/s, the lowest margin
-0 J. Before the readings were checked against the plant's own joints: 27 detected, 24 not,
-10 of those harmful (up to 2.24 m/s, and −1.12 J for a position stuck at (0, 0) for 100 ms).
+of the true one), none harmful; the fastest the robot went was 0.200 m/s (0.198 while a
+fault switched the potential off), the lowest margin 0 J. Before the readings were checked
+against the plant's own joints: 27 detected, 24 not, 10 of those harmful (up to 2.24 m/s,
+and −1.12 J for a position stuck at (0, 0) for 100 ms). The plausible kinds (stuck, offset,
+jump, delayed) are in test_fault_injection.py and in the campaign (tests/analysis).
 """
 
 import itertools
@@ -51,5 +53,5 @@ def test_every_fault_is_detected_or_harmless(ch5_setup, signal, value, duration)
     assert reported["peak_speed_mps"] <= speed and reported["signal"] == signal
     assert np.all(np.isfinite(log.position)) and np.all(np.isfinite(log.series["tank"]))
     assert speed < HARMLESS_SPEED, (detected, speed)  # detected or not, the robot stays slow
-    if not detected:  # then it must have done no harm to the energy either
-        assert margin >= -TOLERANCE, (speed, margin)
+    # Detected or not, the booking covers the whole trial and the loop stays passive.
+    assert margin >= -TOLERANCE, (detected, speed, margin)
