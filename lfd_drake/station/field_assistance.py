@@ -94,12 +94,13 @@ def add_field_assistance(
     velocity = builder.AddNamedSystem(
         "velocity_field", VelocityFieldController(velocity_field, tank, limit, rig.time_step)
     )
-    # A fault the joints stand in for changes nothing downstream: the controllers act on the
-    # estimate as healthy and the storage KE + U + S stays valid; they hold their safe output
-    # only while the guard is blind (no estimate).
+    # While a reading is faulted the joint path stands in for it: the potential acts on that
+    # estimate (off only while the guard is blind, with none), the velocity field damps first
+    # and does not track, and the tank books every step, so KE + U + S stays the storage.
     for system in (potential, velocity):
         builder.Connect(reading.reading_port, system.end_effector_state_port)
-        builder.Connect(reading.blind_port, system.sensor_fault_port)
+    builder.Connect(reading.blind_port, potential.sensor_fault_port)
+    builder.Connect(reading.fault_port, velocity.sensor_fault_port)
     builder.Connect(potential.potential_port, velocity.potential_port)
     builder.Connect(potential.force_port, velocity.potential_force_port)
     total = builder.AddNamedSystem("assistance_force", Adder(2, n))

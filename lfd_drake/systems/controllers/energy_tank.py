@@ -30,10 +30,11 @@ def record_size(n: int) -> int:
 def TankFlows_(T):
     class Impl(LeafSystem_[T]):
         """Inputs ``record`` (the step's record, held over the step), ``end_effector_state``
-        [x; ẋ] (2n: x_{k+1}, the reading), ``sensor_fault`` (1) and ``potential`` U(x_{k+1})
-        (1); output ``flows`` [α·harvested, spent, Ṡ] (3, W), zero while the step does not
-        book (a fault, or a record or reading not finite). A function of its inputs alone,
-        not of time: one Python call per step for every integrator stage. Scalar-convertible.
+        [x; ẋ] (2n: x_{k+1}, the reading, or its safe value while faulted) and ``potential``
+        U(x_{k+1}) (1); output ``flows`` [α·harvested, spent, Ṡ] (3, W), zero while the step
+        does not book (a record that says so, or a record or reading not finite). A function
+        of its inputs alone, not of time: one Python call per step for every integrator
+        stage. Scalar-convertible.
         """
 
         def _construct(self, dimension: int, period: float, converter=None) -> None:
@@ -42,7 +43,6 @@ def TankFlows_(T):
             n = dimension
             self.record_port = self.DeclareVectorInputPort("record", record_size(n))
             self.end_effector_state_port = self.DeclareVectorInputPort("end_effector_state", 2 * n)
-            self.sensor_fault_port = self.DeclareVectorInputPort("sensor_fault", 1)
             self.potential_port = self.DeclareVectorInputPort("potential", 1)
             self.flows_port = self.DeclareVectorOutputPort(
                 "flows",
@@ -63,11 +63,7 @@ def TankFlows_(T):
             potential_force = record[3 * n : 4 * n]
             u_k, level, alpha, valid, room = record[4 * n :]
             state = self.end_effector_state_port.Eval(context)
-            if (
-                valid == 0.0
-                or self.sensor_fault_port.Eval(context)[0] != 0.0
-                or not is_finite(state)
-            ):
+            if valid == 0.0 or not is_finite(state):
                 return [0.0, 0.0, 0.0]
             dx = [a - b for a, b in zip(state[:n].tolist(), x_k, strict=True)]
             e_d = -sum(map(operator.mul, dissipative, dx))

@@ -115,9 +115,11 @@ def VelocityFieldController_(T):
         One output ``outputs`` whose parts are ``force`` F_vel (n), ``desired_velocity`` ẋ_d
         (n), ``fault`` (1) and ``step`` (this step's record, for the tank's flows). F_vel is scaled
         down so that |F_pot + F_vel| ≤ ``limit`` (the tank's flows use what was delivered). While
-        ``sensor_fault`` is set or the state is not finite, F_vel = −c_N ẋ (damping kept, on the
-        measured velocity's safe value), the tank is frozen and ``fault`` = 1.
-        Scalar-convertible (float, AutoDiffXd).
+        ``sensor_fault`` is set or the state is not finite, ``fault`` = 1 and there is no
+        tracking: F_vel = −D ẋ on the reading (its safe value; −c_N ẋ, or nothing, where the
+        reading is not finite), first in the limit: it may take all of it, and F_vel takes back
+        the part of F_pot the limit then cannot hold. The tank books the step as delivered, as
+        always. Scalar-convertible (float, AutoDiffXd).
         """
 
         def _construct(
@@ -177,22 +179,32 @@ def VelocityFieldController_(T):
             self._field.set(context, field)
 
         def _terms(self, context, p, state, level, potential_force):
-            """(F_vel, F_D, F_γ, ẋ_d, fault) after the limit (5.20–5.23, 5.27)."""
+            """(F_vel, F_D, F_γ, ẋ_d, fault, the share of F_pot kept) after the limit
+            (5.20–5.23, 5.27)."""
             n = self._n
+            field = self._field.get(context)
             if self.sensor_fault_port.Eval(context)[0] != 0.0 or not is_finite(state):
-                velocity = state[n:] if is_finite(state[n:]) else np.zeros(n)
-                damping = -p.normal_damping * velocity
-                damping *= self._budget_scale(damping, potential_force)
-                return damping, damping, np.zeros(n), np.zeros(n), 1.0
-            damped, tracking, desired = self._nominal(state, level, p, self._field.get(context))
+                if is_finite(state):
+                    damping = self._nominal(state, level, p, field)[0]  # −D ẋ: no tracking
+                elif is_finite(state[n:]):
+                    damping = -p.normal_damping * state[n:]
+                else:
+                    damping = np.zeros(n)
+                # The damping first: it may take the whole limit and the potential keeps what
+                # is left (F_vel takes back the rest of F_pot), so a fault at speed never
+                # brakes less than the healthy law would.
+                damping = damping * self._budget_scale(damping, np.zeros(n))
+                kept = self._budget_scale(potential_force, damping)
+                force = damping + (kept - 1.0) * potential_force
+                return force, damping, np.zeros(n), np.zeros(n), 1.0, kept
+            damped, tracking, desired = self._nominal(state, level, p, field)
             scale = self._budget_scale(damped + tracking, potential_force)
             damped, tracking = scale * damped, scale * tracking
-            return damped + tracking, damped, tracking, desired, 0.0
+            return damped + tracking, damped, tracking, desired, 0.0, 1.0
 
-        def _budget_scale(self, force, potential_force) -> float:
-            """The factor s ≤ 1 for which |F_pot + s F_vel| ≤ limit (|s F_vel| ≤ limit −
-            |F_pot|)."""
-            budget = max(self.limit.max_norm - scalar.sqrt(potential_force @ potential_force), 0.0)
+        def _budget_scale(self, force, other) -> float:
+            """The factor s ≤ 1 for which |s F| ≤ limit − |other| (so |other + s F| ≤ limit)."""
+            budget = max(self.limit.max_norm - scalar.sqrt(other @ other), 0.0)
             norm = scalar.sqrt(force @ force)
             return budget / norm if norm > budget else 1.0
 
@@ -219,12 +231,13 @@ def VelocityFieldController_(T):
 
         def _calc_outputs(self, context) -> list:
             """[F_vel, ẋ_d, fault] and the record of this step: x_k, the forces delivered over
-            it (F_D, F_γ, F_pot), U_k, S_k, α(S_k) (5.25), whether it books, and S̄ − S_k."""
+            it (F_D, F_γ, F_pot), U_k, S_k, α(S_k) (5.25), that it books (1; a record that is
+            not finite is zeros, and books nothing), and S̄ − S_k."""
             n, p = self._n, self._tuned.get(context)
             state = self.end_effector_state_port.Eval(context)
             level = self.tank_level_port.Eval(context)[0]
             potential_force = self.potential_force_port.Eval(context)
-            force, damped, tracking, desired, fault = self._terms(
+            force, damped, tracking, desired, fault, kept = self._terms(
                 context, p, state, level, potential_force
             )
             alpha = 1.0 - _step(level, p.capacity - p.tank_band, p.capacity)
@@ -233,12 +246,12 @@ def VelocityFieldController_(T):
                     state[:n],
                     damped,
                     tracking,
-                    potential_force,
+                    kept * potential_force,  # what was delivered of it
                     [
                         self.potential_port.Eval(context)[0],
                         level,
                         alpha,
-                        1.0 - fault,
+                        1.0,
                         p.capacity - level,
                     ],
                 ]
@@ -282,7 +295,7 @@ class VelocityFieldController(FieldLaw, TunedLaw, StateOutputs):
         builder.Connect(parts["step"], record.get_input_port())
         flows = builder.AddNamedSystem("tank_flows", TankFlows(n, law.period))
         builder.Connect(record.get_output_port(), flows.record_port)
-        for name in ("end_effector_state", "sensor_fault", "potential"):
+        for name in ("end_effector_state", "potential"):
             builder.ConnectInput(name, flows.GetInputPort(name))
         split_flows = builder.AddNamedSystem("flows_parts", split([2, 1]))
         builder.Connect(flows.get_output_port(), split_flows.get_input_port())

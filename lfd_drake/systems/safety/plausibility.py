@@ -10,8 +10,9 @@ recovers by itself. A reading may also be judged against the fallback (``consist
 for a state [x; ẋ], its position's change against its velocity (``rate``): a stuck, offset,
 jumping or late reading within range. ``blind`` = 1 while ``fault`` is set and the reading
 is not an estimate of the robot (no fallback, or a fallback that is not finite where it is
-needed): the controllers downstream read ``blind`` and hold their safe output; with an
-estimate they act on it, as healthy. Nothing implausible ever reaches a controller's state.
+needed). Downstream, a controller that needs the reading to be the robot's (the potential
+field) holds its safe output while ``blind``; the velocity field damps first while
+``fault``. Nothing implausible ever reaches a controller's state.
 """
 
 from __future__ import annotations

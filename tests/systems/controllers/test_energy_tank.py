@@ -9,7 +9,7 @@ from lfd_drake.systems import TankFlows
 H = 1e-3
 
 
-def flows(level=1.0, room=1.0, alpha=1.0, valid=1.0, fault=0.0, dissipative=(-5.0, 0.0)):
+def flows(level=1.0, room=1.0, alpha=1.0, valid=1.0, dissipative=(-5.0, 0.0), x_next=0.01):
     """Over a step of dx = (10 mm, 0): the damping harvests 0.05 J, the tracking push (10 N)
     costs 0.1 J, the potential nothing."""
     system = TankFlows(2, H)
@@ -17,8 +17,7 @@ def flows(level=1.0, room=1.0, alpha=1.0, valid=1.0, fault=0.0, dissipative=(-5.
     x_k = [0.0, 0.0]
     record = [*x_k, *dissipative, 10.0, 0.0, 0.0, 0.0, 0.3, level, alpha, valid, room]
     system.record_port.FixValue(context, record)
-    system.end_effector_state_port.FixValue(context, [0.01, 0.0, 0.1, 0.0])
-    system.sensor_fault_port.FixValue(context, [fault])
+    system.end_effector_state_port.FixValue(context, [x_next, 0.0, 0.1, 0.0])
     system.potential_port.FixValue(context, [0.3])
     return H * np.array(system.flows_port.Eval(context))  # J over the step
 
@@ -37,6 +36,6 @@ def test_the_tank_never_stores_more_than_its_room():
     assert change == pytest.approx(0.01)
 
 
-@pytest.mark.parametrize("case", [{"fault": 1.0}, {"valid": 0.0}])
-def test_nothing_flows_while_a_reading_is_faulted_or_the_record_is_not_valid(case):
+@pytest.mark.parametrize("case", [{"x_next": np.nan}, {"valid": 0.0}])
+def test_nothing_flows_over_a_reading_that_is_not_finite_or_a_record_that_is_not_valid(case):
     np.testing.assert_array_equal(flows(**case), [0.0, 0.0, 0.0])

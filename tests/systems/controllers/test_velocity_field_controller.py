@@ -104,13 +104,46 @@ def test_the_limit_is_shared_with_the_potential_force(controller):
     assert np.linalg.norm(force + [38.0, 0.0]) <= 40.0
 
 
-def test_a_sensor_fault_keeps_damping_and_freezes_the_tank(controller):
+def test_a_sensor_fault_keeps_the_damping_stops_tracking_and_the_tank_books(controller):
+    """While faulted: F_vel = −D ẋ (the healthy damping, no tracking push), and the tank books
+    the step as delivered: it harvests −F_D·Δx (before, the tank was frozen and the damping
+    was −c_N ẋ, less than D along the path)."""
     field, system = controller
-    velocity = np.array([0.03, -0.02])
-    context = fixed_context(system, np.concatenate([field.samples[40], velocity]), fault=1.0)
-    np.testing.assert_allclose(system.force_port.Eval(context), -10.0 * velocity)  # −c_N ẋ
+    x, velocity = field.samples[40], np.array([0.03, -0.02])
+    context = fixed_context(system, np.concatenate([x, velocity]), fault=1.0)
+    q = tangent_normal_bases(field.desired_velocity(x)[None])[0]
+    damping = -(q @ np.diag([30.0, 10.0]) @ q.T) @ velocity
+    np.testing.assert_allclose(system.force_port.Eval(context), damping, atol=1e-12)
     assert system.fault_port.Eval(context)[0] == 1.0
-    assert system.tank_rate(context) == 0.0
+    context.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(context).value())
+    step = 1e-3 * velocity
+    system.end_effector_state_port.FixValue(context, np.concatenate([x + step, velocity]))
+    stored, spent = system.tank_flows_port.Eval(context)
+    assert stored == pytest.approx(-damping @ step / 1e-3) and spent == 0.0
+
+
+def test_while_faulted_the_damping_comes_first_in_the_limit(controller):
+    """At 3 m/s the damping wants 40 N (the limit) and gets it: F_vel takes back the whole
+    potential force, and the tank books none of F_pot as delivered. At 0.5 m/s it wants
+    less, and the potential keeps what is left."""
+    field, system = controller
+    x, potential, v = field.samples[40], np.array([0.0, 30.0]), np.array([3.0, 1.0])
+    fast = fixed_context(system, np.concatenate([x, v]), tuple(potential), fault=1.0)
+    total = system.force_port.Eval(fast) + potential
+    q = tangent_normal_bases(field.desired_velocity(x)[None])[0]
+    wanted = -(q @ np.diag([30.0, 10.0]) @ q.T) @ v
+    np.testing.assert_allclose(total, 40.0 * wanted / np.linalg.norm(wanted), atol=1e-12)
+    fast.SetDiscreteState(system.EvalUniquePeriodicDiscreteUpdate(fast).value())
+    system.end_effector_state_port.FixValue(fast, np.concatenate([x + 1e-3 * v, v]))
+    stored, spent = system.tank_flows_port.Eval(fast)
+    assert stored == pytest.approx(-total @ v) and spent == 0.0  # F_pot·Δx = 30 mJ, not booked
+    slow = fixed_context(system, np.concatenate([x, [0.5, 0.0]]), tuple(potential), fault=1.0)
+    force = system.force_port.Eval(slow)
+    damping = -(q @ np.diag([30.0, 10.0]) @ q.T) @ [0.5, 0.0]
+    budget = 40.0 - np.linalg.norm(damping)
+    kept = min(1.0, budget / 30.0)
+    np.testing.assert_allclose(force, damping + (kept - 1.0) * potential, atol=1e-12)
+    assert np.linalg.norm(force + potential) <= 40.0 + 1e-9
 
 
 def test_non_finite_state_is_a_fault_with_zero_force(controller):

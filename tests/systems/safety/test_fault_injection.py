@@ -148,13 +148,17 @@ def ch5_clean(ch5_setup):
     return ch5_faulted(ch5_setup)
 
 
-def assert_as_if_healthy(log, clean):
-    """The controllers acted on the joint path as on a true reading: the trial is the
-    fault-free one, step for step, and the monitor's margin over the whole trial is its."""
+def assert_on_the_joint_path(log, clean, fault):
+    """The controllers acted on the joint path while the reading was faulted: never blind,
+    the potential force on throughout (before, it was switched off), the robot no faster than
+    in the fault-free trial (no tracking during the fault and its 50 ms hold leaves it 3–9 mm
+    behind, measured), and the monitor's margin over the whole trial ≥ 0."""
+    t = log.times
     assert np.all(log.series["blind_reading"] == 0.0)
-    for key in ("potential_force", "velocity_force", "tank", "energy"):
-        np.testing.assert_allclose(log.series[key], clean.series[key], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(log.position, clean.position, rtol=0, atol=1e-12)
+    during = (t >= fault.start + 2e-3) & (t < fault.end)
+    assert np.all(np.linalg.norm(log.series["potential_force"][during], axis=1) > 0.0)
+    speed = np.linalg.norm(log.velocity, axis=1).max()
+    assert speed <= np.linalg.norm(clean.velocity, axis=1).max() + 1e-3
     assert log.series["energy"][:, 2].min() >= -1e-9
 
 
@@ -163,13 +167,14 @@ def assert_as_if_healthy(log, clean):
 @pytest.mark.parametrize("value", BAD_VALUES)
 def test_chapter_5_loop_survives_each_fault(ch5_setup, ch5_clean, signal, value):
     """Out of range, NaN or ±inf: detected and counted with its signal and time; the joint
-    path (p(q), J q̇) stands in for the reading, so the loop runs as healthy and passive."""
-    log = ch5_faulted(ch5_setup, SignalFault(signal, START, DURATION, value))
+    path (p(q), J q̇) stands in for the reading, and the loop stays passive throughout."""
+    fault = SignalFault(signal, START, DURATION, value)
+    log = ch5_faulted(ch5_setup, fault)
     t = log.times
     assert log.faults > 0
     events = [e for e in log.outcome["fault_events"] if e["signal"] == signal]
     assert events and events[0]["start_s"] == pytest.approx(START, abs=2e-3)
-    assert_as_if_healthy(log, ch5_clean)
+    assert_on_the_joint_path(log, ch5_clean, fault)
     # Recovered: the fault flag clears after the hold time.
     after = t > START + DURATION + 0.1
     assert np.all(log.series["fault_reading"][after] == 0.0)
@@ -199,7 +204,7 @@ def test_a_plausible_but_wrong_reading_is_found_by_the_plants_own_joints(
     assert event["start_s"] == pytest.approx(START, abs=2e-3)
     (reported,) = log.outcome["injected_faults"]
     assert reported["detected"] and reported["kind"] == fault.kind
-    assert_as_if_healthy(log, ch5_clean)
+    assert_on_the_joint_path(log, ch5_clean, fault)
 
 
 # Plausible faults (the robot's own reading, altered), with whether the guard finds them:
