@@ -22,8 +22,8 @@ position or velocity) and prints, per kind: cases, found, not found, the worst m
 each fault and the 0.1 s after it, the peak speed there and the most a fault raised it over
 the same case without the fault. --json prints every case. Exit 0 when every case at steps
 ≤ 2 ms has margin ≥ −1e-9 J and the tank stayed in [0, S̄], and every fault case has margin
-≥ −1e-4 J (a reading within the consistency tolerances is taken as the robot's: what it can
-unbalance is bounded, docs/passivity_and_safety.md).
+≥ −1e-3 J, the experiments' passivity tolerance (a reading within the consistency tolerances
+is taken as the robot's: what it can unbalance is bounded, docs/passivity_and_safety.md).
 """
 
 

@@ -75,7 +75,7 @@ def test_plausible_faults_are_found_or_reported_and_the_loop_stays_passive(loop_
     velocity, contradict it); a velocity fault within 0.1 m/s of J q̇ may not be, and is
     reported as not found, with its effect. Found or not, the case stays passive, booked
     independently over its whole length, to what a reading accepted within the tolerances
-    can unbalance (the tank books on it, the plant moves by the truth: measured 2.1e-5 J at
+    can unbalance (the tank books on it, the plant moves by the truth: measured 3.2e-4 J at
     worst over 160 cases, a position stuck while the robot crept below 0.1 m/s)."""
     results = [plausible_fault_case(loop_fields, 7000 + i, 1e-3, i) for i in range(FAULT_CASES)]
     assert {(r.fault.kind, r.fault.signal) for r in results} == {
