@@ -4,8 +4,8 @@ end-effector reading replaced by a constant (stuck at a plausible value, out of 
 it is not, harmless: the robot stays slow and the monitor's margin stays ≥ −tolerance.
 
 Measured: 47 detected, 4 not (a velocity stuck at 0 or 0.05 m/s for 1–10 ms, within 0.1 m/s
-of the true one), none harmful; the fastest the robot went was 0.200 m/s (0.198 while a
-fault switched the potential off), the lowest margin 0 J. Before the readings were checked
+of the true one), none harmful; the fastest the robot went was 0.198 m/s, the lowest margin
+0 J over the whole trial. Before the readings were checked
 against the plant's own joints: 27 detected, 24 not, 10 of those harmful (up to 2.24 m/s,
 and −1.12 J for a position stuck at (0, 0) for 100 ms). The plausible kinds (stuck, offset,
 jump, delayed) are in test_fault_injection.py and in the campaign (tests/analysis).
