@@ -298,7 +298,7 @@ def plausible_fault_case(fields, seed: int, time_step: float, index: int) -> Fau
     unfaulted_speed = np.linalg.norm(unfaulted["state"][: len(times), n:], axis=1)[window]
     return FaultCaseResult(
         case,
-        injected[0],
+        fault,
         report["detected"],
         report["peak_speed_mps"],
         float(report["worst_margin_J"]),

@@ -82,8 +82,7 @@ def FaultInjection_(T):
             LeafSystem_[T].__init__(self, converter)
             if not (math.isfinite(period) and period > 0.0):
                 raise ValueError(f"period must be a finite time > 0 s, got {period}")
-            self._size, self._given, self.period = size, list(faults), period
-            self._faults = list(faults)
+            self._size, self._faults, self.period = size, list(faults), period
             self._stuck = [i for i, (f, _) in enumerate(faults) if f.kind == "stuck"]
             delays = [round(f.value / period) for f, _ in faults if f.kind == "delayed"]
             self._history = max([max(d, 1) for d in delays], default=0)
@@ -101,7 +100,7 @@ def FaultInjection_(T):
             )
 
         def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other._size, other._given, other.period, converter=converter)
+            Impl._construct(self, other._size, other._faults, other.period, converter=converter)
 
         def _past(self, context):
             """(samples kept, history (H, n) newest first, {fault index: (latched, reading)})."""
