@@ -100,9 +100,12 @@ def impedance_runs(parameters, rng, label: str, duration: float = 2.0, h: float 
     return runs
 
 
-def tnvic_runs(gmr, time_range, parameters, rng, label: str = "TNVIC", h: float = 1e-3):
+def tnvic_runs(
+    gmr, time_range, parameters, rng, label: str = "TNVIC", h: float = 1e-3, stiffness_scale=None
+):
     """The TNVIC ``parameters`` on the learned GMR's covariance and frame along its time range,
-    unforced, from ``STARTS`` seeded starts 1–3 cm off the mean path."""
+    unforced, from ``STARTS`` seeded starts 1–3 cm off the mean path (its k scaled by
+    ``stiffness_scale``, a :class:`~lfd_drake.learning.adaptation.ScaleSchedule`, when given)."""
     Progress.say(f"Lyapunov storage runs: {label}")
     from pydrake.systems.analysis import Simulator
     from pydrake.systems.framework import DiagramBuilder
@@ -127,6 +130,8 @@ def tnvic_runs(gmr, time_range, parameters, rng, label: str = "TNVIC", h: float 
         tnvic.set_initial_position(
             tnvic.GetMyMutableContextFromRoot(root), gmr.mean(time_range[0]) + offset
         )
+        if stiffness_scale is not None:
+            tnvic.set_stiffness_scale(tnvic.GetMyMutableContextFromRoot(root), stiffness_scale)
 
         def storage(root, tnvic=tnvic):
             context = tnvic.GetMyContextFromRoot(root)

@@ -12,6 +12,7 @@ from lfd_drake.io.config_file import ConfigError
 EXPERIMENTS: dict[str, str] = {
     "ch3_pick_and_place": "lfd_drake.experiments.ch3_pick_and_place",
     "ch4_tnvic_gaps": "lfd_drake.experiments.ch4_tnvic_gaps",
+    "ch4_adaptation": "lfd_drake.experiments.ch4_adaptation",
     "ch5_exp1_reaching": "lfd_drake.experiments.ch5_fields",
     "ch5_exp2_wire_loop": "lfd_drake.experiments.ch5_fields",
     "ch5_exp3_tens": "lfd_drake.experiments.ch5_fields",

@@ -58,6 +58,8 @@ from lfd_drake.systems.environment.walls import (
 )
 from lfd_drake.systems.environment.wire_loop import WireLoopMonitor, WireLoopMonitor_
 from lfd_drake.systems.humans import (
+    PracticingPatient,
+    PracticingPatient_,
     Spring,
     SpringArrayPatient,
     SpringArrayPatient_,
@@ -155,6 +157,8 @@ __all__ = [
     "TangentialNormalImpedance_",
     "TankParameters",
     "TaskSpacePositionController",
+    "PracticingPatient",
+    "PracticingPatient_",
     "TensPatient",
     "TensPatient_",
     "Therapist",

@@ -200,6 +200,41 @@ Therapist_ = _human("Therapist", _TherapistLaw)
 Therapist = float_system(Therapist_)
 
 
+class _PracticingPatientLaw(_TensPatientLaw):
+    """A TENS patient (§4.3.1) who practises the task across repetitions (docs/adaptation.md):
+    its wrong intent and tremor as given (scaled by the caller to its impairment), and its
+    own voluntary effort, a grip of ``grip_stiffness``, ``grip_damping`` towards the learned
+    movement ``reference(t)``, limited to ``effort_force``; the total limited to
+    ``max_force`` (F_P,max). Without effort it is the TENS patient. Scalar-convertible."""
+
+    def __init__(
+        self,
+        goal,
+        reference=None,
+        effort_force: float = 0.0,
+        grip_stiffness: float = 150.0,
+        grip_damping: float = 10.0,
+        **tens,
+    ) -> None:
+        super().__init__(goal, **tens)
+        self.effort_force = effort_force
+        self.grip = None
+        if effort_force > 0.0:
+            if reference is None:
+                raise ValueError("a patient with effort needs the reference it moves along")
+            self.grip = _TherapistLaw(reference, grip_stiffness, grip_damping, effort_force)
+
+    def force(self, t, position, velocity):
+        total = super().force(t, position, velocity)
+        if self.grip is None:
+            return total
+        return _saturate(total + self.grip.force(t, position, velocity), self.max_force)
+
+
+PracticingPatient_ = _human("PracticingPatient", _PracticingPatientLaw)
+PracticingPatient = float_system(PracticingPatient_)
+
+
 def _finite_pair(force) -> NDArray[np.float64]:
     force = np.asarray(force, dtype=float)
     if force.shape != (2,) or not np.isfinite(force).all():

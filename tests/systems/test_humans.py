@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 
 from lfd_drake.systems.humans import (
+    PracticingPatient,
     SampledReference,
     TensPatient,
     Therapist,
@@ -41,6 +42,25 @@ def test_tens_patient_total_force_never_exceeds_its_maximum():
     for _ in range(50):
         state = rng.normal(scale=[0.1, 0.1, 0.5, 0.5])
         assert np.linalg.norm(force_of(patient, state, t=rng.uniform(0, 5))) <= 10.0 + 1e-12
+
+
+def test_a_practising_patient_adds_its_own_grip_to_the_tens_patient_within_its_limit():
+    tens = {"goal": (0.1, 0.0), "arm_damping": 2.0, "tremor": Tremor(amplitude=1.0)}
+    reference = SampledReference(np.array([0.0, 10.0]), np.array([[0.0, 0.05], [0.0, 0.05]]))
+    rng = np.random.default_rng(1)
+    for _ in range(20):
+        state, t = rng.normal(scale=[0.05, 0.05, 0.2, 0.2]), rng.uniform(0.1, 5)
+        alone = force_of(TensPatient(**tens), state, t)
+        # Without effort it is the TENS patient, to the last digit.
+        np.testing.assert_array_equal(force_of(PracticingPatient(**tens), state, t), alone)
+        grip = 150.0 * (np.array([0.0, 0.05]) - state[:2]) - 10.0 * state[2:]
+        grip *= min(1.0, 3.0 / np.linalg.norm(grip))
+        practising = PracticingPatient(**tens, reference=reference, effort_force=3.0)
+        total = alone + grip
+        total *= min(1.0, 10.0 / np.linalg.norm(total))
+        np.testing.assert_allclose(force_of(practising, state, t), total, rtol=1e-12)
+    with pytest.raises(ValueError, match="reference"):
+        PracticingPatient(**tens, effort_force=1.0)
 
 
 def test_tremor_is_a_sinusoid_along_its_direction():

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -113,11 +114,12 @@ class Ch4Config:
     criteria: CriteriaConfig = field(default_factory=CriteriaConfig)
     faults: tuple[SignalFault, ...] = ()  # injected sensor faults, in the assisted trials
     robot: RobotDescription | None = None  # the Quanser robot when absent
+    NAME: ClassVar[str] = "ch4_tnvic_gaps"  # the experiment this configuration runs
 
     def __post_init__(self) -> None:
         check_signals(self.faults, ("patient_force",), self.experiment)
-        if self.experiment != "ch4_tnvic_gaps":
-            raise ValueError(f"experiment must be 'ch4_tnvic_gaps', got {self.experiment!r}")
+        if self.experiment != self.NAME:
+            raise ValueError(f"experiment must be {self.NAME!r}, got {self.experiment!r}")
         if self.patient_alone_trials < 1:
             raise ValueError("patient_alone_trials must be ≥ 1")
         if self.demonstrations < 2:
@@ -141,6 +143,8 @@ def simulate_trial(
     visualizer: TrialVisualizer | None = None,
     probe=None,
     patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
+    voluntary: dict | None = None,
+    stiffness_scale=None,
 ) -> TrialLog:
     """Simulate the trial for ``simulation.trial_duration`` on its kind's Diagram (built once
     and kept: :mod:`.trial_diagram`) and log it (``probe(diagram,
@@ -149,7 +153,9 @@ def simulate_trial(
     profile; with it, or a ``visualizer``, the Diagram is built for this trial alone.
 
     ``kind``: "patient_alone" (passive robot), "demonstration" (patient and therapist on a
-    passive robot), "assisted" (TENS patient, TNVIC) or "worst_case" (constant T–N force, TNVIC).
+    passive robot), "assisted" (TENS patient, TNVIC), "worst_case" (constant T–N force, TNVIC)
+    or "repetition" (the TENS patient with its own ``voluntary`` effort, the TNVIC's stiffness
+    scaled by ``stiffness_scale``: :mod:`lfd_drake.experiments.ch4_adaptation`).
     """
     sim = config.simulation
     game = config.game.game()
@@ -157,6 +163,8 @@ def simulate_trial(
         "reference": reference,
         "gmr_source": gmr_source,
         "worst_case_force_tn": worst_case_force_tn,
+        "voluntary": voluntary,
+        "stiffness_scale": stiffness_scale,
     }
     if visualizer is None and patient_forces is None:
         built = gap_trial_diagram(config, kind, **trial)

@@ -21,9 +21,11 @@ from pydrake.systems.primitives import Demultiplexer, LogVectorOutput
 
 from lfd_drake.experiments.common import therapist_arguments
 from lfd_drake.experiments.kept_diagrams import KeptDiagrams, kind_key, trial_kind
+from lfd_drake.learning.adaptation import ScaleSchedule
 from lfd_drake.station.quanser_rig import QuanserRig, TnvicAssistance
 from lfd_drake.station.visualization import draw_gap_game
 from lfd_drake.systems.humans import (
+    PracticingPatient,
     TensPatient,
     Therapist,
     WorstCasePatient,
@@ -40,9 +42,11 @@ class GapTrialKind(StrEnum):
     DEMONSTRATION = "demonstration"  # the patient and the therapist on the passive robot
     ASSISTED = "assisted"  # the TENS patient (or its recorded forces), TNVIC
     WORST_CASE = "worst_case"  # a constant T–N force, TNVIC
+    REPETITION = "repetition"  # the practising patient (its own effort), TNVIC at a scale
 
 
 KINDS = tuple(GapTrialKind)
+ASSISTED_KINDS = (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE, GapTrialKind.REPETITION)
 KEPT = KeptDiagrams()  # per process
 
 
@@ -60,6 +64,13 @@ def tens_patient_arguments(config, rng: np.random.Generator | None) -> dict:
         "tremor": p.tremor.drawn(rng),
         "max_force": p.max_force,
     }
+
+
+def practising_patient_arguments(config, rng: np.random.Generator | None, voluntary) -> dict:
+    """A repetition's practising patient: the TENS patient's law (:func:`tens_patient_arguments`)
+    and its own ``voluntary`` effort (``reference``, ``effort_force``, ``grip_stiffness``,
+    ``grip_damping``; none without)."""
+    return {**tens_patient_arguments(config, rng), **(voluntary or {})}
 
 
 @dataclass
@@ -84,6 +95,8 @@ class GapTrialDiagram:
         worst_case_force_tn=None,
         visualizer=None,
         patient_forces=None,
+        voluntary=None,
+        stiffness_scale=None,
     ) -> GapTrialDiagram:
         """Build the Diagram of ``kind`` (its defaults from these arguments; every trial
         sets its own); recorded ``patient_forces`` replace the TENS patient of a trial."""
@@ -103,6 +116,13 @@ class GapTrialDiagram:
         elif kind == GapTrialKind.ASSISTED and patient_forces is not None:
             patient = builder.AddNamedSystem("patient", recorded_patient(*patient_forces))
             patient_force = patient.get_output_port()
+        elif kind == GapTrialKind.REPETITION:
+            patient = builder.AddNamedSystem(
+                "patient",
+                PracticingPatient(**practising_patient_arguments(config, None, voluntary)),
+            )
+            builder.Connect(rig.state_port, patient.end_effector_state_port)
+            patient_force = patient.force_port
         else:
             patient = builder.AddNamedSystem(
                 "patient", TensPatient(**tens_patient_arguments(config, None))
@@ -126,7 +146,7 @@ class GapTrialDiagram:
         else:
             rig.connect_human_forces(builder, patient_force)
         assistance = None
-        if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE):
+        if kind in ASSISTED_KINDS:
             assistance = _add_assistance(builder, rig, config, gmr_source, patient_force, loggers)
             if kind == GapTrialKind.WORST_CASE:
                 builder.Connect(assistance.source.GetOutputPort("frame"), patient.frame_port)
@@ -139,10 +159,20 @@ class GapTrialDiagram:
             )
         return cls(kind, builder.Build(), rig, patient, therapist, assistance, loggers)
 
-    def simulator(self, config, rng, reference=None, gmr_source=None, worst_case_force_tn=None):
+    def simulator(
+        self,
+        config,
+        rng,
+        reference=None,
+        gmr_source=None,
+        worst_case_force_tn=None,
+        voluntary=None,
+        stiffness_scale=None,
+    ):
         """A Simulator on a fresh Context, at rest at the game's start, with this trial's
-        patient (drawn from ``rng``), therapist reference, worst-case force, GMR target and
-        TNVIC parameters written into the Context."""
+        patient (drawn from ``rng``; its ``voluntary`` effort in a repetition), therapist
+        reference, worst-case force, GMR target and TNVIC parameters (with a repetition's
+        ``stiffness_scale``) written into the Context."""
         simulator = self.rig.simulator(
             self.diagram, config.game.start, config.simulation.simulator_config, self.assistance
         )
@@ -153,6 +183,10 @@ class GapTrialDiagram:
 
         if self.kind == GapTrialKind.WORST_CASE:
             self.patient.set_force(own(self.patient), worst_case_force_tn)
+        elif isinstance(self.patient, PracticingPatient):
+            self.patient.set_human(
+                own(self.patient), **practising_patient_arguments(config, rng, voluntary)
+            )
         elif isinstance(self.patient, TensPatient):
             self.patient.set_human(own(self.patient), **tens_patient_arguments(config, rng))
         if self.therapist is not None:
@@ -163,6 +197,7 @@ class GapTrialDiagram:
             source, tnvic = self.assistance.source, self.assistance.tnvic
             source.set_target(own(source), *gmr_source)
             tnvic.set_parameters(own(tnvic), config.tnvic)
+            tnvic.set_stiffness_scale(own(tnvic), stiffness_scale or ScaleSchedule())
         return simulator
 
 
@@ -208,7 +243,7 @@ def _add_assistance(builder, rig, config, gmr_source, patient_force, loggers) ->
 def injected_faults(config, kind: GapTrialKind | str) -> tuple:
     """The faults a trial of ``kind`` injects: the file's, where the TNVIC reads the force."""
     kind = trial_kind(GapTrialKind, kind)
-    return config.faults if kind in (GapTrialKind.ASSISTED, GapTrialKind.WORST_CASE) else ()
+    return config.faults if kind in ASSISTED_KINDS else ()
 
 
 def kind_of(config, kind: GapTrialKind | str) -> str:

@@ -16,8 +16,9 @@ from pydrake.systems.framework import LeafSystem_
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.learning import TnvicParameters
+from lfd_drake.learning.adaptation import ScaleSchedule
 from lfd_drake.learning.tnvic_schedule import one_schedule_values
-from lfd_drake.scalar import SCALARS
+from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups
@@ -63,6 +64,8 @@ def Tnvic_(T):
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
             self.force_rate = force_rate
             self._tuned = ContextParameters(self, parameters)  # k_max, F_P,max, τ
+            # Each segment's scale of k_T, k_N (adaptation across repetitions), fixed in a trial.
+            self._scale = ContextParameters(self, ScaleSchedule())
             self.workspace = workspace
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
@@ -95,6 +98,15 @@ def Tnvic_(T):
                 other.force_rate,
                 converter,
             )
+
+        def set_stiffness_scale(self, context, schedule: ScaleSchedule) -> None:
+            """Scale k_T, k_N by ``schedule`` at each time, in ``context``, keeping the learned
+            damping c = τ k (4.12): a repetition's adapted assistance
+            (:mod:`lfd_drake.learning.adaptation`; docs/adaptation.md)."""
+            self._scale.set(context, schedule)
+
+        def get_stiffness_scale(self, context) -> ScaleSchedule:
+            return self._scale.get(context)
 
         def set_initial_position(self, context, position) -> None:
             """Start with the desired position at ``position``: the first step sets the
@@ -141,9 +153,17 @@ def Tnvic_(T):
                 state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
             # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
             decay = math.exp(-self.period / parameters.time_constant)
+            decays = (decay, decay)
+            schedule = self._scale.get(context)
+            if schedule.times:  # k scaled by s, c = τ k as learned: k/c = s/τ
+                scales = schedule.at(value(context.get_time()))
+                stiffness = [k * s for k, s in zip(stiffness, scales, strict=True)]
+                decays = [math.exp(-self.period * s / parameters.time_constant) for s in scales]
             deviation = [
-                decay * previous + (1.0 - decay) * force / k
-                for previous, force, k in zip(state[0:2], force_tn, stiffness, strict=True)
+                a * previous + (1.0 - a) * force / k
+                for previous, force, k, a in zip(
+                    state[0:2], force_tn, stiffness, decays, strict=True
+                )
             ]
             d0, d1 = deviation
             desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
@@ -203,3 +223,7 @@ class Tnvic(DesiredStateController):
         super().__init__(
             TnvicLaw(parameters, period, workspace, force_range, hold_time, force_rate)
         )
+
+    def set_stiffness_scale(self, context, schedule: ScaleSchedule) -> None:
+        """The law's ``set_stiffness_scale``, in this system's ``context``."""
+        self.law.set_stiffness_scale(self.law_context(context), schedule)

@@ -119,3 +119,43 @@ def test_non_finite_covariance_is_a_fault_too():
     Simulator(tnvic, context).AdvanceTo(0.01)
     assert tnvic.fault_port.Eval(context)[0] == 1.0
     np.testing.assert_array_equal(tnvic.desired_position_port.Eval(context), [0.01, 0.02])
+
+
+def _law_alone(schedule=None, force=(3.0, -2.0), steps=2000):
+    """The TNVIC's law alone on fixed inputs (frame along x₁, Σ̂ = diag(9, 4) mm²): its state
+    after ``steps`` at 1 kHz, with a stiffness ``schedule`` when given."""
+    from pydrake.systems.analysis import Simulator
+
+    from lfd_drake.systems.controllers.tnvic import TnvicLaw
+
+    law = TnvicLaw(TnvicParameters())
+    context = law.CreateDefaultContext()
+    law.patient_force_port.FixValue(context, np.array(force))
+    law.target_port.FixValue(context, np.zeros(2))
+    law.frame_port.FixValue(context, np.array([1.0, 0.0]))
+    law.covariance_port.FixValue(context, np.array([9e-6, 0.0, 0.0, 4e-6]))
+    if schedule is not None:
+        law.set_stiffness_scale(context, schedule)
+    simulator = Simulator(law, context)
+    simulator.AdvanceTo(steps * 1e-3)
+    return law.get_output_port().Eval(context)
+
+
+def test_a_stiffness_scale_scales_k_keeps_c_and_lets_the_deviation_grow_as_one_over_it():
+    from lfd_drake.learning.adaptation import ScaleSchedule
+
+    halved = ScaleSchedule((1.0,), ((0.5, 0.25),))
+    learned = _law_alone()
+    k = learned[8:10]
+    assert k == pytest.approx([10.0 / (3 * 3e-3), 10.0 / (3 * 2e-3)])  # F_P,max / 3σ (4.9)
+    scaled = _law_alone(halved, steps=12_000)
+    assert scaled[8:10] == pytest.approx([0.5 * k[0], 0.25 * k[1]])
+    # Settled (≫ τ/s = 0.6 s): x̃ = F / (s k), twice and four times the learned one.
+    assert learned[0:2] == pytest.approx(np.array([3.0, -2.0]) / k, rel=1e-5)
+    assert scaled[0:2] == pytest.approx([2.0 * learned[0], 4.0 * learned[1]], rel=1e-5)
+    # The damping c = τ k stays as learned: the first step moves x̃ as far as the learned
+    # controller's does (c ẋ̃ = F at x̃ = 0), where a scaled c would move it 2 and 4 times as far.
+    first, first_scaled = _law_alone(steps=1), _law_alone(halved, steps=1)
+    assert first_scaled[0:2] == pytest.approx(first[0:2], rel=5e-3)
+    # A scale of 1 everywhere is the learned controller, to the last digit.
+    assert np.array_equal(_law_alone(ScaleSchedule((1.0,), ((1.0, 1.0),))), learned)
