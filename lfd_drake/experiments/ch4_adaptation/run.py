@@ -118,7 +118,6 @@ class Ch4AdaptationResult:
     summary: dict
     logs: dict[str, TrialLog]  # the first and last repetition of each session
     model: object
-    sigma: np.ndarray  # (S, 2) demonstrated σ_TN per segment, of the file's law
     config: Ch4AdaptationConfig
 
 
@@ -363,9 +362,7 @@ def run(
         "passed": all(criteria.values()),
         "trials": trials,
     }
-    return Ch4AdaptationResult(
-        summary, logs, model, segment_sigma(model, config, config.law), config
-    )
+    return Ch4AdaptationResult(summary, logs, model, config)
 
 
 def run_and_write(config: Ch4AdaptationConfig, out_dir: Path, **options) -> dict:

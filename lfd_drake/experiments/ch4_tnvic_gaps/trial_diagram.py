@@ -21,7 +21,6 @@ from pydrake.systems.primitives import Demultiplexer, LogVectorOutput
 
 from lfd_drake.experiments.common import therapist_arguments
 from lfd_drake.experiments.kept_diagrams import KeptDiagrams, kind_key, trial_kind
-from lfd_drake.learning.adaptation import ScaleSchedule
 from lfd_drake.station.quanser_rig import QuanserRig, TnvicAssistance
 from lfd_drake.station.visualization import draw_gap_game
 from lfd_drake.systems.humans import (
@@ -197,7 +196,8 @@ class GapTrialDiagram:
             source, tnvic = self.assistance.source, self.assistance.tnvic
             source.set_target(own(source), *gmr_source)
             tnvic.set_parameters(own(tnvic), config.tnvic)
-            tnvic.set_stiffness_scale(own(tnvic), stiffness_scale or ScaleSchedule())
+            if stiffness_scale is not None:  # a fresh Context is unscaled
+                tnvic.set_stiffness_scale(own(tnvic), stiffness_scale)
         return simulator
 
 

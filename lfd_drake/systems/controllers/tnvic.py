@@ -105,9 +105,6 @@ def Tnvic_(T):
             (:mod:`lfd_drake.learning.adaptation`; docs/adaptation.md)."""
             self._scale.set(context, schedule)
 
-        def get_stiffness_scale(self, context) -> ScaleSchedule:
-            return self._scale.get(context)
-
         def set_initial_position(self, context, position) -> None:
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
