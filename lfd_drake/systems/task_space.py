@@ -336,38 +336,62 @@ class CartesianForceToJointTorque(Diagram):
     ) -> None:
         super().__init__()
         self.kinematics = kinematics_for(plant, frame, axes, kinematics)
+        self._model_instance = model_instance
         symbolic_plant, x, v, _, jacobian = self.kinematics.symbolic()
         force = MakeVectorVariable(len(axes), "F")
-        applied = force if limit is None else limit.clamp_expression(force)
-        if limit is not None:
-            velocity = expression_product(jacobian, v)
-            slowing = speed_limit.force_expression(velocity, force, limit)
-            power = sum(f * w for f, w in zip(slowing, velocity, strict=True))
-            applied = applied + slowing
-        torque = expression_product(jacobian.T, applied)
-        if model_instance is not None:
-            torque = symbolic_plant.GetVelocitiesFromArray(model_instance, torque)
         builder = DiagramBuilder()
-        inputs = builder.AddNamedSystem("state_and_force", Multiplexer([x.size, force.size]))
-        map_ = builder.AddNamedSystem(
-            "J_transpose_F",
-            expression_system(np.concatenate([x, force]), torque),
-        )
-        builder.Connect(inputs.get_output_port(), map_.get_input_port())
-        builder.ExportInput(inputs.get_input_port(0), "plant_state")
         if limit is None:
+            # Jᵀ F uses each entry of J once: one expression of the state and the force.
+            inputs = builder.AddNamedSystem("state_and_force", Multiplexer([x.size, force.size]))
+            map_ = builder.AddNamedSystem(
+                "J_transpose_F",
+                expression_system(
+                    np.concatenate([x, force]), self._torque(symbolic_plant, jacobian, force)
+                ),
+            )
+            builder.Connect(inputs.get_output_port(), map_.get_input_port())
+            builder.ExportInput(inputs.get_input_port(0), "plant_state")
             builder.ExportInput(inputs.get_input_port(1), "force")
             fault = builder.AddNamedSystem("no_fault", ConstantVectorSource([0.0]))
         else:
+            # The clamp and the speed limit use J (through ẋ = J v) many times over: J(q) is
+            # evaluated once per step by a system of its own, and the command's expressions
+            # read its entries as variables (a Drake expression is evaluated, and inspected
+            # for feedthrough at every Build, as a tree: shared parts again at each use).
+            entries = np.array(
+                [
+                    Variable(f"J_{i}_{j}")
+                    for i in range(jacobian.shape[0])
+                    for j in range(jacobian.shape[1])
+                ]
+            )
+            jacobian_of_q = builder.AddNamedSystem(
+                "jacobian", expression_system(x, jacobian.ravel())
+            )
+            named = entries.reshape(jacobian.shape)
+            applied = limit.clamp_expression(force)
+            velocity = expression_product(named, v)
+            slowing = speed_limit.force_expression(velocity, force, limit)
+            power = sum(f * w for f, w in zip(slowing, velocity, strict=True))
+            torque = self._torque(symbolic_plant, named, applied + slowing)
+            inputs = builder.AddNamedSystem(
+                "state_jacobian_and_force", Multiplexer([x.size, entries.size, force.size])
+            )
+            builder.Connect(jacobian_of_q.get_output_port(), inputs.get_input_port(1))
+            variables = np.concatenate([x, entries, force])
+            map_ = builder.AddNamedSystem("J_transpose_F", expression_system(variables, torque))
+            builder.Connect(inputs.get_output_port(), map_.get_input_port())
+            builder.ExportInput(inputs.get_input_port(0), "plant_state")
+            builder.ConnectInput("plant_state", jacobian_of_q.get_input_port())
             norm_squared = sum(f * f for f in force)
             fault = builder.AddNamedSystem(
                 "non_finite_force",
                 expression_system(force, [if_then_else(norm_squared < np.inf, 0.0, 1.0)]),
             )
-            builder.ExportInput(inputs.get_input_port(1), "force")
+            builder.ExportInput(inputs.get_input_port(2), "force")
             builder.ConnectInput("force", fault.get_input_port())
             removed = builder.AddNamedSystem(
-                "speed_limit_power", expression_system(np.concatenate([x, force]), [power])
+                "speed_limit_power", expression_system(variables, [power])
             )
             builder.Connect(inputs.get_output_port(), removed.get_input_port())
             builder.ExportOutput(removed.get_output_port(), "speed_limit_power")
@@ -380,3 +404,10 @@ class CartesianForceToJointTorque(Diagram):
         self.force_port = self.GetInputPort("force")
         self.torque_port = self.GetOutputPort("torque")
         self.fault_port = self.GetOutputPort("fault")
+
+    def _torque(self, symbolic_plant, jacobian, force):
+        """Jᵀ ``force``: every velocity of the plant, or those of the model instance."""
+        torque = expression_product(jacobian.T, force)
+        if self._model_instance is not None:
+            torque = symbolic_plant.GetVelocitiesFromArray(self._model_instance, torque)
+        return torque

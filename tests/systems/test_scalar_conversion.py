@@ -162,7 +162,7 @@ def test_force_to_joint_torque(robot_plant, force, v):
     check_derivatives(
         CartesianForceToJointTorque(plant, robot.end_effector, ForceLimit(40.0)),
         {"plant_state": [0.3, 1.2, *v], "force": force},
-        state=[0.0, 0.0, 0.0],  # the torque's, fault flag's and speed limit's constant states
+        state=[0.0] * 4,  # the Jacobian's, torque's, fault flag's and speed limit's constant states
     )
 
 
