@@ -5,7 +5,9 @@ Each task's seed comes from ``SeedSequence([sweep seed, combination, seed index]
 results do not depend on scheduling or on the number of workers. A task that fails is a row
 with its error, not the end of the sweep. Workers are separate processes that the nanny
 restarts past a memory limit (trials run on kept Diagrams, so a worker's memory grows only
-with the trial kinds it meets: see :mod:`lfd_drake.experiments.kept_diagrams`).
+with the trial kinds it meets: see :mod:`lfd_drake.experiments.kept_diagrams`). A stopped sweep
+keeps its finished tasks in a journal and the same sweep resumes from them
+(:mod:`lfd_drake.analysis.sweep_journal`).
 """
 
 from __future__ import annotations
@@ -145,10 +147,9 @@ def sweep(
     scheduler: str | None = None,
     progress: bool = True,
 ) -> list[dict]:
-    """Run the sweep on Dask and write ``sweep.csv`` and ``sweep.png`` into ``out_dir``."""
-    from dask.distributed import Client, LocalCluster, as_completed
-    from tqdm import tqdm
-
+    """Run the sweep on Dask and write ``sweep.csv`` and ``sweep.png`` into ``out_dir``; the
+    tasks a stopped run of the same sweep finished are taken from its journal, not run again
+    (:mod:`~lfd_drake.analysis.sweep_journal`)."""
     data = load_yaml(config_path)
     tasks = make_tasks(grid, seeds, sweep_seed)
     try:
@@ -157,10 +158,36 @@ def sweep(
         raise ConfigError(f"{config_path}: {error}") from None
     if workers < 1 and scheduler is None:
         raise ValueError(f"--workers must be ≥ 1, got {workers}")
-    from lfd_drake.io.output_folder import check_output_folder, output_folder
+    from lfd_drake.analysis.sweep_journal import SweepJournal, sweep_identity
+    from lfd_drake.io.output_folder import check_output_folder
 
     experiment = data.get("experiment")
     check_output_folder(out_dir, "sweep", experiment)  # before any task runs
+    with SweepJournal(out_dir, sweep_identity(data, grid, seeds, sweep_seed)) as journal:
+        rows = [
+            journal.finished[t.index]
+            for t in tasks
+            if journal.finished.get(t.index, {}).get("seed") == t.seed
+        ]
+        done = {row["task"] for row in rows}
+        remaining = [task for task in tasks if task.index not in done]
+        if progress and journal.discarded:
+            print(f"sweep: {journal.discarded} rows of another sweep in {journal.path} discarded")
+        if progress and rows:
+            print(f"sweep: {len(rows)} of {len(tasks)} tasks finished earlier ({journal.path})")
+        if remaining:
+            _run_remaining(data, remaining, experiment, workers, scheduler, progress, journal, rows)
+        rows.sort(key=lambda row: row["task"])
+        _write_results(out_dir, experiment, rows, grid)
+        journal.remove()
+    return rows
+
+
+def _run_remaining(data, tasks, experiment, workers, scheduler, progress, journal, rows) -> None:
+    """Run ``tasks`` on Dask, each finished row kept in ``journal`` and added to ``rows``."""
+    from dask.distributed import Client, LocalCluster, as_completed
+    from tqdm import tqdm
+
     cluster = None
     if scheduler is None:
         cluster = LocalCluster(
@@ -180,16 +207,21 @@ def sweep(
         futures = client.map(
             run_task, [shared] * len(tasks), tasks, [package] * len(tasks), pure=False
         )
-        rows = []
         for future in tqdm(
             as_completed(futures), total=len(futures), disable=not progress, desc="sweep"
         ):
-            rows.append(future.result())
+            row = future.result()
+            journal.record(row)
+            rows.append(row)
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
-    rows.sort(key=lambda row: row["task"])
+
+
+def _write_results(out_dir, experiment, rows, grid) -> None:
+    from lfd_drake.io.output_folder import output_folder
+
     with output_folder(out_dir, "sweep", experiment) as folder:
         write_rows(folder / "sweep.csv", rows)
         write_rows(
@@ -200,7 +232,6 @@ def sweep(
             ],
         )
         summary_figure(folder / "sweep.png", rows, list(grid))
-    return rows
 
 
 def criterion_rates(rows: list[dict]) -> dict[str, tuple[int, int]]:

@@ -16,7 +16,9 @@ Each task's seed is derived from --seed, the combination and the seed index, so 
 do not depend on scheduling or the number of workers. A failed task is a row with its error.
 Written into --out: sweep.csv (one row per task: parameters, seed, passed, error, the
 criteria and every trial's metrics), criteria.csv (in how many tasks each criterion and
-observation held) and sweep.png (pass rate per combination).
+observation held) and sweep.png (pass rate per combination). Each finished task is also kept,
+as it finishes, in .<DIR>.sweep-journal.jsonl beside --out: the same sweep run again after a
+stop runs only the tasks it lacks (the journal is removed once the results are written).
 """
 
 

@@ -1,6 +1,7 @@
 """Sweeps on Dask: rows per task, failures reported, results independent of the worker count."""
 
 import csv
+import json
 from pathlib import Path
 
 import pytest
@@ -153,3 +154,40 @@ def test_a_sweep_over_seeds_alone_draws_each_criterion_not_one_bar(tmp_path):
         tmp_path / "grid.png", grid, ["a"]
     )  # 2 combinations: 4 in high, whatever the criteria
     assert matplotlib.image.imread(tmp_path / "grid.png").shape[0] < heights[1]
+
+
+@pytest.mark.slow
+def test_a_stopped_sweep_keeps_its_finished_tasks_and_the_same_sweep_resumes_from_them(
+    small_experiment, tmp_path, monkeypatch
+):
+    from lfd_drake.analysis import sweep as sweeping
+    from lfd_drake.analysis.sweep_journal import journal_path
+
+    grid = {"trials.0.tangential_damping": [0, 40]}
+    out = tmp_path / "out"
+
+    def stopped(*args):
+        raise KeyboardInterrupt  # stopped after its tasks, before the results were written
+
+    with monkeypatch.context() as patch:
+        patch.setattr(sweeping, "_write_results", stopped)
+        with pytest.raises(KeyboardInterrupt):
+            sweeping.sweep(small_experiment, grid, 1, 1, out, progress=False)
+    assert not out.exists()
+    kept = [json.loads(line) for line in journal_path(out).read_text().splitlines()[1:]]
+    assert sorted(row["task"] for row in kept) == [0, 1]
+    # Resumed with one task's row marked, the other lost: only that one runs again.
+    lines = journal_path(out).read_text().splitlines()
+    marked = json.loads(lines[1]) | {"resumed": "from the journal"}
+    journal_path(out).write_text(f"{lines[0]}\n{json.dumps(marked)}\n")
+    rows = sweeping.sweep(small_experiment, grid, 1, 1, out, progress=False)
+    assert [row["task"] for row in rows] == [0, 1]
+    assert rows[marked["task"]]["resumed"] == "from the journal"
+    again = next(row for row in rows if row["task"] != marked["task"])
+    assert again["passed"] is True and "resumed" not in again
+    assert {k: v for k, v in again.items()} == next(r for r in kept if r["task"] == again["task"])
+    assert not journal_path(out).exists()  # removed once the results are written
+    written = read(out / "sweep.csv")
+    assert [row["resumed"] for row in written] == [
+        "from the journal" if row["task"] == str(marked["task"]) else "" for row in written
+    ]

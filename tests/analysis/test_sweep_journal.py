@@ -1,0 +1,84 @@
+"""The sweep's journal: finished tasks kept as they finish, taken back only by the same sweep."""
+
+import json
+
+import pytest
+
+from lfd_drake.analysis.sweep_journal import SweepJournal, journal_path, sweep_identity
+from lfd_drake.io.output_folder import OutputFolderError
+
+
+def row(task, **values):
+    return {"task": task, "seed": 10 + task, "passed": True, "error": "", **values}
+
+
+def test_rows_kept_are_taken_back_by_the_same_sweep(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "same") as journal:
+        assert journal.finished == {}
+        journal.record(row(0, metric=0.1 + 0.2))
+        journal.record(row(3, metric=float("nan")))
+    with SweepJournal(out, "same") as journal:
+        assert set(journal.finished) == {0, 3}
+        assert journal.finished[0]["metric"] == 0.1 + 0.2  # floats exactly
+        assert journal.finished[3]["metric"] != journal.finished[3]["metric"]  # NaN stays NaN
+
+
+def test_a_line_cut_short_by_a_kill_is_not_a_row(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "same") as journal:
+        journal.record(row(0))
+    with open(journal_path(out), "a") as stream:
+        stream.write(json.dumps(row(1))[:-7])  # killed while writing
+    with SweepJournal(out, "same") as journal:
+        assert set(journal.finished) == {0}
+
+
+def test_another_sweep_starts_a_new_journal(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "first") as journal:
+        journal.record(row(0))
+        journal.record(row(1))
+    with SweepJournal(out, "second") as journal:
+        assert journal.finished == {} and journal.discarded == 2
+    with SweepJournal(out, "first") as journal:
+        assert journal.finished == {}  # the first sweep's rows are gone for good
+
+
+def test_a_failed_task_is_not_kept_so_a_resumed_sweep_runs_it_again(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "same") as journal:
+        journal.record(row(0) | {"passed": None, "error": "RuntimeError: worker died"})
+        journal.record(row(1))
+    with SweepJournal(out, "same") as journal:
+        assert set(journal.finished) == {1}
+
+
+def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "same") as journal:
+        journal.record(row(0))
+        with pytest.raises(OutputFolderError, match="another sweep into this folder is running"):
+            with SweepJournal(out, "same"):
+                pass
+        assert set(journal.finished) == {0}
+    with SweepJournal(out, "same") as journal:  # released when the first one ends
+        assert set(journal.finished) == {0}
+
+
+def test_the_journal_is_removed_when_the_sweep_ends(tmp_path):
+    out = tmp_path / "results"
+    with SweepJournal(out, "same") as journal:
+        journal.record(row(0))
+        journal.remove()
+    assert not journal_path(out).exists()
+
+
+def test_the_identity_names_the_file_the_grid_and_the_seeds():
+    data = {"experiment": "ch5_exp2_wire_loop", "seed": 0}
+    base = sweep_identity(data, {"a.b": [1, 2]}, 2, 0)
+    assert base == sweep_identity(dict(data), {"a.b": [1, 2]}, 2, 0)
+    assert base != sweep_identity(data | {"seed": 1}, {"a.b": [1, 2]}, 2, 0)
+    assert base != sweep_identity(data, {"a.b": [1, 3]}, 2, 0)
+    assert base != sweep_identity(data, {"a.b": [1, 2]}, 3, 0)
+    assert base != sweep_identity(data, {"a.b": [1, 2]}, 2, 1)
