@@ -13,15 +13,13 @@ removed once the results folder is written.
 
 from __future__ import annotations
 
-import errno
-import fcntl
 import hashlib
 import json
 import os
 from pathlib import Path
 
 import lfd_drake
-from lfd_drake.io.output_folder import OutputFolderError
+from lfd_drake.io.output_folder import hold_lock
 
 
 def code_digest() -> str:
@@ -63,14 +61,13 @@ class SweepJournal:
     def __enter__(self) -> SweepJournal:
         self._file = open(self.path, "a+", encoding="utf-8")  # noqa: SIM115 (held while open)
         try:
-            fcntl.flock(self._file, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as error:
-            self._file.close()
-            if error.errno in (errno.EAGAIN, errno.EACCES):
-                raise OutputFolderError(
-                    f"--out {self.out_dir}: another sweep into this folder is running (its "
-                    f"journal {self.path} is locked); nothing was written or deleted"
-                ) from None
+            hold_lock(
+                self._file,
+                f"--out {self.out_dir}: another sweep into this folder is running (its journal "
+                f"{self.path} is locked); nothing was written or deleted",
+            )
+        except BaseException:
+            self._file.close()  # not ours: another sweep holds it
             raise
         self._file.seek(0)
         lines = self._file.read().splitlines()

@@ -121,6 +121,17 @@ def _write_manifest(folder: Path, manifest: dict) -> None:
     write_json(folder / MANIFEST, manifest)
 
 
+def hold_lock(file, refusal: str) -> None:
+    """Take ``file``'s ``flock`` (released when it is closed, or the process dies), or raise
+    :class:`OutputFolderError` with ``refusal`` when another process holds it."""
+    try:
+        fcntl.flock(file, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as error:
+        if error.errno in (errno.EAGAIN, errno.EACCES):
+            raise OutputFolderError(refusal) from None
+        raise
+
+
 @contextlib.contextmanager
 def output_folder(out: Path, command: str = "run", experiment: str | None = None):
     """Yield a temporary folder to write the results in; on success it becomes ``out``."""
@@ -133,15 +144,11 @@ def output_folder(out: Path, command: str = "run", experiment: str | None = None
         ) from None
     lock = open(_lock_path(out), "a")  # noqa: SIM115 — held for the whole run
     try:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as error:
-            if error.errno in (errno.EAGAIN, errno.EACCES):
-                raise OutputFolderError(
-                    f"--out {out}: another run is writing into this folder (it holds "
-                    f"{_lock_path(out).name}); wait for it or choose another folder"
-                ) from None
-            raise
+        hold_lock(
+            lock,
+            f"--out {out}: another run is writing into this folder (it holds "
+            f"{_lock_path(out).name}); wait for it or choose another folder",
+        )
         _recover(out)
         check_output_folder(out, command, experiment)  # again: under the lock, after recovery
         temporary = Path(

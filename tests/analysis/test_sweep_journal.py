@@ -12,46 +12,47 @@ def row(task, **values):
     return {"task": task, "seed": 10 + task, "passed": True, "error": "", **values}
 
 
+def record(out, identity, *rows):
+    """Keep ``rows`` in a journal of ``identity`` (a new one when the last was another's)."""
+    with SweepJournal(out, identity) as journal:
+        for each in rows:
+            journal.record(each)
+
+
+def finished(out, identity):
+    with SweepJournal(out, identity) as journal:
+        return journal.finished, journal.discarded
+
+
 def test_rows_kept_are_taken_back_by_the_same_sweep(tmp_path):
     out = tmp_path / "results"
-    with SweepJournal(out, "same") as journal:
-        assert journal.finished == {}
-        journal.record(row(0, metric=0.1 + 0.2))
-        journal.record(row(3, metric=float("nan")))
-    with SweepJournal(out, "same") as journal:
-        assert set(journal.finished) == {0, 3}
-        assert journal.finished[0]["metric"] == 0.1 + 0.2  # floats exactly
-        assert journal.finished[3]["metric"] != journal.finished[3]["metric"]  # NaN stays NaN
+    assert finished(out, "same") == ({}, 0)
+    record(out, "same", row(0, metric=0.1 + 0.2), row(3, metric=float("nan")))
+    kept, _ = finished(out, "same")
+    assert set(kept) == {0, 3}
+    assert kept[0]["metric"] == 0.1 + 0.2  # floats exactly
+    assert kept[3]["metric"] != kept[3]["metric"]  # NaN stays NaN
 
 
 def test_a_line_cut_short_by_a_kill_is_not_a_row(tmp_path):
     out = tmp_path / "results"
-    with SweepJournal(out, "same") as journal:
-        journal.record(row(0))
+    record(out, "same", row(0))
     with open(journal_path(out), "a") as stream:
         stream.write(json.dumps(row(1))[:-7])  # killed while writing
-    with SweepJournal(out, "same") as journal:
-        assert set(journal.finished) == {0}
+    assert set(finished(out, "same")[0]) == {0}
 
 
 def test_another_sweep_starts_a_new_journal(tmp_path):
     out = tmp_path / "results"
-    with SweepJournal(out, "first") as journal:
-        journal.record(row(0))
-        journal.record(row(1))
-    with SweepJournal(out, "second") as journal:
-        assert journal.finished == {} and journal.discarded == 2
-    with SweepJournal(out, "first") as journal:
-        assert journal.finished == {}  # the first sweep's rows are gone for good
+    record(out, "first", row(0), row(1))
+    assert finished(out, "second") == ({}, 2)
+    assert finished(out, "first") == ({}, 0)  # the first sweep's rows are gone for good
 
 
 def test_a_failed_task_is_not_kept_so_a_resumed_sweep_runs_it_again(tmp_path):
     out = tmp_path / "results"
-    with SweepJournal(out, "same") as journal:
-        journal.record(row(0) | {"passed": None, "error": "RuntimeError: worker died"})
-        journal.record(row(1))
-    with SweepJournal(out, "same") as journal:
-        assert set(journal.finished) == {1}
+    record(out, "same", row(0) | {"passed": None, "error": "RuntimeError: worker died"}, row(1))
+    assert set(finished(out, "same")[0]) == {1}
 
 
 def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path):
@@ -62,8 +63,7 @@ def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path)
             with SweepJournal(out, "same"):
                 pass
         assert set(journal.finished) == {0}
-    with SweepJournal(out, "same") as journal:  # released when the first one ends
-        assert set(journal.finished) == {0}
+    assert set(finished(out, "same")[0]) == {0}  # released when the first one ends
 
 
 def test_the_journal_is_removed_when_the_sweep_ends(tmp_path):
