@@ -13,7 +13,7 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import BasicVector_, LeafSystem_
+from pydrake.systems.framework import BasicVector_, LeafSystem_, NumericParameterIndex
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.systems.scalar_conversion import TemplateSystem
 from pydrake.trajectories import PiecewisePolynomial
@@ -258,7 +258,15 @@ def WorstCasePatient_(T):
                 BasicVector_[T](scalar.as_vector(T, self.force_tangential_normal.tolist()))
             )
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            self.force_port = self.DeclareVectorOutputPort("force", 2, self._calc_force)
+            self.force_port = self.DeclareVectorOutputPort(
+                "force",
+                2,
+                self._calc_force,
+                prerequisites_of_calc={
+                    self.frame_port.ticket(),
+                    self.numeric_parameter_ticket(NumericParameterIndex(self._force)),
+                },
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.force_tangential_normal, converter)
@@ -292,14 +300,17 @@ class SampledReference:
         self.positions = np.asarray(positions, dtype=float)
         self.velocities = np.gradient(self.positions, self.times, axis=0)
         self.velocities[[0, -1]] = 0.0
+        # Each coordinate's samples contiguous: np.interp copies a strided column whole, at
+        # every call (a 16 s reference at 1 ms: 16 000 samples, four times per step).
+        self._columns = [np.ascontiguousarray(c) for c in (*self.positions.T, *self.velocities.T)]
 
     def __call__(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if t <= self.times[0] or t >= self.times[-1]:
             index = 0 if t <= self.times[0] else -1
             return self.positions[index], np.zeros(2)
-        position = np.array([np.interp(t, self.times, column) for column in self.positions.T])
-        velocity = np.array([np.interp(t, self.times, column) for column in self.velocities.T])
-        return position, velocity
+        values = np.array([np.interp(t, self.times, column) for column in self._columns])
+        n = self.positions.shape[1]
+        return values[:n], values[n:]
 
 
 @dataclass(frozen=True)

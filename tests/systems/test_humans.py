@@ -117,3 +117,28 @@ def test_spring_array_is_passive_and_settles_at_its_equilibrium():
     np.testing.assert_allclose(force_of(child, [*equilibrium, 0.3, -0.1]), [-0.6, 0.2], atol=1e-9)
     with pytest.raises(ValueError, match="at least one spring"):
         SpringArrayPatient(())
+
+
+def test_a_sampled_reference_interpolates_each_coordinate_as_numpy_does():
+    times = np.linspace(0.0, 2.0, 2001)
+    positions = np.column_stack([np.sin(times), times**2, np.cos(3 * times)])
+    reference = SampledReference(times, positions)
+    for t in (0.0005, 0.3337, 1.25, 1.9999):
+        position, velocity = reference(t)
+        assert position.tolist() == [np.interp(t, times, c) for c in positions.T]
+        assert velocity.tolist() == [np.interp(t, times, c) for c in reference.velocities.T]
+    start, rest = reference(-1.0)
+    assert start.tolist() == positions[0].tolist() and not rest.any()
+    assert reference(5.0)[0].tolist() == positions[-1].tolist()
+
+
+def test_the_worst_case_force_is_computed_once_per_frame_reading_not_per_time():
+    patient = WorstCasePatient([1.0, 2.0])
+    context = patient.CreateDefaultContext()
+    patient.frame_port.FixValue(context, [1.0, 0.0])
+    patient.force_port.Eval(context)
+    context.SetTime(1.0)
+    assert not patient.force_port.cache_entry().is_out_of_date(context)
+    patient.set_force(context, [3.0, 4.0])
+    assert patient.force_port.cache_entry().is_out_of_date(context)
+    assert patient.force_port.Eval(context).tolist() == [3.0, 4.0]

@@ -33,7 +33,10 @@ def MasterToSlave_(T):
             self.plane_height = float(plane_height)
             self.master_state_port = self.DeclareVectorInputPort("master_state", 4)
             self.slave_desired_state_port = self.DeclareVectorOutputPort(
-                "slave_desired_state", 6, self._calc
+                "slave_desired_state",
+                6,
+                self._calc,
+                prerequisites_of_calc={self.master_state_port.ticket()},  # once per reading
             )
 
         def _construct_copy(self, other, converter=None):
@@ -74,10 +77,13 @@ def DirectForceReflection_(T):
             self.limit = limit
             self.scale = scale
             self.slave_force_port = self.DeclareVectorInputPort("slave_force", 2)
+            reading = {self.slave_force_port.ticket()}  # each output once per reading
             self.master_force_port = self.DeclareVectorOutputPort(
-                "master_force", 2, self._calc_force
+                "master_force", 2, self._calc_force, prerequisites_of_calc=reading
             )
-            self.fault_port = self.DeclareVectorOutputPort("fault", 1, self._calc_fault)
+            self.fault_port = self.DeclareVectorOutputPort(
+                "fault", 1, self._calc_fault, prerequisites_of_calc=reading
+            )
 
         def _construct_copy(self, other, converter=None):
             Impl._construct(self, other.limit, other.scale, converter)

@@ -99,3 +99,29 @@ def test_dfr_is_transparent_in_a_stiff_contact(wall_contact):
     # balances the push.
     np.testing.assert_allclose(reflected, wall, atol=1e-12)
     np.testing.assert_allclose(reflected[-1], [-5.0, 0.0], atol=1e-3)
+
+
+def _recomputed_when(port, context, change) -> bool:
+    """Whether ``port``'s cached value is out of date after ``change(context)``."""
+    port.Eval(context)
+    change(context)
+    return port.cache_entry().is_out_of_date(context)
+
+
+def test_the_link_and_the_reflection_are_computed_once_per_reading_not_per_time():
+    # An output declared on all sources is computed again at each change of time: twice per
+    # step in a closed loop (the integrator's stage and the discrete update).
+    link = MasterToSlave(OFFSET, PLANE)
+    reflection = DirectForceReflection(ForceLimit(max_norm=10.0))
+    for system, port_name, value in (
+        (link, "slave_desired_state", [0.1, 0.0, 0.2, 0.0]),
+        (reflection, "master_force", [1.0, 2.0]),
+        (reflection, "fault", [1.0, 2.0]),
+    ):
+        context = system.CreateDefaultContext()
+        port = system.GetOutputPort(port_name)
+        system.get_input_port(0).FixValue(context, value)
+        assert not _recomputed_when(port, context, lambda c: c.SetTime(c.get_time() + 1e-3))
+        reading = system.get_input_port(0)
+        again = [v + 0.01 for v in value]
+        assert _recomputed_when(port, context, lambda c, r=reading, a=again: r.FixValue(c, a))
