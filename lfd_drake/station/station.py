@@ -25,7 +25,9 @@ from pydrake.systems.primitives import Adder
 from lfd_drake.io.config_file import drake_config_copy
 from lfd_drake.station.robots import EndEffectorRobot, RobotDescription
 from lfd_drake.systems.environment.friction import FrictionParameters, JointFriction
+from lfd_drake.systems.ports import selector
 from lfd_drake.systems.task_space import (
+    PLANE,
     CartesianForceToJointTorque,
     EndEffectorKinematics,
     EndEffectorState,
@@ -62,6 +64,18 @@ def sum_into(builder, name: str, ports, into):
     return total.get_output_port()
 
 
+def _plane_part(builder, name: str, axes: tuple[int, ...], state_port):
+    """[x₁, x₂; ẋ₁, ẋ₂] of a state [p; ṗ] on ``axes``, split off in C++."""
+    if not set(PLANE) <= set(axes):
+        raise ValueError(f"axes[{name!r}] must hold the plane's axes {PLANE}, got {axes}")
+    n, rows = len(axes), [axes.index(a) for a in PLANE]
+    plane = builder.AddNamedSystem(
+        f"{name}_plane_state", selector([2 * n], [[(0, i) for i in rows + [n + r for r in rows]]])
+    )
+    builder.Connect(state_port, plane.get_input_port(0))
+    return plane.get_output_port(0)
+
+
 @dataclass
 class Station:
     """The station sub-Diagram (``diagram``, named ``station``) and what is inside it:
@@ -88,6 +102,7 @@ class Station:
         state_names: dict[str, str] | None = None,
         friction: FrictionParameters | None = None,
         visualizer=None,
+        axes: dict[str, tuple[int, ...]] | None = None,
     ) -> Station:
         """The robots (by name) in one discrete plant — configured by ``plant_config``, or at
         ``time_step`` without it; ``sampled_output_ports``, when given, overrides its
@@ -95,8 +110,12 @@ class Station:
         ``state_names[name]``, ``"{name}_state"`` by default) and its applied-force path;
         with ``friction``, a :class:`JointFriction` on every joint (the f(ẋ) of (5.1)); with
         a ``visualizer`` (a :class:`~lfd_drake.station.visualization.TrialVisualizer`), its
-        Drake ``VisualizationConfig`` applied to the plant. The station is added to
-        ``builder`` as one sub-Diagram named ``station``."""
+        Drake ``VisualizationConfig`` applied to the plant. ``axes[name]``: the world axes a
+        robot's end-effector state system is on (x–y unless given; the Phantom's controller
+        needs x–y–z): its ``{name}.end_effector_state`` output is still the x–y part, split
+        off in C++, and ``{name}.end_effector_state_on_axes`` the whole, so one Python call per
+        step serves both. The station is added to ``builder`` as one sub-Diagram named
+        ``station``."""
         inner = DiagramBuilder()
         plant, scene_graph = AddMultibodyPlant(
             plant_configured(plant_config, time_step, sampled_output_ports), inner
@@ -116,9 +135,10 @@ class Station:
         for name, robot in added.items():
             frame = robot.end_effector
             kinematics = FrameKinematics(plant, frame)
+            on_axes = tuple((axes or {}).get(name, PLANE))
             state = inner.AddNamedSystem(
                 names.get(name, f"{name}_state"),
-                EndEffectorState(plant, frame, kinematics=kinematics),
+                EndEffectorState(plant, frame, on_axes, kinematics if on_axes == PLANE else None),
             )
             at_state = inner.AddNamedSystem(
                 f"{name}_kinematics", EndEffectorKinematics(plant, frame, kinematics=kinematics)
@@ -131,7 +151,11 @@ class Station:
                 inner.Connect(plant.get_state_output_port(), system.plant_state_port)
             inner.ExportInput(plant.get_actuation_input_port(robot.model), f"{name}.actuation")
             inner.ExportInput(torque.force_port, f"{name}.applied_force")
-            inner.ExportOutput(state.state_port, f"{name}.end_effector_state")
+            plane_state = state.state_port
+            if on_axes != PLANE:
+                inner.ExportOutput(state.state_port, f"{name}.end_effector_state_on_axes")
+                plane_state = _plane_part(inner, name, on_axes, state.state_port)
+            inner.ExportOutput(plane_state, f"{name}.end_effector_state")
             inner.ExportOutput(at_state.kinematics_port, f"{name}.end_effector_kinematics")
             inner.ExportOutput(plant.get_state_output_port(robot.model), f"{name}.joint_state")
             states[name] = state

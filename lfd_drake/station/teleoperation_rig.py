@@ -31,7 +31,7 @@ class TeleoperationRig(StationRig):
     master: EndEffectorRobot  # the Quanser, or the experiment's robot
     slave: EndEffectorRobot  # the Phantom
     master_state: EndEffectorState  # [x; ẋ] of the master handle (4)
-    slave_state: EndEffectorState  # [x; ẋ] of the slave stylus in its play plane (4)
+    slave_state: EndEffectorState  # [x; ẋ] of the slave stylus, x–y–z (6; its plane: the port)
     link: MasterToSlave
     time_step: float
     _human_forces: dict
@@ -60,6 +60,7 @@ class TeleoperationRig(StationRig):
             time_step,
             plant_config,
             visualizer=visualizer,
+            axes={"slave": SLAVE_AXES},  # one state for the slave's controller and its plane
         )
         master, slave = station.robots["master"], station.robots["slave"]
         master_state, slave_state = station.end_effector["master"], station.end_effector["slave"]
@@ -75,9 +76,14 @@ class TeleoperationRig(StationRig):
                 SLAVE_AXES,
                 slave.model,
                 gravity_compensation=True,
+                end_effector_inputs=True,
             ),
         )
         builder.Connect(station.output("plant_state"), slave_controller.GetInputPort("plant_state"))
+        builder.Connect(
+            station.output("slave.end_effector_state_on_axes"),
+            slave_controller.GetInputPort("end_effector_state"),
+        )
         builder.Connect(
             link.slave_desired_state_port, slave_controller.GetInputPort("desired_state")
         )

@@ -89,3 +89,30 @@ def test_the_station_exports_named_ports_that_act_on_the_plant():
     )
     with pytest.raises(KeyError, match="no port 'child.force'.*child.applied_force"):
         station.input("child.force")
+
+
+def test_a_robot_on_its_own_axes_gives_its_plane_state_split_off_the_same_evaluation():
+    builder = DiagramBuilder()
+    station = Station.add_to(builder, {"slave": PHANTOM}, axes={"slave": (2, 0, 1)})
+    diagram = builder.Build()
+    context = diagram.CreateDefaultContext()
+    plant, robot = station.plant, station.robots["slave"]
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, robot.model, [0.2, -0.4, 1.3])
+    plant.SetVelocities(plant_context, robot.model, [0.5, -0.3, 0.2])
+    whole = station.output("slave.end_effector_state_on_axes").Eval(
+        station.diagram.GetMyContextFromRoot(context)
+    )
+    plane = station.output("slave.end_effector_state").Eval(
+        station.diagram.GetMyContextFromRoot(context)
+    )
+    assert whole.shape == (6,) and np.abs(whole[3:]).max() > 0.01
+    assert plane.tolist() == [whole[1], whole[2], whole[4], whole[5]]  # x, y; ẋ, ẏ
+    frame = robot.end_effector
+    p = frame.CalcPoseInWorld(plant_context).translation()
+    np.testing.assert_allclose(whole[:3], [p[2], p[0], p[1]], atol=1e-12)
+
+
+def test_a_robot_on_axes_without_the_plane_is_refused():
+    with pytest.raises(ValueError, match=r"axes\['slave'\] must hold the plane's axes"):
+        Station.add_to(DiagramBuilder(), {"slave": PHANTOM}, axes={"slave": (0, 2)})
