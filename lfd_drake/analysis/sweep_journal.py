@@ -19,7 +19,7 @@ import os
 from pathlib import Path
 
 import lfd_drake
-from lfd_drake.io.output_folder import hold_lock
+from lfd_drake.io.output_folder import OutputFolderError, hold_lock
 
 
 def code_digest() -> str:
@@ -59,6 +59,12 @@ class SweepJournal:
         self._file = None
 
     def __enter__(self) -> SweepJournal:
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)  # --out's folder may be new
+        except OSError as error:
+            raise OutputFolderError(
+                f"--out {self.out_dir}: cannot create {self.path.parent} ({error.strerror})"
+            ) from None
         self._file = open(self.path, "a+", encoding="utf-8")  # noqa: SIM115 (held while open)
         try:
             hold_lock(

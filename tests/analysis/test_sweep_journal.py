@@ -82,3 +82,16 @@ def test_the_identity_names_the_file_the_grid_and_the_seeds():
     assert base != sweep_identity(data, {"a.b": [1, 3]}, 2, 0)
     assert base != sweep_identity(data, {"a.b": [1, 2]}, 3, 0)
     assert base != sweep_identity(data, {"a.b": [1, 2]}, 2, 1)
+
+
+def test_an_out_folder_in_folders_not_made_yet_gets_its_journal(tmp_path):
+    out = tmp_path / "new" / "deeper" / "results"
+    record(out, "same", row(0))
+    assert set(finished(out, "same")[0]) == {0}
+    assert journal_path(out).parent == tmp_path / "new" / "deeper"
+
+
+def test_an_out_folder_under_a_file_is_refused_by_name(tmp_path):
+    (tmp_path / "a_file").write_text("notes")
+    with pytest.raises(OutputFolderError, match="cannot create"):
+        record(tmp_path / "a_file" / "results", "same", row(0))
