@@ -163,16 +163,15 @@ def sweep(
 
     experiment = data.get("experiment")
     check_output_folder(out_dir, "sweep", experiment)  # before any task runs
-    with SweepJournal(out_dir, sweep_identity(data, grid, seeds, sweep_seed)) as journal:
+    from lfd_drake.experiments import EXPERIMENTS
+
+    packages = ("lfd_drake", EXPERIMENTS[experiment])  # the code that runs the tasks
+    with SweepJournal(out_dir, sweep_identity(data, tasks, packages)) as journal:
         rows = [
-            journal.finished[t.index]
-            for t in tasks
-            if journal.finished.get(t.index, {}).get("seed") == t.seed
+            journal.finished[t.index] for t in tasks if _same_task(journal.finished.get(t.index), t)
         ]
         done = {row["task"] for row in rows}
         remaining = [task for task in tasks if task.index not in done]
-        if progress and journal.discarded:
-            print(f"sweep: {journal.discarded} rows of another sweep in {journal.path} discarded")
         if progress and rows:
             print(f"sweep: {len(rows)} of {len(tasks)} tasks finished earlier ({journal.path})")
         if remaining:
@@ -181,6 +180,15 @@ def sweep(
         _write_results(out_dir, experiment, rows, grid)
         journal.remove()
     return rows
+
+
+def _same_task(row: dict | None, task: Task) -> bool:
+    """Whether a journal's ``row`` is ``task``'s: its seed and every parameter."""
+    return (
+        row is not None
+        and row.get("seed") == task.seed
+        and all(row.get(k) == v for k, v in task.parameters.items())
+    )
 
 
 def _run_remaining(data, tasks, experiment, workers, scheduler, progress, journal, rows) -> None:

@@ -18,7 +18,8 @@ Written into --out: sweep.csv (one row per task: parameters, seed, passed, error
 criteria and every trial's metrics), criteria.csv (in how many tasks each criterion and
 observation held) and sweep.png (pass rate per combination). Each finished task is also kept,
 as it finishes, in .<DIR>.sweep-journal.jsonl beside --out: the same sweep run again after a
-stop runs only the tasks it lacks (the journal is removed once the results are written).
+stop runs only the tasks it lacks (the journal is removed once the results are written); a
+journal of another sweep, or of other code, is never overwritten: remove it to start anew.
 """
 
 

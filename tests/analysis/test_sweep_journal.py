@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from lfd_drake.analysis.sweep import Task, _same_task, make_tasks
 from lfd_drake.analysis.sweep_journal import SweepJournal, journal_path, sweep_identity
 from lfd_drake.io.output_folder import OutputFolderError
 
@@ -21,14 +22,14 @@ def record(out, identity, *rows):
 
 def finished(out, identity):
     with SweepJournal(out, identity) as journal:
-        return journal.finished, journal.discarded
+        return journal.finished
 
 
 def test_rows_kept_are_taken_back_by_the_same_sweep(tmp_path):
     out = tmp_path / "results"
-    assert finished(out, "same") == ({}, 0)
+    assert finished(out, "same") == {}
     record(out, "same", row(0, metric=0.1 + 0.2), row(3, metric=float("nan")))
-    kept, _ = finished(out, "same")
+    kept = finished(out, "same")
     assert set(kept) == {0, 3}
     assert kept[0]["metric"] == 0.1 + 0.2  # floats exactly
     assert kept[3]["metric"] != kept[3]["metric"]  # NaN stays NaN
@@ -39,20 +40,26 @@ def test_a_line_cut_short_by_a_kill_is_not_a_row(tmp_path):
     record(out, "same", row(0))
     with open(journal_path(out), "a") as stream:
         stream.write(json.dumps(row(1))[:-7])  # killed while writing
-    assert set(finished(out, "same")[0]) == {0}
+    assert set(finished(out, "same")) == {0}
+    record(out, "same", row(2))  # the next row starts on a line of its own
+    assert set(finished(out, "same")) == {0, 2}
 
 
-def test_another_sweep_starts_a_new_journal(tmp_path):
+def test_a_journal_of_another_sweep_with_finished_tasks_is_refused_not_overwritten(tmp_path):
     out = tmp_path / "results"
     record(out, "first", row(0), row(1))
-    assert finished(out, "second") == ({}, 2)
-    assert finished(out, "first") == ({}, 0)  # the first sweep's rows are gone for good
+    with pytest.raises(OutputFolderError, match="2 finished tasks of another sweep"):
+        finished(out, "second")
+    assert set(finished(out, "first")) == {0, 1}  # nothing lost: the first can still resume
+    empty = tmp_path / "empty"
+    record(empty, "first")  # a journal with no finished task is replaced
+    assert finished(empty, "second") == {}
 
 
 def test_a_failed_task_is_not_kept_so_a_resumed_sweep_runs_it_again(tmp_path):
     out = tmp_path / "results"
     record(out, "same", row(0) | {"passed": None, "error": "RuntimeError: worker died"}, row(1))
-    assert set(finished(out, "same")[0]) == {1}
+    assert set(finished(out, "same")) == {1}
 
 
 def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path):
@@ -63,7 +70,7 @@ def test_a_second_sweep_into_the_same_folder_is_refused_while_one_runs(tmp_path)
             with SweepJournal(out, "same"):
                 pass
         assert set(journal.finished) == {0}
-    assert set(finished(out, "same")[0]) == {0}  # released when the first one ends
+    assert set(finished(out, "same")) == {0}  # released when the first one ends
 
 
 def test_the_journal_is_removed_when_the_sweep_ends(tmp_path):
@@ -74,20 +81,33 @@ def test_the_journal_is_removed_when_the_sweep_ends(tmp_path):
     assert not journal_path(out).exists()
 
 
-def test_the_identity_names_the_file_the_grid_and_the_seeds():
+def test_the_identity_names_the_file_the_tasks_in_order_and_the_code():
     data = {"experiment": "ch5_exp2_wire_loop", "seed": 0}
-    base = sweep_identity(data, {"a.b": [1, 2]}, 2, 0)
-    assert base == sweep_identity(dict(data), {"a.b": [1, 2]}, 2, 0)
-    assert base != sweep_identity(data | {"seed": 1}, {"a.b": [1, 2]}, 2, 0)
-    assert base != sweep_identity(data, {"a.b": [1, 3]}, 2, 0)
-    assert base != sweep_identity(data, {"a.b": [1, 2]}, 3, 0)
-    assert base != sweep_identity(data, {"a.b": [1, 2]}, 2, 1)
+    grid = {"a.b": [1, 2], "c": [3, 4]}
+    base = sweep_identity(data, make_tasks(grid, 2, 0))
+    assert base == sweep_identity(dict(data), make_tasks(dict(grid), 2, 0))
+    assert base != sweep_identity(data | {"seed": 1}, make_tasks(grid, 2, 0))
+    assert base != sweep_identity(data, make_tasks({"a.b": [1, 3], "c": [3, 4]}, 2, 0))
+    assert base != sweep_identity(data, make_tasks({"c": [3, 4], "a.b": [1, 2]}, 2, 0))
+    assert base != sweep_identity(data, make_tasks(grid, 3, 0))
+    assert base != sweep_identity(data, make_tasks(grid, 2, 1))
+    assert base != sweep_identity(data, make_tasks(grid, 2, 0), ("lfd_drake", "json"))
+    mixed = {1: "one", "two": 2}  # YAML allows keys of several types
+    assert sweep_identity(mixed, make_tasks({}, 1, 0)) != base
+
+
+def test_a_row_is_a_task_s_only_with_its_seed_and_every_parameter():
+    task = Task(1, {"x": 2, "y": [0.5, 1]}, 77)
+    assert _same_task({"task": 1, "x": 2, "y": [0.5, 1], "seed": 77}, task)
+    assert not _same_task({"task": 1, "x": 1, "y": [0.5, 1], "seed": 77}, task)
+    assert not _same_task({"task": 1, "x": 2, "y": [0.5, 1], "seed": 78}, task)
+    assert not _same_task(None, task)
 
 
 def test_an_out_folder_in_folders_not_made_yet_gets_its_journal(tmp_path):
     out = tmp_path / "new" / "deeper" / "results"
     record(out, "same", row(0))
-    assert set(finished(out, "same")[0]) == {0}
+    assert set(finished(out, "same")) == {0}
     assert journal_path(out).parent == tmp_path / "new" / "deeper"
 
 
