@@ -165,8 +165,8 @@ def sweep(
     check_output_folder(out_dir, "sweep", experiment)  # before any task runs
     from lfd_drake.experiments import EXPERIMENTS
 
-    packages = ("lfd_drake", EXPERIMENTS[experiment])  # the code that runs the tasks
-    with SweepJournal(out_dir, sweep_identity(data, tasks, packages)) as journal:
+    package = EXPERIMENTS[experiment]  # a worker knows the shipped ones, not the user's
+    with SweepJournal(out_dir, sweep_identity(data, tasks, ("lfd_drake", package))) as journal:
         rows = [
             journal.finished[t.index] for t in tasks if _same_task(journal.finished.get(t.index), t)
         ]
@@ -175,7 +175,7 @@ def sweep(
         if progress and rows:
             print(f"sweep: {len(rows)} of {len(tasks)} tasks finished earlier ({journal.path})")
         if remaining:
-            _run_remaining(data, remaining, experiment, workers, scheduler, progress, journal, rows)
+            _run_remaining(data, remaining, package, workers, scheduler, progress, journal, rows)
         rows.sort(key=lambda row: row["task"])
         _write_results(out_dir, experiment, rows, grid)
         journal.remove()
@@ -191,8 +191,9 @@ def _same_task(row: dict | None, task: Task) -> bool:
     )
 
 
-def _run_remaining(data, tasks, experiment, workers, scheduler, progress, journal, rows) -> None:
-    """Run ``tasks`` on Dask, each finished row kept in ``journal`` and added to ``rows``."""
+def _run_remaining(data, tasks, package, workers, scheduler, progress, journal, rows) -> None:
+    """Run ``tasks`` on Dask (each worker registering the experiment's ``package``), each
+    finished row kept in ``journal`` and added to ``rows``."""
     from dask.distributed import Client, LocalCluster, as_completed
     from tqdm import tqdm
 
@@ -209,9 +210,6 @@ def _run_remaining(data, tasks, experiment, workers, scheduler, progress, journa
     client = Client(scheduler or cluster)
     try:
         shared = client.scatter(data, broadcast=True)
-        from lfd_drake.experiments import EXPERIMENTS
-
-        package = EXPERIMENTS[experiment]  # a worker knows the shipped ones, not the user's
         futures = client.map(
             run_task, [shared] * len(tasks), tasks, [package] * len(tasks), pure=False
         )

@@ -307,7 +307,7 @@ class SampledReference:
     def __call__(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         if t <= self.times[0] or t >= self.times[-1]:
             index = 0 if t <= self.times[0] else -1
-            return self.positions[index], np.zeros(2)
+            return self.positions[index], np.zeros(self.positions.shape[1])
         values = np.array([np.interp(t, self.times, column) for column in self._columns])
         n = self.positions.shape[1]
         return values[:n], values[n:]

@@ -20,7 +20,13 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, ModelInstanceIndex
-from pydrake.symbolic import Expression, MakeVectorVariable, Variable, if_then_else
+from pydrake.symbolic import (
+    Expression,
+    MakeMatrixVariable,
+    MakeVectorVariable,
+    Variable,
+    if_then_else,
+)
 from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem_, ValueProducer
 from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, SymbolicVectorSystem
 from pydrake.systems.scalar_conversion import TemplateSystem
@@ -125,6 +131,14 @@ def expression_system(inputs, outputs) -> SymbolicVectorSystem:
     return SymbolicVectorSystem(
         state=[Variable("held")], dynamics=[Expression(0.0)], input=inputs, output=outputs
     )
+
+
+def _joint_torque(symbolic_plant, jacobian, force, model_instance):
+    """Jᵀ ``force``: every velocity of the plant, or those of ``model_instance`` (not None)."""
+    torque = expression_product(jacobian.T, force)
+    if model_instance is not None:
+        torque = symbolic_plant.GetVelocitiesFromArray(model_instance, torque)
+    return torque
 
 
 def kinematics_for(plant, frame, axes, kinematics: FrameKinematics | None) -> FrameKinematics:
@@ -336,7 +350,6 @@ class CartesianForceToJointTorque(Diagram):
     ) -> None:
         super().__init__()
         self.kinematics = kinematics_for(plant, frame, axes, kinematics)
-        self._model_instance = model_instance
         symbolic_plant, x, v, _, jacobian = self.kinematics.symbolic()
         force = MakeVectorVariable(len(axes), "F")
         builder = DiagramBuilder()
@@ -346,7 +359,8 @@ class CartesianForceToJointTorque(Diagram):
             map_ = builder.AddNamedSystem(
                 "J_transpose_F",
                 expression_system(
-                    np.concatenate([x, force]), self._torque(symbolic_plant, jacobian, force)
+                    np.concatenate([x, force]),
+                    _joint_torque(symbolic_plant, jacobian, force, model_instance),
                 ),
             )
             builder.Connect(inputs.get_output_port(), map_.get_input_port())
@@ -358,22 +372,16 @@ class CartesianForceToJointTorque(Diagram):
             # evaluated once per step by a system of its own, and the command's expressions
             # read its entries as variables (a Drake expression is evaluated, and inspected
             # for feedthrough at every Build, as a tree: shared parts again at each use).
-            entries = np.array(
-                [
-                    Variable(f"J_{i}_{j}")
-                    for i in range(jacobian.shape[0])
-                    for j in range(jacobian.shape[1])
-                ]
-            )
+            named = MakeMatrixVariable(*jacobian.shape, "J")
+            entries = named.ravel()
             jacobian_of_q = builder.AddNamedSystem(
                 "jacobian", expression_system(x, jacobian.ravel())
             )
-            named = entries.reshape(jacobian.shape)
             applied = limit.clamp_expression(force)
             velocity = expression_product(named, v)
             slowing = speed_limit.force_expression(velocity, force, limit)
             power = sum(f * w for f, w in zip(slowing, velocity, strict=True))
-            torque = self._torque(symbolic_plant, named, applied + slowing)
+            torque = _joint_torque(symbolic_plant, named, applied + slowing, model_instance)
             inputs = builder.AddNamedSystem(
                 "state_jacobian_and_force", Multiplexer([x.size, entries.size, force.size])
             )
@@ -404,10 +412,3 @@ class CartesianForceToJointTorque(Diagram):
         self.force_port = self.GetInputPort("force")
         self.torque_port = self.GetOutputPort("torque")
         self.fault_port = self.GetOutputPort("fault")
-
-    def _torque(self, symbolic_plant, jacobian, force):
-        """Jᵀ ``force``: every velocity of the plant, or those of the model instance."""
-        torque = expression_product(jacobian.T, force)
-        if self._model_instance is not None:
-            torque = symbolic_plant.GetVelocitiesFromArray(self._model_instance, torque)
-        return torque
