@@ -87,6 +87,7 @@ from lfd_drake.systems.safety.passivity_monitor import (
     PassivityMonitorLaw,
 )
 from lfd_drake.systems.safety.plausibility import (
+    Plausibility,
     PlausibleReading,
     PlausibleReading_,
     PlausibleReadingLaw,
@@ -138,6 +139,7 @@ __all__ = [
     "PickAndPlaceMonitor",
     "PickAndPlaceMonitor_",
     "PidGains",
+    "Plausibility",
     "PlausibleReading",
     "PlausibleReading_",
     "PlausibleReadingLaw",

@@ -39,8 +39,6 @@ from lfd_drake.systems.safety.limits import ForceLimit
 from lfd_drake.systems.safety.plausibility import PlausibleReading, ReadingBounds
 from lfd_drake.systems.task_space import CartesianForceToJointTorque, EndEffectorState
 
-NEVER = -1e9
-
 
 def _evaluate(system, inputs: dict, state, t, scalar=float):
     """[the discrete update of every state group (when there is one); the time derivatives (when
@@ -108,12 +106,16 @@ TNVIC_INPUTS = {
 }
 
 
+# The patient force's plausibility in each T–N law's state: the last reading (2), steps since the
+# last implausible one, started; the last reading within range (near this one, (3, −2)), and 1.
+FORCE_PLAUSIBILITY = [2.99, -2.01, 100.0, 1.0, 2.99, -2.01, 1.0]
+
+
 def tnvic_state(start: bool = False):
-    state = np.zeros(16)
+    state = np.zeros(12)
     state[:6] = [0.004, -0.002, 0.025, 0.012, 0.1, -0.05]
-    state[11], state[12] = NEVER, float(start)
-    state[13:16] = [2.99, -2.01, 1.0]  # the last plausible force, near this one (3, −2)
-    return state
+    state[11] = float(start)
+    return np.concatenate([state, FORCE_PLAUSIBILITY])
 
 
 @pytest.mark.parametrize("start", [False, True])
@@ -124,10 +126,9 @@ def test_tnvic(start):
 
 
 def test_tangential_normal_impedance():
-    state = np.zeros(14)
+    state = np.zeros(10)
     state[:8] = [0.01, 0.005, -0.02, 0.03, 0.03, 0.02, 0.1, -0.05]  # x̃_TN, ẋ̃_TN, x_des, ẋ_des
-    state[9] = NEVER
-    state[11:14] = [2.99, -2.01, 1.0]  # the last plausible force, near this one (3, −2)
+    state = np.concatenate([state, FORCE_PLAUSIBILITY])
     inputs = {k: TNVIC_INPUTS[k] for k in ("patient_force", "target", "frame")}
     check_derivatives(
         TangentialNormalImpedance(ImpedanceParameters.table_3_1("N<T", 2.0)), inputs, state
@@ -275,7 +276,7 @@ def test_velocity_field_controller(fields, level):
 
 def test_plausible_reading_passes_a_plausible_reading_with_its_derivative():
     guard = PlausibleReading(ReadingBounds.end_effector_state((-0.3, -0.2), (0.3, 0.2), 2.0))
-    drake = check_derivatives(guard, {"measured": STATE}, [*STATE, NEVER, 0.0])  # not holding
+    drake = check_derivatives(guard, {"measured": STATE}, [*STATE, 100.0, 1.0])  # not holding
     np.testing.assert_array_equal(drake[:4, :4], np.eye(4))  # the held reading is this one
 
 

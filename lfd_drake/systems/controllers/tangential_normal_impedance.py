@@ -19,14 +19,8 @@ from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups
-from lfd_drake.systems.safety.limits import (
-    FORCE_RATE,
-    NEVER,
-    WorkspaceBox,
-    force_reading_check,
-    held_fault,
-    is_finite,
-)
+from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
+from lfd_drake.systems.safety.plausibility import patient_force_plausibility
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
 
@@ -74,8 +68,8 @@ LAYOUT = (
     ("deviation_rate", 2),
     ("desired_state", 4),
     ("fault", 1),
-    ("bookkeeping", 2),
-    ("last_force", 3),
+    ("start", 1),
+    ("plausibility", 7),  # the patient force's (patient_force_plausibility(...).held_size)
 )
 OUTPUTS = ("deviation", "desired_state", "fault")
 
@@ -93,9 +87,9 @@ def TangentialNormalImpedance_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """The T–N impedance's LeafSystem (:class:`TangentialNormalImpedance` is the system to
         use: this with its named outputs). Inputs ``patient_force`` (2, world), ``target``
-        (2), ``frame`` [cos θ, sin θ]; output ``state`` (14, in C++): x̃_TN (2), its rate (2),
-        [x_des; ẋ_des] (4), fault (1), two bookkeeping values and the last patient force
-        within range with whether there is one (3) (:data:`LAYOUT`). Faults
+        (2), ``frame`` [cos θ, sin θ]; output ``state`` (17, in C++): x̃_TN (2), its rate (2),
+        [x_des; ẋ_des] (4), fault (1), whether the deviation is still to be set from a start
+        position (1) and the patient force's plausibility state (7) (:data:`LAYOUT`). Faults
         and the workspace clamp: see :class:`TangentialNormalImpedance`.
         """
 
@@ -112,21 +106,20 @@ def TangentialNormalImpedance_(T):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
-            if not (np.isfinite(force_rate) and force_rate > 0.0):
-                raise ValueError(f"force_rate must be a finite rate > 0 N/s, got {force_rate}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
             self.force_rate = force_rate
+            self._plausibility = patient_force_plausibility(
+                force_range, hold_time, period, force_rate
+            )
             self.workspace = workspace
             # m, c, k per axis in the Context; each axis's exact discretisation derived from them.
             self._tuned = ContextParameters(self, parameters, self._discretised)
             self.patient_force_port = self.DeclareVectorInputPort("patient_force", 2)
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
-            # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, last bad time, whether the
-            # deviation is still to be set from a start position, and the last plausible
-            # patient force with whether there is one yet.
-            initial = np.concatenate([np.zeros(9), [NEVER, 0.0], np.zeros(3)])
-            self._state = StateGroups(self, LAYOUT, initial, OUTPUTS)
+            # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, whether the deviation is still
+            # to be set from a start position, and the patient force's plausibility.
+            self._state = StateGroups(self, LAYOUT, np.zeros(17), OUTPUTS)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
         def _discretised(self, parameters: ImpedanceParameters) -> list:
@@ -153,9 +146,9 @@ def TangentialNormalImpedance_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂) at rest, so a start away from the target is
             approached along the virtual mass–spring–damper instead of snapped to."""
-            state = np.zeros(14)
+            state = np.zeros(17)
             state[4:6] = position
-            state[9], state[10] = NEVER, 1.0
+            state[9] = 1.0
             self._state.set(context, state)
 
         def _update(self, context, discrete_state):
@@ -164,24 +157,17 @@ def TangentialNormalImpedance_(T):
             cos, sin = self.frame_port.Eval(context)
             state = context.get_discrete_state(self._state.index).CopyToVector()
             new = state.copy()
-            implausible, last = force_reading_check(
-                force,
-                state[11:13] if value(state[13]) != 0.0 else None,
-                self.force_range,
-                self.force_rate * self.period,
-            )
-            if last is not None:
-                new[11:14] = [*last, 1.0]
-            bad = implausible or not (is_finite(target) and is_finite([cos, sin]))
-            faulted, new[9] = held_fault(bad, context.get_time(), state[9], self.hold_time)
-            if faulted:
+            finite = is_finite(target) and is_finite([cos, sin])
+            judged = self._plausibility.judge(list(force), None, list(state[10:]), finite)
+            new[10:] = judged.held
+            if judged.fault:
                 new[6:8] = 0.0
                 new[8] = 1.0
                 self._state.write(discrete_state, new)
                 return
-            if value(state[10]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
+            if value(state[9]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
                 state[0:2] = to_tangential_normal(state[4:6] - target, cos, sin)
-            new[10] = 0.0  # the start is consumed (a constant: no derivative through the flag)
+            new[9] = 0.0  # the start is consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)
             for i, (a, b) in enumerate(self._tuned.derived(context)):  # axis i: [x̃_i, ẋ̃_i]
                 new[[i, 2 + i]] = a @ state[[i, 2 + i]] + b * force_tn[i]
@@ -202,7 +188,9 @@ class TangentialNormalImpedance(DesiredStateController):
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2)
     and ``fault`` (1), split off its state in C++. A patient-force reading outside
     ±``force_range`` (N per axis), one that changed by more than ``force_rate`` (N/s) since
-    the last plausible sample, or a non-finite input holds the last good desired position
+    the last reading within range (the plausibility guard's rule,
+    :func:`~lfd_drake.systems.safety.plausibility.patient_force_plausibility`, judged in the
+    law's own update), or a non-finite input holds the last good desired position
     (zero desired velocity, the deviation frozen) and sets ``fault`` until ``hold_time``
     after the last bad reading; the desired position is clamped to ``workspace``."""
 

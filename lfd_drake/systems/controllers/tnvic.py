@@ -22,14 +22,8 @@ from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups
-from lfd_drake.systems.safety.limits import (
-    FORCE_RATE,
-    NEVER,
-    WorkspaceBox,
-    force_reading_check,
-    held_fault,
-    is_finite,
-)
+from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
+from lfd_drake.systems.safety.plausibility import patient_force_plausibility
 from lfd_drake.systems.templates import float_system
 
 
@@ -38,9 +32,10 @@ def Tnvic_(T):
     class Impl(TunedSystem, LeafSystem_[T]):
         """The TNVIC's LeafSystem (:class:`Tnvic` is the system to use: this with its named
         outputs). Inputs ``patient_force`` (2, world), ``target`` (2), ``frame``
-        [cos θ, sin θ], ``covariance`` (4, row-major Σ̂); output ``state`` (16, in C++):
-        x̃_TN (2), [x_des; ẋ_des] (4), σ_TN (2), k_TN (2), fault (1), two bookkeeping
-        values and the last patient force within range with whether there is one (3).
+        [cos θ, sin θ], ``covariance`` (4, row-major Σ̂); output ``state`` (19, in C++):
+        x̃_TN (2), [x_des; ẋ_des] (4), σ_TN (2), k_TN (2), fault (1), whether the deviation
+        is still to be set from a start position (1) and the patient force's plausibility
+        state (7, :func:`~lfd_drake.systems.safety.plausibility.patient_force_plausibility`).
         Scalar-convertible (float, AutoDiffXd).
 
         Faults and the workspace clamp: see :class:`Tnvic`.
@@ -59,10 +54,11 @@ def Tnvic_(T):
             LeafSystem_[T].__init__(self, converter)
             if not period > 0.0:
                 raise ValueError(f"period must be > 0, got {period}")
-            if not (math.isfinite(force_rate) and force_rate > 0.0):
-                raise ValueError(f"force_rate must be a finite rate > 0 N/s, got {force_rate}")
             self.period, self.force_range, self.hold_time = period, force_range, hold_time
             self.force_rate = force_rate
+            self._plausibility = patient_force_plausibility(
+                force_range, hold_time, period, force_rate
+            )
             self._tuned = ContextParameters(self, parameters)  # k_max, F_P,max, τ
             # Each segment's scale of k_T, k_N (adaptation across repetitions), fixed in a trial.
             self._scale = ContextParameters(self, ScaleSchedule())
@@ -71,18 +67,17 @@ def Tnvic_(T):
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
-            # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, last bad
-            # time, whether the deviation is still to be set from a start position, and the
-            # last plausible patient force with whether there is one yet.
+            # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, whether the
+            # deviation is still to be set from a start position, and the force's plausibility.
             outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
             self._state = StateGroups(
                 self,
                 (
                     *((name, size) for name, size in zip(outputs, (2, 4, 2, 2, 1), strict=True)),
-                    ("bookkeeping", 2),
-                    ("last_force", 3),
+                    ("start", 1),
+                    ("plausibility", self._plausibility.held_size),
                 ),
-                np.concatenate([np.zeros(11), [NEVER, 0.0], np.zeros(3)]),
+                np.zeros(12 + self._plausibility.held_size),
                 outputs,
             )
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
@@ -109,9 +104,9 @@ def Tnvic_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
             the target is approached gently instead of snapped to."""
-            state = np.zeros(16)
+            state = np.zeros(12 + self._plausibility.held_size)
             state[2:4] = position
-            state[11], state[12] = NEVER, 1.0
+            state[11] = 1.0
             self._state.set(context, state)
 
         def _update(self, context, discrete_state) -> None:
@@ -127,17 +122,9 @@ def Tnvic_(T):
                 if T is float
                 else is_finite([cos, sin, *target, *covariance])
             )
-            implausible, last = force_reading_check(
-                (f0, f1),
-                state[13:15] if state[15] != 0.0 else None,
-                self.force_range,
-                self.force_rate * self.period,
-            )
-            if last is not None:
-                state[13:16] = [*last, 1.0]
-            bad = implausible or not finite
-            faulted, state[11] = held_fault(bad, context.get_time(), state[11], self.hold_time)
-            if faulted:
+            judged = self._plausibility.judge((f0, f1), None, state[12:], finite)
+            state[12:] = judged.held
+            if judged.fault:
                 state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
                 state[10] = 1.0
                 self._state.write(discrete_state, state)
@@ -145,7 +132,7 @@ def Tnvic_(T):
             parameters = self._tuned.get(context)
             sigma, stiffness, _ = one_schedule_values(covariance, [cos, sin, -sin, cos], parameters)
             force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
-            if state[12] != 0.0:
+            if state[11] != 0.0:
                 d0, d1 = state[2] - target[0], state[3] - target[1]
                 state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
             # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
@@ -184,9 +171,8 @@ def Tnvic_(T):
                     *sigma,
                     *stiffness,
                     0.0,
-                    state[11],
                     0.0,
-                    *state[13:16],
+                    *state[12:],
                 ],
             )
 
@@ -202,8 +188,9 @@ class Tnvic(DesiredStateController):
     ``desired_position`` (2), ``desired_state`` [x_des; ẋ_des] (4), ``deviation`` x̃_TN (2),
     ``standard_deviation`` σ_TN (2), ``stiffness`` k_TN (2) and ``fault`` (1), each split off
     the law's state in C++. A patient-force reading outside ±``force_range`` (N per axis),
-    one that changed by more than ``force_rate`` (N/s) since the last plausible sample
-    (:func:`~lfd_drake.systems.safety.limits.force_reading_check`), or any non-finite input
+    one that changed by more than ``force_rate`` (N/s) since the last reading within range
+    (:func:`~lfd_drake.systems.safety.plausibility.patient_force_plausibility`, the rule of the
+    plausibility guard, judged in the law's own update), or any non-finite input
     holds the last good desired position (zero desired velocity, the deviation frozen) and
     sets ``fault``, until ``hold_time`` after the last bad reading; the desired position is
     clamped to ``workspace``. Scalar-convertible (``ToAutoDiffXd``)."""

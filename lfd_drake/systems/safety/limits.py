@@ -126,34 +126,7 @@ class WorkspaceBox:
         )
 
 
-NEVER = -1e9  # s: "the last implausible reading" of a system that has not seen one yet
-
-
-def held_fault(bad: bool, now: float, last_bad: float, hold_time: float) -> tuple[bool, float]:
-    """(faulted, time of the last bad reading) after a step at ``now``: a fault lasts while
-    readings are bad and ``hold_time`` after the last bad one, then the system recovers."""
-    if bad:
-        return True, now
-    return now - last_bad < hold_time - 1e-12, last_bad
-
-
 FORCE_RATE = 2e4  # N/s: 20 N per 1 ms sample, beyond any human hand's force change
-
-
-def force_reading_check(force, previous, force_range: float, max_change: float):
-    """(implausible, the sample to compare the next one with) for a patient-force reading
-    ``force`` (n,): implausible when not finite, outside ±``force_range`` per axis, or
-    changed on an axis by more than ``max_change`` (N) since ``previous`` (the last sample
-    within range, (n,), or None before the first): a jump no hand makes is a sensor fault. Any
-    later reading is compared with the one before it, so a true step of the hand's force (a
-    hand slipping off the handle) is one fault and its hold, not a fault for good."""
-    values = [value(f) for f in force]
-    if not all(abs(v) <= force_range for v in values):  # NaN fails the comparison too
-        return True, previous
-    jumped = previous is not None and any(
-        abs(v - value(p)) > max_change for v, p in zip(values, previous, strict=True)
-    )
-    return jumped, list(force)  # as read (AutoDiffXd keeps its derivatives)
 
 
 def is_finite(values) -> bool:

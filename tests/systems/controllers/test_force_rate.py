@@ -11,7 +11,8 @@ from lfd_drake.systems.controllers.tangential_normal_impedance import (
     TangentialNormalImpedance,
 )
 from lfd_drake.systems.controllers.tnvic import Tnvic, TnvicParameters
-from lfd_drake.systems.safety.limits import FORCE_RATE, force_reading_check
+from lfd_drake.systems.safety.limits import FORCE_RATE
+from lfd_drake.systems.safety.plausibility import patient_force_plausibility
 
 H = 1e-3
 
@@ -54,7 +55,31 @@ def test_a_jump_no_hand_makes_is_a_held_fault_and_a_fast_push_is_not(index):
     np.testing.assert_array_equal(desired[10:60], np.repeat(desired[9:10], 50, axis=0))
 
 
+def faults_of(readings, hold_time=0.0):
+    """The T–N controllers' patient-force rule (±200 N, 20 N per sample): its fault at each
+    of ``readings``, one per step."""
+    rule = patient_force_plausibility(200.0, hold_time, H, 20.0 / H)
+    held, faults = [0.0] * rule.held_size, []
+    for reading in readings:
+        judged = rule.judge(list(reading), None, held)
+        faults.append(judged.fault)
+        held = judged.held
+    return faults
+
+
 def test_the_first_sample_has_nothing_to_jump_from():
-    assert force_reading_check((150.0, 0.0), None, 200.0, 20.0) == (False, [150.0, 0.0])
-    assert force_reading_check((150.0, 0.0), [100.0, 0.0], 200.0, 20.0)[0] is True
-    assert force_reading_check((250.0, 0.0), [240.0, 0.0], 200.0, 20.0) == (True, [240.0, 0.0])
+    assert faults_of([(150.0, 0.0), (151.0, 0.0)]) == [False, False]
+    assert faults_of([(100.0, 0.0), (150.0, 0.0), (151.0, 0.0)]) == [False, True, False]
+
+
+def test_a_reading_out_of_range_is_not_what_the_next_one_is_judged_against():
+    """Out of range (250 N) is a fault that keeps the last reading within range (190 N) as the
+    one to compare with: 195 N after it is plausible, 160 N is a jump from 190 N."""
+    assert faults_of([(190.0, 0.0), (250.0, 0.0), (195.0, 0.0)]) == [False, True, False]
+    assert faults_of([(190.0, 0.0), (250.0, 0.0), (160.0, 0.0)]) == [False, True, True]
+
+
+def test_the_rule_refuses_a_rate_that_is_not_a_finite_positive_number():
+    for rate in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="force_rate must be a finite rate"):
+            patient_force_plausibility(200.0, 0.05, H, rate)

@@ -8,6 +8,7 @@ from lfd_drake.systems.controllers.tangential_normal_impedance import (
     TangentialNormalImpedance,
 )
 from lfd_drake.systems.safety.limits import WorkspaceBox
+from lfd_drake.systems.safety.plausibility import NEVER_STEPS
 
 TABLE_3_1 = [(ordering, scale) for ordering in ("T<N", "N<T") for scale in (1, 2, 4)]
 WIDE = WorkspaceBox((-10.0, -10.0), (10.0, 10.0))
@@ -26,9 +27,11 @@ def test_linearised_closed_loop_has_table_3_1_damping_ratio_and_frequency(orderi
     parameters = ImpedanceParameters.table_3_1(ordering, scale)
     system = TangentialNormalImpedance(parameters, period=1e-3, workspace=WIDE)
     context = fixed_context(system)
-    # An operating point holds its force reading: the last plausible sample (zero) is known.
+    # An operating point holds its force reading: started long ago, the last reading within
+    # range (zero) known.
     own = system.law_context(context)
     held = own.get_discrete_state(0).CopyToVector()
+    held[-5:-3] = [NEVER_STEPS, 1.0]
     held[-1] = 1.0
     own.SetDiscreteState(0, held)
     linear = Linearize(
@@ -39,8 +42,9 @@ def test_linearised_closed_loop_has_table_3_1_damping_ratio_and_frequency(orderi
     )
     assert linear.time_period() == pytest.approx(1e-3)
     z = np.linalg.eigvals(linear.A())
-    # Drop the fault bookkeeping: the time of the last bad reading is held (z = 1), the
-    # start flag cleared (z = 0), like the desired position and velocity it copies (z = 0).
+    # Drop the fault bookkeeping: the plausibility's state copies the reading or is held
+    # (z = 0 or 1), the start flag cleared (z = 0), like the desired position and velocity it
+    # copies (z = 0).
     s = np.log(z[(np.abs(z) > 1e-9) & (np.abs(z - 1.0) > 1e-12)].astype(complex)) / 1e-3
     assert len(s) == 4  # two virtual mass–spring–dampers
     np.testing.assert_allclose(np.abs(s), 2.0, rtol=1e-9)
