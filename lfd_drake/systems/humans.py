@@ -281,7 +281,7 @@ def WorstCasePatient_(T):
         def _calc_force(self, context, output) -> None:
             cos, sin = self.frame_port.Eval(context)
             force = context.get_numeric_parameter(self._force).CopyToVector()
-            output.SetFromVector(to_world(force, cos, sin))
+            output.SetFromVector(np.asarray(to_world(force, cos, sin)))
 
     return Impl
 

@@ -57,6 +57,21 @@ def declare_state_slice_output(system, name: str, state_index, indices: slice):
     )
 
 
+def layout_slices(layout) -> dict[str, slice]:
+    """Each named part's slice of a flat vector laid out as ``layout``: (name, size) in order."""
+    slices, offset = {}, 0
+    for name, size in layout:
+        slices[name] = slice(offset, offset + size)
+        offset += size
+    return slices
+
+
+def halves(part: slice) -> tuple[slice, slice]:
+    """The first and second half of ``part`` (a state [x; ẋ]: its x and its ẋ)."""
+    middle = (part.start + part.stop) // 2
+    return slice(part.start, middle), slice(middle, part.stop)
+
+
 class StateGroups:
     """A system's discrete state as consecutive named parts held in one Drake state group, and
     the whole of it as a state output port ``state`` that Drake computes in C++. One group
@@ -67,11 +82,8 @@ class StateGroups:
     def __init__(self, system, layout, initial, outputs=()) -> None:
         """``layout``: (name, size) of each part in order; ``initial``: the flat initial
         state; ``outputs``: the names of the parts that are outputs (:class:`StateOutputs`)."""
-        self.layout, self.outputs, self.slices = tuple(layout), tuple(outputs), {}
-        offset = 0
-        for name, size in self.layout:
-            self.slices[name] = slice(offset, offset + size)
-            offset += size
+        self.layout, self.outputs = tuple(layout), tuple(outputs)
+        self.slices = layout_slices(self.layout)
         self.index = system.DeclareDiscreteState(list(initial))
         self.port = system.DeclareStateOutputPort("state", self.index)
 

@@ -18,7 +18,7 @@ from scipy.linalg import expm
 from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
-from lfd_drake.systems.ports import StateGroups
+from lfd_drake.systems.ports import StateGroups, halves, layout_slices
 from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
 from lfd_drake.systems.safety.plausibility import patient_force_plausibility
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
@@ -72,6 +72,11 @@ LAYOUT = (
     ("plausibility", 7),  # the patient force's (patient_force_plausibility(...).held_size)
 )
 OUTPUTS = ("deviation", "desired_state", "fault")
+_PART = layout_slices(LAYOUT)
+_DEVIATION, _RATE = _PART["deviation"], _PART["deviation_rate"]
+_POSITION, _VELOCITY = halves(_PART["desired_state"])
+_FAULT, _START, _PLAUSIBILITY = _PART["fault"].start, _PART["start"].start, _PART["plausibility"]
+_SIZE = _PLAUSIBILITY.stop
 
 
 def _zero_order_hold(mass: float, damping: float, stiffness: float, period: float):
@@ -119,7 +124,7 @@ def TangentialNormalImpedance_(T):
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             # State (LAYOUT): x̃_TN, ẋ̃_TN, x_des, ẋ_des, fault, whether the deviation is still
             # to be set from a start position, and the patient force's plausibility.
-            self._state = StateGroups(self, LAYOUT, np.zeros(17), OUTPUTS)
+            self._state = StateGroups(self, LAYOUT, np.zeros(_SIZE), OUTPUTS)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
         def _discretised(self, parameters: ImpedanceParameters) -> list:
@@ -146,9 +151,9 @@ def TangentialNormalImpedance_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂) at rest, so a start away from the target is
             approached along the virtual mass–spring–damper instead of snapped to."""
-            state = np.zeros(17)
-            state[4:6] = position
-            state[9] = 1.0
+            state = np.zeros(_SIZE)
+            state[_POSITION] = position
+            state[_START] = 1.0
             self._state.set(context, state)
 
         def _update(self, context, discrete_state):
@@ -158,22 +163,25 @@ def TangentialNormalImpedance_(T):
             state = context.get_discrete_state(self._state.index).CopyToVector()
             new = state.copy()
             finite = is_finite(target) and is_finite([cos, sin])
-            judged = self._plausibility.judge(list(force), None, list(state[10:]), finite)
-            new[10:] = judged.held
+            held = list(state[_PLAUSIBILITY])
+            judged = self._plausibility.judge(list(force), None, held, finite)
+            new[_PLAUSIBILITY] = judged.held
             if judged.fault:
-                new[6:8] = 0.0
-                new[8] = 1.0
+                new[_VELOCITY] = 0.0
+                new[_FAULT] = 1.0
                 self._state.write(discrete_state, new)
                 return
-            if value(state[9]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
-                state[0:2] = to_tangential_normal(state[4:6] - target, cos, sin)
-            new[9] = 0.0  # the start is consumed (a constant: no derivative through the flag)
+            if value(state[_START]) != 0.0:  # start: x̃ = R (x_start − μ̂), at rest
+                state[_DEVIATION] = to_tangential_normal(state[_POSITION] - target, cos, sin)
+            new[_START] = 0.0  # consumed (a constant: no derivative through the flag)
             force_tn = to_tangential_normal(force, cos, sin)
+            deviation, rate = state[_DEVIATION], state[_RATE]
             for i, (a, b) in enumerate(self._tuned.derived(context)):  # axis i: [x̃_i, ẋ̃_i]
-                new[[i, 2 + i]] = a @ state[[i, 2 + i]] + b * force_tn[i]
-            new[4:6] = self.workspace.clamp(target + to_world(new[0:2], cos, sin))
-            new[6:8] = (new[4:6] - state[4:6]) / self.period
-            new[8] = 0.0
+                axis = a @ [deviation[i], rate[i]] + b * force_tn[i]
+                new[_DEVIATION.start + i], new[_RATE.start + i] = axis
+            new[_POSITION] = self.workspace.clamp(target + to_world(new[_DEVIATION], cos, sin))
+            new[_VELOCITY] = (new[_POSITION] - state[_POSITION]) / self.period
+            new[_FAULT] = 0.0
             self._state.write(discrete_state, new)
 
     return Impl

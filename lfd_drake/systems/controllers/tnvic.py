@@ -21,10 +21,28 @@ from lfd_drake.learning.tnvic_schedule import one_schedule_values
 from lfd_drake.scalar import SCALARS, value
 from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
-from lfd_drake.systems.ports import StateGroups
+from lfd_drake.systems.ports import StateGroups, halves, layout_slices
 from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
 from lfd_drake.systems.safety.plausibility import patient_force_plausibility
+from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
+
+# The law's state, in order, and the parts that are outputs.
+OUTPUTS = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
+LAYOUT = (
+    ("deviation", 2),  # x̃_TN
+    ("desired_state", 4),  # [x_des; ẋ_des]
+    ("standard_deviation", 2),  # σ_TN
+    ("stiffness", 2),  # k_TN
+    ("fault", 1),
+    ("start", 1),  # whether the deviation is still to be set from a start position
+    ("plausibility", 7),  # the patient force's rule's state (patient_force_plausibility)
+)
+_PART = layout_slices(LAYOUT)
+_DEVIATION, _SIGMA, _STIFFNESS = _PART["deviation"], _PART["standard_deviation"], _PART["stiffness"]
+_POSITION, _VELOCITY = halves(_PART["desired_state"])
+_FAULT, _START, _PLAUSIBILITY = _PART["fault"].start, _PART["start"].start, _PART["plausibility"]
+_SIZE = _PLAUSIBILITY.stop
 
 
 @TemplateSystem.define("Tnvic_", T_list=SCALARS, scope=sys.modules[__name__])
@@ -67,19 +85,7 @@ def Tnvic_(T):
             self.target_port = self.DeclareVectorInputPort("target", 2)
             self.frame_port = self.DeclareVectorInputPort("frame", 2)
             self.covariance_port = self.DeclareVectorInputPort("covariance", 4)
-            # State: x̃_TN (2), x_des (2), ẋ_des (2), σ_TN (2), k_TN (2), fault, whether the
-            # deviation is still to be set from a start position, and the force's plausibility.
-            outputs = ("deviation", "desired_state", "standard_deviation", "stiffness", "fault")
-            self._state = StateGroups(
-                self,
-                (
-                    *((name, size) for name, size in zip(outputs, (2, 4, 2, 2, 1), strict=True)),
-                    ("start", 1),
-                    ("plausibility", self._plausibility.held_size),
-                ),
-                np.zeros(12 + self._plausibility.held_size),
-                outputs,
-            )
+            self._state = StateGroups(self, LAYOUT, np.zeros(_SIZE), OUTPUTS)
             self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self._update)
 
         def _construct_copy(self, other, converter=None):
@@ -104,9 +110,9 @@ def Tnvic_(T):
             """Start with the desired position at ``position``: the first step sets the
             deviation x̃ = R (position − μ̂), which then decays with τ, so a start away from
             the target is approached gently instead of snapped to."""
-            state = np.zeros(12 + self._plausibility.held_size)
-            state[2:4] = position
-            state[11] = 1.0
+            state = np.zeros(_SIZE)
+            state[_POSITION] = position
+            state[_START] = 1.0
             self._state.set(context, state)
 
         def _update(self, context, discrete_state) -> None:
@@ -122,19 +128,19 @@ def Tnvic_(T):
                 if T is float
                 else is_finite([cos, sin, *target, *covariance])
             )
-            judged = self._plausibility.judge((f0, f1), None, state[12:], finite)
-            state[12:] = judged.held
+            judged = self._plausibility.judge((f0, f1), None, state[_PLAUSIBILITY], finite)
+            state[_PLAUSIBILITY] = judged.held
             if judged.fault:
-                state[4:6] = [0.0, 0.0]  # hold x_des, zero ẋ_des
-                state[10] = 1.0
+                state[_VELOCITY] = [0.0, 0.0]  # hold x_des, zero ẋ_des
+                state[_FAULT] = 1.0
                 self._state.write(discrete_state, state)
                 return
             parameters = self._tuned.get(context)
             sigma, stiffness, _ = one_schedule_values(covariance, [cos, sin, -sin, cos], parameters)
-            force_tn = (cos * f0 + sin * f1, -sin * f0 + cos * f1)  # (3.21)
-            if state[11] != 0.0:
-                d0, d1 = state[2] - target[0], state[3] - target[1]
-                state[0:2] = [cos * d0 + sin * d1, -sin * d0 + cos * d1]  # R (x_start − μ̂)
+            force_tn = to_tangential_normal((f0, f1), cos, sin)  # (3.21)
+            if state[_START] != 0.0:
+                x0, x1 = state[_POSITION]
+                state[_DEVIATION] = to_tangential_normal((x0 - target[0], x1 - target[1]), cos, sin)
             # a = exp(−Δt k/c) of each step's exact solution; k/c = 1/τ (4.12) on both axes.
             decay = math.exp(-self.period / parameters.time_constant)
             decays = (decay, decay)
@@ -146,35 +152,27 @@ def Tnvic_(T):
             deviation = [
                 a * previous + (1.0 - a) * force / k
                 for previous, force, k, a in zip(
-                    state[0:2], force_tn, stiffness, decays, strict=True
+                    state[_DEVIATION], force_tn, stiffness, decays, strict=True
                 )
             ]
-            d0, d1 = deviation
             desired = [  # x_des = μ̂ + Rᵀ x̃ (4.13), clamped to the workspace
-                min(max(value, low), high)
-                for value, low, high in zip(
-                    (target[0] + cos * d0 - sin * d1, target[1] + sin * d0 + cos * d1),
+                min(max(mean + offset, low), high)
+                for mean, offset, low, high in zip(
+                    target,
+                    to_world(deviation, cos, sin),
                     self.workspace.lower,
                     self.workspace.upper,
                     strict=True,
                 )
             ]
             velocity = [
-                (new - old) / self.period for new, old in zip(desired, state[2:4], strict=True)
+                (new - old) / self.period
+                for new, old in zip(desired, state[_POSITION], strict=True)
             ]
-            self._state.write(
-                discrete_state,
-                [
-                    *deviation,
-                    *desired,
-                    *velocity,
-                    *sigma,
-                    *stiffness,
-                    0.0,
-                    0.0,
-                    *state[12:],
-                ],
-            )
+            state[_DEVIATION], state[_POSITION], state[_VELOCITY] = deviation, desired, velocity
+            state[_SIGMA], state[_STIFFNESS] = sigma, stiffness
+            state[_FAULT] = state[_START] = 0.0
+            self._state.write(discrete_state, state)
 
     return Impl
 
