@@ -12,12 +12,15 @@ from pydrake.trajectories import PiecewisePolynomial
 from lfd_drake.analysis import check, lyapunov
 from lfd_drake.analysis.campaign import learned_fields
 from lfd_drake.learning import TnvicParameters
+from lfd_drake.systems.controllers import tangential_normal_impedance as tn_impedance
 from lfd_drake.systems.controllers.tangential_normal_impedance import (
     ImpedanceParameters,
     TangentialNormalImpedance,
 )
 from lfd_drake.systems.controllers.tnvic import Tnvic
 from lfd_drake.systems.controllers.velocity_field_controller import TankParameters
+
+IMPEDANCE_STATE = sum(size for _, size in tn_impedance.LAYOUT)
 
 H = 1e-3
 ROUNDING = 1e-12
@@ -55,9 +58,8 @@ def test_tn_impedance_energy_never_increases_unforced(ordering, scale):
     rng = np.random.default_rng(int(10 * scale) + len(ordering))
     for _ in range(3):
         impedance = TangentialNormalImpedance(parameters, H)
-        state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
-        state[:4] = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])
-        state[9] = -1e9
+        state = np.zeros(IMPEDANCE_STATE)  # no patient force seen yet, no fault
+        state[:4] = rng.normal(0.0, [0.02, 0.1, 0.02, 0.1])  # x̃_TN, ẋ̃_TN
         builder_ports = [
             (impedance.patient_force_port, ConstantVectorSource([0.0, 0.0])),
             (impedance.target_port, ConstantVectorSource([0.0, 0.0])),

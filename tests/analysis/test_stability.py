@@ -35,11 +35,14 @@ from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
 from lfd_drake.experiments.common import therapist_reference
 from lfd_drake.experiments.reference_path import SmoothPath
 from lfd_drake.station.resources import MODELS
+from lfd_drake.systems.controllers import tangential_normal_impedance as tn_impedance
 from lfd_drake.systems.controllers.tangential_normal_impedance import (
     ImpedanceParameters,
     TangentialNormalImpedance,
 )
 from lfd_drake.systems.humans import Spring, SpringArrayPatient
+
+IMPEDANCE_STATE = sum(size for _, size in tn_impedance.LAYOUT)
 
 DIAGRAMS = Path(__file__).resolve().parents[2] / "diagrams"
 H = 1e-3
@@ -81,10 +84,9 @@ def impedance_on_a_spring(spring: float):
         builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
-    state[:4] = [0.01, -0.02, 0.005, 0.03]
-    state[4:6] = [0.01, 0.004]
-    state[9] = -1e9  # no fault seen
+    state = np.zeros(IMPEDANCE_STATE)  # no patient force seen yet, no fault
+    state[:4] = [0.01, -0.02, 0.005, 0.03]  # x̃_TN, ẋ̃_TN
+    state[4:6] = [0.01, 0.004]  # x_des
     impedance.GetMyMutableContextFromRoot(context).SetDiscreteState(state)
     return diagram, context
 
@@ -105,10 +107,9 @@ def impedance_with_the_child():
         builder.Connect(builder.AddSystem(ConstantVectorSource(value)).get_output_port(), port)
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
-    state = np.zeros(14)  # the T–N impedance's state; its last patient force: none yet
-    state[:4] = [0.01, -0.02, 0.005, 0.03]
-    state[4:8] = [0.03, 0.02, 0.1, -0.05]
-    state[9] = -1e9
+    state = np.zeros(IMPEDANCE_STATE)  # no patient force seen yet, no fault
+    state[:4] = [0.01, -0.02, 0.005, 0.03]  # x̃_TN, ẋ̃_TN
+    state[4:8] = [0.03, 0.02, 0.1, -0.05]  # [x_des; ẋ_des]
     impedance.GetMyMutableContextFromRoot(context).SetDiscreteState(state)
     return diagram, context
 
