@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem_
@@ -70,11 +71,10 @@ class ReadingBounds:
 NEVER_STEPS = 1e9  # steps since the last implausible reading, of a guard that has seen none
 
 
-@dataclass(frozen=True)
-class Judgement:
+class Judgement(NamedTuple):
     """One step's judgement of a reading: ``reading`` (the measured value or its safe value),
     ``fault``, ``implausible`` (per component), ``blind`` (faulted without an estimate) and
-    ``held``, the state for the next step."""
+    ``held``, the state for the next step. (A tuple: made at every step of a 1 kHz loop.)"""
 
     reading: list
     fault: bool
@@ -166,8 +166,9 @@ class Plausibility:
         n = self.size
         started = scalar.value(held[n + 1]) != 0.0
         last = held[:n]
-        plausible = self._plausible(values, others, last if started else None)
-        within = self._judge_change(values, held, plausible) if self.max_change else []
+        in_bounds = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+        plausible = self._plausible(in_bounds, values, others, last if started else None)
+        within = self._judge_change(values, held, in_bounds, plausible) if self.max_change else []
         bad = not (all(plausible) and signals_finite)
         since = held[n] if started else NEVER_STEPS
         # The hold after the last implausible reading, counted in steps.
@@ -178,12 +179,13 @@ class Plausibility:
         # one, for as long as the fault (and its hold) lasts.
         blind = (bad and not estimated) if self.fallback else fault
         # The count stops at NEVER_STEPS (far past any hold): a healthy guard is at rest.
-        next_held = [*reading, 0.0 if bad else min(since + 1.0, NEVER_STEPS), 1.0, *within]
+        count = 0.0 if bad else since + 1.0 if since < NEVER_STEPS else NEVER_STEPS
+        next_held = [*reading, count, 1.0, *within]
         return Judgement(reading, fault, [not ok for ok in plausible], blind, next_held)
 
-    def _plausible(self, values, others, last) -> list[bool]:
+    def _plausible(self, in_bounds, values, others, last) -> list[bool]:
         # NaN fails both comparisons, ±inf fails one: no separate finiteness test is needed.
-        plausible = [lo <= v <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)]
+        plausible = list(in_bounds)
         if self.consistency is not None:
             # A reading the plant's own joints (``others``, the fallback) contradict is no
             # reading of this robot: a plausible-looking but wrong value (stuck, offset).
@@ -213,20 +215,17 @@ class Plausibility:
             if math.isfinite(velocity) and not abs(moved - velocity) <= self.rate:
                 plausible[i] = False
 
-    def _judge_change(self, values, held, plausible) -> list:
+    def _judge_change(self, values, held, in_bounds, plausible) -> list:
         """Marks in ``plausible`` each component that changed by more than ``max_change``
         since the last reading within bounds; returns the held part for the next step: this
-        reading when every component is within bounds, else that last one."""
+        reading when every component is within bounds (``in_bounds``), else that last one."""
         n = self.size
         previous, has = held[n + 2 : 2 * n + 2], scalar.value(held[2 * n + 2]) != 0.0
-        in_bounds = all(
-            lo <= scalar.value(v) <= hi for v, (lo, hi, _) in zip(values, self._checks, strict=True)
-        )
         if has:
             for i, (v, p) in enumerate(zip(values, previous, strict=True)):
                 if abs(scalar.value(v) - scalar.value(p)) > self.max_change:
                     plausible[i] = False
-        return [*values, 1.0] if in_bounds else [*previous, held[2 * n + 2]]
+        return [*values, 1.0] if all(in_bounds) else [*previous, held[2 * n + 2]]
 
     def _safe(self, values, plausible, last, others) -> tuple[list, bool]:
         """The reading with each implausible component replaced by its safe value, and
