@@ -20,7 +20,10 @@ from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups, halves, layout_slices
 from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
-from lfd_drake.systems.safety.plausibility import patient_force_plausibility
+from lfd_drake.systems.safety.plausibility import (
+    PATIENT_FORCE_HELD,
+    patient_force_plausibility,
+)
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
 
@@ -69,7 +72,7 @@ LAYOUT = (
     ("desired_state", 4),
     ("fault", 1),
     ("start", 1),
-    ("plausibility", 7),  # the patient force's (patient_force_plausibility(...).held_size)
+    ("plausibility", PATIENT_FORCE_HELD),  # the patient force's rule's state
 )
 OUTPUTS = ("deviation", "desired_state", "fault")
 _PART = layout_slices(LAYOUT)

@@ -23,7 +23,10 @@ from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.controllers.desired_state import DesiredStateController
 from lfd_drake.systems.ports import StateGroups, halves, layout_slices
 from lfd_drake.systems.safety.limits import FORCE_RATE, WorkspaceBox, is_finite
-from lfd_drake.systems.safety.plausibility import patient_force_plausibility
+from lfd_drake.systems.safety.plausibility import (
+    PATIENT_FORCE_HELD,
+    patient_force_plausibility,
+)
 from lfd_drake.systems.tangential_normal import to_tangential_normal, to_world
 from lfd_drake.systems.templates import float_system
 
@@ -36,7 +39,7 @@ LAYOUT = (
     ("stiffness", 2),  # k_TN
     ("fault", 1),
     ("start", 1),  # whether the deviation is still to be set from a start position
-    ("plausibility", 7),  # the patient force's rule's state (patient_force_plausibility)
+    ("plausibility", PATIENT_FORCE_HELD),  # the patient force's rule's state
 )
 _PART = layout_slices(LAYOUT)
 _DEVIATION, _SIGMA, _STIFFNESS = _PART["deviation"], _PART["standard_deviation"], _PART["stiffness"]

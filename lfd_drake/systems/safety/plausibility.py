@@ -112,6 +112,8 @@ class Plausibility:
     def __post_init__(self) -> None:
         if not (math.isfinite(self.hold_time) and self.hold_time >= 0.0):
             raise ValueError(f"hold_time must be a finite number ≥ 0 s, got {self.hold_time}")
+        if not (math.isfinite(self.period) and self.period > 0.0):
+            raise ValueError(f"period must be a finite number > 0 s, got {self.period}")
         n = len(self.bounds.lower)
         if self.consistency is not None:
             if not self.fallback or len(self.consistency) != n:
@@ -136,6 +138,8 @@ class Plausibility:
         if change is not None and not (math.isfinite(change) and change > 0.0):
             raise ValueError(f"max_change must be a finite change > 0, got {change!r}")
         object.__setattr__(self, "hold_time", float(self.hold_time))
+        # A count from which on the hold is over ((s + 1) h ≥ hold): where judge stops it.
+        object.__setattr__(self, "_hold_steps", float(math.ceil(self.hold_time / self.period)))
         object.__setattr__(
             self,
             "_checks",
@@ -155,8 +159,7 @@ class Plausibility:
 
     @property
     def held_size(self) -> int:
-        n = self.size
-        return n + 2 + (n + 1 if self.max_change is not None else 0)
+        return held_size(self.size, self.max_change is not None)
 
     def judge(self, values, others, held, signals_finite: bool = True) -> Judgement:
         """The judgement of ``values`` (n) with the ``others`` (the fallback, n, or None) and
@@ -170,7 +173,7 @@ class Plausibility:
         plausible = self._plausible(in_bounds, values, others, last if started else None)
         within = self._judge_change(values, held, in_bounds, plausible) if self.max_change else []
         bad = not (all(plausible) and signals_finite)
-        since = held[n] if started else NEVER_STEPS
+        since = scalar.value(held[n]) if started else NEVER_STEPS
         # The hold after the last implausible reading, counted in steps.
         holds = (since + 1.0) * self.period < self.hold_time - 1e-12
         reading, estimated = self._safe(values, plausible, last, others)
@@ -178,8 +181,8 @@ class Plausibility:
         # With a fallback, a step is blind only while a component has no estimate; without
         # one, for as long as the fault (and its hold) lasts.
         blind = (bad and not estimated) if self.fallback else fault
-        # The count stops at NEVER_STEPS (far past any hold): a healthy guard is at rest.
-        count = 0.0 if bad else since + 1.0 if since < NEVER_STEPS else NEVER_STEPS
+        # The count stops once the hold is over: a healthy guard is at rest.
+        count = 0.0 if bad else min(since + 1.0, self._hold_steps)
         next_held = [*reading, count, 1.0, *within]
         return Judgement(reading, fault, [not ok for ok in plausible], blind, next_held)
 
@@ -244,6 +247,14 @@ class Plausibility:
         return reading, estimated
 
 
+def held_size(n: int, max_change: bool) -> int:
+    """The size of a :class:`Plausibility` rule's state for a reading of size ``n``."""
+    return n + 2 + (n + 1 if max_change else 0)
+
+
+PATIENT_FORCE_HELD = held_size(2, True)  # the T–N controllers' patient-force rule's state
+
+
 def patient_force_plausibility(
     force_range: float, hold_time: float, period: float, force_rate: float
 ) -> Plausibility:
@@ -251,6 +262,8 @@ def patient_force_plausibility(
     (N per axis) and changed by at most ``force_rate`` (N/s) over a sample, a fault held
     ``hold_time`` (s). The controllers judge it in their own update (one Python call per step
     for the element and its guard) and hold the desired position while it is faulted."""
+    if not (math.isfinite(force_range) and force_range > 0.0):
+        raise ValueError(f"force_range must be a finite range > 0 N, got {force_range}")
     if not (math.isfinite(force_rate) and force_rate > 0.0):
         raise ValueError(f"force_rate must be a finite rate > 0 N/s, got {force_rate}")
     return Plausibility(

@@ -83,3 +83,15 @@ def test_the_rule_refuses_a_rate_that_is_not_a_finite_positive_number():
     for rate in (0.0, -1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="force_rate must be a finite rate"):
             patient_force_plausibility(200.0, 0.05, H, rate)
+
+
+def test_after_a_fault_the_rule_comes_to_rest_once_its_hold_is_over():
+    """The count of steps since the last bad reading stops at the hold (50 steps of 1 ms): a
+    law that has recovered is at rest again (an equilibrium, as linearisation needs)."""
+    rule = patient_force_plausibility(200.0, 0.05, H, FORCE_RATE)
+    held = [0.0] * rule.held_size
+    for reading in [(1.0, 0.0)] * 5 + [(float("nan"), 0.0)] + [(1.0, 0.0)] * 80:
+        judged = rule.judge(list(reading), None, held)
+        held = judged.held
+    assert not judged.fault and held[2] == 50.0
+    assert rule.judge([1.0, 0.0], None, held).held == held

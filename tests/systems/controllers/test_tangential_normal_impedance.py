@@ -8,7 +8,6 @@ from lfd_drake.systems.controllers.tangential_normal_impedance import (
     TangentialNormalImpedance,
 )
 from lfd_drake.systems.safety.limits import WorkspaceBox
-from lfd_drake.systems.safety.plausibility import NEVER_STEPS
 
 TABLE_3_1 = [(ordering, scale) for ordering in ("T<N", "N<T") for scale in (1, 2, 4)]
 WIDE = WorkspaceBox((-10.0, -10.0), (10.0, 10.0))
@@ -27,11 +26,11 @@ def test_linearised_closed_loop_has_table_3_1_damping_ratio_and_frequency(orderi
     parameters = ImpedanceParameters.table_3_1(ordering, scale)
     system = TangentialNormalImpedance(parameters, period=1e-3, workspace=WIDE)
     context = fixed_context(system)
-    # An operating point holds its force reading: started long ago, the last reading within
-    # range (zero) known.
+    # An operating point holds its force reading: started, any hold long over (the count stops
+    # at the hold's 50 steps), the last reading within range (zero) known.
     own = system.law_context(context)
     held = own.get_discrete_state(0).CopyToVector()
-    held[-5:-3] = [NEVER_STEPS, 1.0]
+    held[-5:-3] = [50.0, 1.0]
     held[-1] = 1.0
     own.SetDiscreteState(0, held)
     linear = Linearize(
