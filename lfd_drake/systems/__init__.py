@@ -40,8 +40,6 @@ from lfd_drake.systems.controllers.velocity_field_controller import (
 from lfd_drake.systems.environment.friction import (
     FrictionParameters,
     JointFriction,
-    JointFriction_,
-    JointFrictionLaw,
 )
 from lfd_drake.systems.environment.gap_game import Gap, GapGame, GapGameMonitor
 from lfd_drake.systems.environment.pick_and_place import (
@@ -129,8 +127,6 @@ __all__ = [
     "ImpedanceLaw",
     "ImpedanceParameters",
     "JointFriction",
-    "JointFriction_",
-    "JointFrictionLaw",
     "MasterToSlave",
     "MasterToSlave_",
     "PassivityMonitor",

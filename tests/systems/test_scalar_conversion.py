@@ -291,4 +291,4 @@ def test_joint_friction():
     """Stribeck, Coulomb (smoothed) and viscous friction, near and away from rest."""
     parameters = FrictionParameters(coulomb=0.1, static=0.3, viscous=2.0)
     friction = JointFriction(parameters, 2, 2)
-    check_derivatives(friction, {"plant_state": [0.3, 1.2, 0.01, -0.05]})
+    check_derivatives(friction, {"plant_state": [0.3, 1.2, 0.01, -0.05]}, state=[0.0])  # constant

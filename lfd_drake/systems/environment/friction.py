@@ -9,21 +9,22 @@ near rest, ``v_S`` the Stribeck speed over which the one falls to the other, ``v
 speed below which the sign is smoothed (so that the discrete plant does not chatter at rest),
 ``b`` the viscous coefficient. Every term has the sign of −q̇_j, so the friction power
 ``q̇ᵀτ ≤ 0``: friction only dissipates (a passive element of the robot, §5.3).
+
+:class:`JointFriction` evaluates the law in Drake's C++ (its output feeds the plant and a
+logger, never a Python system's integrator stage): one Python call per step fewer.
 """
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from pydrake.systems.framework import LeafSystem_
-from pydrake.systems.scalar_conversion import TemplateSystem
+from pydrake.symbolic import Expression, MakeVectorVariable
+from pydrake.systems.framework import Diagram, DiagramBuilder
 
-from lfd_drake.scalar import SCALARS
-from lfd_drake.systems.ports import OutputGroups, StateOutputs
-from lfd_drake.systems.templates import float_system
+from lfd_drake.systems.ports import split
+from lfd_drake.systems.task_space import expression_system
 
 
 @dataclass(frozen=True)
@@ -62,58 +63,31 @@ class FrictionParameters:
         return -level * np.tanh(speed / self.smoothing_speed) - self.viscous * speed
 
 
-@TemplateSystem.define("JointFriction_", T_list=SCALARS, scope=sys.modules[__name__])
-def JointFriction_(T):
-    class Impl(LeafSystem_[T]):
-        """Input ``plant_state`` [q; q̇] of a plant with ``nq`` positions and ``nv`` velocities;
-        one output ``outputs`` whose parts are ``torque`` τ (nv), to be summed into the
-        plant's generalized forces, and ``power`` q̇ᵀτ (1, W, never positive) for energy
-        accounting. Scalar-convertible."""
-
-        def _construct(
-            self,
-            parameters: FrictionParameters,
-            num_positions: int,
-            num_velocities: int,
-            converter=None,
-        ):
-            LeafSystem_[T].__init__(self, converter)
-            self.parameters = parameters
-            self._nq, self._nv = num_positions, num_velocities
-            self.plant_state_port = self.DeclareVectorInputPort(
-                "plant_state", num_positions + num_velocities
-            )
-            # [τ; q̇ᵀτ]: one Python call per step, split in C++ by the Diagram.
-            self._state = OutputGroups(
-                self,
-                (("torque", num_velocities), ("power", 1)),
-                self._calc_outputs,
-                {self.plant_state_port.ticket()},
-                ("torque", "power"),
-            )
-
-        def _construct_copy(self, other, converter=None):
-            Impl._construct(self, other.parameters, other._nq, other._nv, converter=converter)
-
-        def _calc_outputs(self, context) -> list:
-            speeds = self.plant_state_port.Eval(context)[self._nq :]
-            torque = self.parameters.torque(speeds)
-            return [*torque, speeds @ torque]
-
-    return Impl
-
-
-JointFrictionLaw = float_system(JointFriction_)
-
-
-class JointFriction(StateOutputs):
-    """Joint friction as a system to wire: :class:`JointFriction_` with its input
-    ``plant_state`` and its outputs ``torque`` τ (nv) and ``power`` q̇ᵀτ (1, W, never
-    positive), split in C++ off one Python output."""
+class JointFriction(Diagram):
+    """Joint friction as a system to wire, in Drake's C++: the law's τ and q̇ᵀτ as Drake
+    expressions of the plant state, evaluated by a ``SymbolicVectorSystem`` each step (no
+    Python call; float and AutoDiffXd). Input ``plant_state`` [q; q̇] of a plant with ``nq``
+    positions and ``nv`` velocities; outputs ``torque`` τ (nv), to be summed into the plant's
+    generalized forces, and ``power`` q̇ᵀτ (1, W, never positive) for energy accounting."""
 
     def __init__(self, parameters: FrictionParameters, num_positions: int, num_velocities: int):
-        super().__init__(JointFrictionLaw(parameters, num_positions, num_velocities))
+        super().__init__()
         self.parameters = parameters
+        state = MakeVectorVariable(num_positions + num_velocities, "x")
+        speeds = np.array([Expression(v) for v in state[num_positions:]])
+        with np.errstate(all="ignore"):  # numpy reads stray floating-point flags after
+            torque = parameters.torque(speeds)  # its object loops: no number is computed here
+        power = sum(v * t for v, t in zip(speeds, torque, strict=True))
+        builder = DiagramBuilder()
+        law = builder.AddNamedSystem("law", expression_system(state, [*torque, power]))
+        parts = builder.AddNamedSystem("parts", split([num_velocities, 1]))
+        builder.Connect(law.get_output_port(), parts.get_input_port())
+        builder.ExportInput(law.get_input_port(), "plant_state")
+        builder.ExportOutput(parts.get_output_port(0), "torque")
+        builder.ExportOutput(parts.get_output_port(1), "power")
+        builder.BuildInto(self)
+        self.plant_state_port = self.get_input_port(0)
+        self.torque_port, self.power_port = self.get_output_port(0), self.get_output_port(1)
 
     @classmethod
     def for_plant(cls, plant, parameters: FrictionParameters):

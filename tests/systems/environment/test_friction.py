@@ -33,6 +33,24 @@ def test_the_friction_system_reports_its_power():
     assert power < 0.0
 
 
+def test_the_friction_system_runs_in_cpp():
+    """Its law is Drake expressions: a simulated step calls no Python."""
+    from pydrake.systems.analysis import Simulator
+
+    from lfd_drake.analysis.bench import python_callbacks
+
+    builder = DiagramBuilder()
+    friction = builder.AddSystem(JointFriction(FRICTION, 2, 2))
+    state = builder.AddSystem(ConstantVectorSource([0.3, 1.0, 0.5, -0.2]))
+    builder.Connect(state.get_output_port(), friction.plant_state_port)
+    logger = LogVectorOutput(friction.torque_port, builder, 1e-3)
+    simulator = Simulator(builder.Build())
+    assert python_callbacks(lambda: simulator.AdvanceTo(0.01)) == 0
+    torques = logger.FindLog(simulator.get_context()).data()
+    assert torques.shape == (2, 11)
+    np.testing.assert_allclose(torques[:, -1], FRICTION.torque(np.array([0.5, -0.2])))
+
+
 def test_a_moving_robot_with_friction_loses_the_energy_friction_reports():
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(builder, 1e-3, friction=FRICTION)
