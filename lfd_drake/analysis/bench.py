@@ -11,7 +11,7 @@ import itertools
 import resource
 import statistics
 import time
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 
 import numpy as np
 
@@ -139,60 +139,56 @@ def _bare_plant_seconds(duration: float, integrator, python_actuation: bool = Fa
     return time.perf_counter() - start
 
 
-def closed_loop(repeats: int) -> list[Figure]:
-    """TNVIC gap trial and chapter 5 reaching trial, 10 s at 1 kHz, against the bare plant."""
-    from lfd_drake.experiments import DIAGRAMS, load_experiment
-    from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
-    from lfd_drake.experiments.ch5_fields import run as ch5
-    from lfd_drake.experiments.common import learn
+def shipped_files() -> list:
+    """The shipped experiment file of every registered experiment that has one."""
+    from lfd_drake.experiments import EXPERIMENTS
+    from lfd_drake.station.resources import experiment_file, shipped_experiments
 
-    duration = 10.0
+    shipped = set(shipped_experiments())
+    return [experiment_file(name) for name in EXPERIMENTS if name in shipped]
+
+
+def offered_loops(files) -> list:
+    """Every loop the experiments of ``files`` offer bench (:meth:`Experiment.bench_loops`),
+    in the files' order."""
+    from lfd_drake.experiments import experiment_for, load_experiment
+
+    loops = []
+    for path in files:
+        config, _ = load_experiment(path)
+        loops += experiment_for(config.experiment).bench_loops(config)
+    return loops
+
+
+def _prepared(loops, part: str) -> list:
+    """The loops that offer ``part``, each prepared (its model learned) before any is timed."""
+    offering = [loop for loop in loops if getattr(loop, part) is not None]
+    for loop in offering:
+        loop.prepare()
+    return offering
+
+
+def closed_loop(repeats: int, loops) -> list[Figure]:
+    """Each offered loop's ``trial`` against the bare plant under the same simulator settings
+    (the Quanser's, with a constant zero input), then what one Python output port costs."""
     figures = []
-    config4, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
-    config4 = replace(
-        config4, demonstrations=3, simulation=replace(config4.simulation, trial_duration=duration)
-    )
-    result = ch4.run(replace(config4, assisted_trials=0, worst_case_force=0.0))
-    model = learn(
-        [log for log in result.logs.values() if log.kind == "demonstration"], config4.learning, 0
-    )
-    gmr, time_range = model.gmr, model.time_range
-    config5, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
-    config5 = replace(config5, simulation=replace(config5.simulation, trial_duration=duration))
-    fields = ch5.learn_fields(ch5.demonstrate(config5, np.random.default_rng(0)), config5)
-    potential = ch5.bounded_field(fields.potential, config5.safety)  # once, as a run does
-    trials = {
-        "TNVIC gap trial": lambda: ch4.simulate_trial(
-            config4, "bench", "assisted", np.random.default_rng(0), gmr_source=(gmr, time_range)
-        ),
-        "chapter 5 reaching trial": lambda: ch5.simulate_assistance(
-            config5, config5.trials[0], fields, np.random.default_rng(0), potential=potential
-        ),
-    }
-    integrators = {
-        "TNVIC gap trial": config4.simulation.simulator_config,
-        "chapter 5 reaching trial": config5.simulation.simulator_config,
-    }
-    steps = duration / 1e-3
-    for name, trial in trials.items():
+    for loop in _prepared(loops, "trial"):
         ours, plant = [], []
         for _ in range(repeats):
-            ours.append(_median_seconds(trial, 1))
-            plant.append(_bare_plant_seconds(duration, integrators[name]))
+            ours.append(_median_seconds(loop.trial, 1))
+            plant.append(_bare_plant_seconds(loop.duration, loop.simulator_config))
         ours_s, plant_s = statistics.median(ours), statistics.median(plant)
-        # Targets: the gap trial ≥ 25× real time and ≤ 4× the bare plant; the reach ≥ 15×
-        # real time (its tank continuous state, under RK2).
-        cost = [Figure.at_most(f"{name}: wall time / bare plant", ours_s / plant_s, "×", 4.0)]
-        if name != "TNVIC gap trial":
-            cost = [Figure.report(f"{name}: wall time / bare plant", ours_s / plant_s, "×")]
+        steps = loop.duration / 1e-3
+        name = loop.name
+        ratio = f"{name}: wall time / bare plant"
+        real_time = f"{name}: real-time factor"
         figures += [
-            *cost,
-            Figure.at_least(
-                f"{name}: real-time factor",
-                duration / ours_s,
-                "×",
-                25.0 if name == "TNVIC gap trial" else 15.0,
-            ),
+            Figure.report(ratio, ours_s / plant_s, "×")
+            if loop.plant_ratio_target is None
+            else Figure.at_most(ratio, ours_s / plant_s, "×", loop.plant_ratio_target),
+            Figure.report(real_time, loop.duration / ours_s, "×")
+            if loop.real_time_target is None
+            else Figure.at_least(real_time, loop.duration / ours_s, "×", loop.real_time_target),
             Figure.report(
                 f"{name}: cost per 1 ms step above the bare plant",
                 1e6 * (ours_s - plant_s) / steps,
@@ -200,11 +196,12 @@ def closed_loop(repeats: int) -> list[Figure]:
             ),
             Figure.report(
                 f"{name}: calls from Drake into Python per 1 ms step",
-                python_callbacks(trial) / steps,
+                python_callbacks(loop.trial) / steps,
                 "",
             ),
         ]
     # What a 1 kHz Python LeafSystem costs at the least, side by side.
+    duration, steps = 10.0, 1e4
     bare, python = [], []
     for _ in range(repeats):
         bare.append(_bare_plant_seconds(duration, "explicit_euler"))
@@ -220,39 +217,21 @@ def closed_loop(repeats: int) -> list[Figure]:
     return figures
 
 
-def controller_tick(repeats: int) -> list[Figure]:
-    """The assistance systems alone at 1 kHz, driven by a recorded trial
-    (:mod:`~lfd_drake.analysis.controller_tick`): tick percentiles in µs, for both frameworks;
+def controller_tick(repeats: int, loops) -> list[Figure]:
+    """Each offered loop's controller tick: its assistance systems alone at 1 kHz, driven by a
+    recorded 10 s trial (:mod:`~lfd_drake.analysis.controller_tick`): tick percentiles in µs;
     target: the 99.9th percentile ≤ 250 µs (a 1 kHz loop with a 4× margin)."""
-    from lfd_drake.analysis.controller_tick import field_ticks, percentiles, tnvic_ticks
-    from lfd_drake.experiments import DIAGRAMS, load_experiment
-    from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
-    from lfd_drake.experiments.ch5_fields import run as ch5
-    from lfd_drake.experiments.common import learn
+    from lfd_drake.analysis.controller_tick import percentiles
 
-    duration = 10.0
-    config4, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
-    config4 = replace(config4, demonstrations=3)
-    result = ch4.run(replace(config4, assisted_trials=0, worst_case_force=0.0))
-    model = learn(
-        [log for log in result.logs.values() if log.kind == "demonstration"], config4.learning, 0
-    )
-    config5, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
-    fields = ch5.learn_fields(ch5.demonstrate(config5, np.random.default_rng(0)), config5)
-    runs = {
-        "TNVIC controller tick": lambda: tnvic_ticks(
-            config4, (model.gmr, model.time_range), duration
-        ),
-        "chapter 5 field controller tick": lambda: field_ticks(config5, fields, duration),
-    }
     figures = []
-    for name, run in runs.items():
-        ticks = np.concatenate([run()[0] for _ in range(max(1, repeats // 2))])
+    for loop in _prepared(loops, "tick"):
+        ticks = np.concatenate([loop.tick(10.0) for _ in range(max(1, repeats // 2))])
         for label, value in percentiles(ticks).items():
+            name = f"{loop.tick_name}, {label}"
             if label == "99.9th percentile":
-                figures.append(Figure.at_most(f"{name}, {label}", value, "µs", 250.0))
+                figures.append(Figure.at_most(name, value, "µs", 250.0))
             else:
-                figures.append(Figure.report(f"{name}, {label}", value, "µs"))
+                figures.append(Figure.report(name, value, "µs"))
     return figures
 
 
@@ -372,42 +351,24 @@ def learning(repeats: int) -> list[Figure]:
     ]
 
 
-def memory() -> list[Figure]:
-    """RSS growth over 100 trials (seeds 0–99) on the Diagram kept for their kind — chapter 5
-    assisted (experiment 3: the seed sets the tremor) and chapter 4 TNVIC assisted — beside
-    100 rebuilds of the chapter 5 Diagram; then a 60 s assisted trial."""
-    from lfd_drake.experiments import DIAGRAMS, load_experiment
-    from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
-    from lfd_drake.experiments.ch5_fields import run as ch5
-    from lfd_drake.experiments.ch5_fields.trial_diagram import AssistanceDiagram
-    from lfd_drake.experiments.common import learn
-
-    config, _ = load_experiment(DIAGRAMS / "ch5_exp3_tens.yaml")
-    fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
-    trial = config.trials[0]
-    potential = ch5.bounded_field(fields.potential, config.safety)
-    config4, _ = load_experiment(DIAGRAMS / "ch4_tnvic_gaps.yaml")
-    demos = ch4.run(replace(config4, demonstrations=2, assisted_trials=0, worst_case_force=0.0))
-    model = learn(
-        [log for log in demos.logs.values() if log.kind == "demonstration"], config4.learning, 0
-    )
-    config4 = replace(config4, simulation=replace(config4.simulation, trial_duration=1e-2))
-
-    def field_trial(seed: int) -> None:
-        rng = np.random.default_rng(seed)
-        ch5.simulate_assistance(config, trial, fields, rng, potential=potential, duration=1e-2)
-
-    def gap_trial(seed: int) -> None:
-        source = (model.gmr, model.time_range)
-        ch4.simulate_trial(
-            config4, "bench", "assisted", np.random.default_rng(seed), gmr_source=source
+def memory(loops) -> list[Figure]:
+    """RSS growth over 100 short trials (seeds 0–99) on the Diagram kept for their kind, and
+    over 100 rebuilds of a Diagram, for every loop that offers them; then each loop's long
+    trial, and the bench process's peak RSS."""
+    figures = []
+    parts = [
+        (f"RSS growth over 100 {loop.short_trial_name}", loop.short_trial, 10.0)
+        for loop in _prepared(loops, "short_trial")
+    ]
+    parts += [
+        (
+            f"RSS growth over 100 rebuilds of {loop.rebuild_name}",
+            lambda seed, r=loop.rebuild: r(),
+            None,
         )
-
-    def rebuild(seed: int) -> None:
-        AssistanceDiagram.build(config, trial, fields, potential, config.tank)
-
-    growth = {}
-    for name, step in (("field", field_trial), ("gap", gap_trial), ("rebuilds", rebuild)):
+        for loop in _prepared(loops, "rebuild")
+    ]
+    for name, step, limit in parts:
         for seed in range(5):
             step(seed)
         gc.collect()
@@ -415,34 +376,39 @@ def memory() -> list[Figure]:
         for seed in range(100):
             step(seed)
         gc.collect()
-        growth[name] = (_rss_bytes() - before) / 2**20
-    ch5.simulate_assistance(config, trial, fields, np.random.default_rng(0), duration=60.0)
+        growth = (_rss_bytes() - before) / 2**20
+        figures.append(
+            Figure.report(name, growth, "MiB")
+            if limit is None
+            else Figure.at_most(name, growth, "MiB", limit)
+        )
+    for loop in _prepared(loops, "long_trial"):
+        loop.long_trial()
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     return [
-        Figure.report("peak RSS of the bench process after a 60 s assisted trial", peak, "MiB"),
-        Figure.at_most("RSS growth over 100 chapter 5 assisted trials", growth["field"], "MiB", 10),
-        Figure.at_most("RSS growth over 100 chapter 4 TNVIC trials", growth["gap"], "MiB", 10),
-        Figure.report(
-            "RSS growth over 100 rebuilds of the chapter 5 Diagram", growth["rebuilds"], "MiB"
-        ),
+        Figure.report("peak RSS of the bench process after the long trials", peak, "MiB"),
+        *figures,
     ]
 
 
-GROUPS = {
-    "closed_loop": closed_loop,
-    "tick": controller_tick,
-    "gmr": gmr_queries,
-    "fields": fields,
-    "learning": learning,
-}
+GROUPS = {"gmr": gmr_queries, "fields": fields, "learning": learning}
+LOOP_GROUPS = {"closed_loop": closed_loop, "tick": controller_tick}
 
 
-def run(repeats: int = 5, groups=None, progress=None) -> list[Figure]:
+def run(repeats: int = 5, groups=None, progress=None, files=None) -> list[Figure]:
+    """The figures of ``groups`` (all by default); the loop groups (closed loop, tick, memory)
+    on what the experiments of ``files`` offer (every shipped file by default)."""
     say = progress or (lambda message: None)
+    loops = None
     figures = []
-    for name in groups or [*GROUPS, "memory"]:
+    for name in groups or ["closed_loop", "tick", *GROUPS, "memory"]:
         say(name)
-        figures += memory() if name == "memory" else GROUPS[name](repeats)
+        if name in GROUPS:
+            figures += GROUPS[name](repeats)
+            continue
+        if loops is None:
+            loops = offered_loops(shipped_files() if files is None else files)
+        figures += memory(loops) if name == "memory" else LOOP_GROUPS[name](repeats, loops)
     return figures
 
 

@@ -2,14 +2,14 @@
 loop would run them (issue 27, item 5).
 
 A trial is simulated once in closed loop and the robot's state [q; v] (and, for the TNVIC, the
-measured patient force) recorded at every step. The same experiment's assistance systems —
-the end-effector state and the TNVIC chain (GMR target, TNVIC, task-space PID, Jᵀ F), or the
-fields (plausibility guard, potential field, velocity field with its tank, Jᵀ F) — are then
-built with no plant, no human and no passivity monitor (:class:`ReplayRig` stands in for the
-station's ports) and driven by the recording, one tick per recorded step, as a robot's loop
-runs: write the readings, read the actuation to send, advance one period (the discrete
-updates, and the tank over the step). Fed the same readings, the replayed controller commands
-what the closed loop commanded (``tests/analysis/test_controller_tick.py``).
+measured patient force) recorded at every step (:func:`recorded`). The same experiment's
+assistance systems (each experiment's ``bench`` module builds its own: the TNVIC chain of
+chapter 4, the fields of chapter 5) are then built with no plant, no human and no passivity
+monitor (:class:`ReplayRig` stands in for the station's ports) and driven by the recording, one
+tick per recorded step, as a robot's loop runs (:func:`drive`): write the readings, read the
+actuation to send, advance one period (the discrete updates, and the tank over the step). Fed
+the same readings, the replayed controller commands what the closed loop commanded
+(``tests/experiments/*/test_bench.py``).
 Each tick is timed with ``time.perf_counter_ns``. Python's garbage collector runs as it would
 on a robot: enabled, with its default thresholds, after ``gc.collect()`` and ``gc.freeze()``
 have moved the set-up's objects out of its generations (what a runner does before its loop).
@@ -19,14 +19,12 @@ from __future__ import annotations
 
 import gc
 import time
-from dataclasses import replace
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import PassThrough
 
-from lfd_drake.station.quanser_rig import QuanserRig, configured_simulator
+from lfd_drake.station.quanser_rig import QuanserRig
 from lfd_drake.station.robots import QUANSER, EndEffectorRobot
 from lfd_drake.systems.task_space import EndEffectorState
 
@@ -100,7 +98,7 @@ def recorded(simulate, force_system=None) -> dict[str, np.ndarray]:
     return found
 
 
-def _ticks(diagram, simulator, readings: dict[str, np.ndarray], time_step: float):
+def drive(diagram, simulator, readings: dict[str, np.ndarray], time_step: float):
     """Drive ``diagram``'s inputs from ``readings`` (name → (N, n)), one tick per row; return
     each tick's wall time (µs) and the actuation commanded at each."""
     context = simulator.get_mutable_context()
@@ -125,92 +123,6 @@ def _ticks(diagram, simulator, readings: dict[str, np.ndarray], time_step: float
     finally:
         gc.unfreeze()
     return ticks, commanded
-
-
-def tnvic_ticks(config, gmr_source, duration: float):
-    """Chapter 4's TNVIC chain driven by an assisted trial's recording: (tick times in µs,
-    the actuation it commanded, the recording)."""
-    from lfd_drake.experiments.ch4_tnvic_gaps import run as ch4
-    from lfd_drake.systems.safety.limits import ForceLimit, WorkspaceBox
-
-    config = replace(config, simulation=replace(config.simulation, trial_duration=duration))
-    trial = recorded(
-        lambda probe: ch4.simulate_trial(
-            config,
-            "tick",
-            "assisted",
-            np.random.default_rng(0),
-            gmr_source=gmr_source,
-            probe=probe,
-        ),
-        force_system="patient",
-    )
-    h, c = config.simulation.time_step, config.controller
-    builder = DiagramBuilder()
-    rig = ReplayRig(builder, config.robot, h)
-    sensor = builder.AddNamedSystem("force_sensor", PassThrough(2))
-    builder.ExportInput(sensor.get_input_port(), "patient_force")
-    assistance = rig.add_tnvic_assistance(
-        builder,
-        *gmr_source,
-        sensor.get_output_port(),
-        config.tnvic,
-        config.learning.covariance,
-        c.pid,
-        ForceLimit(c.max_force),
-        WorkspaceBox(c.workspace_lower, c.workspace_upper),
-    )
-    diagram = builder.Build()
-    simulator = configured_simulator(diagram, h, config.simulation.simulator_config)
-    root = simulator.get_mutable_context()
-    source, tnvic = assistance.source, assistance.tnvic
-    source.set_target(source.GetMyMutableContextFromRoot(root), *gmr_source)
-    tnvic.set_parameters(tnvic.GetMyMutableContextFromRoot(root), config.tnvic)
-    tnvic.set_initial_position(tnvic.GetMyMutableContextFromRoot(root), config.game.start)
-    readings = {key: trial[key] for key in ("plant_state", "patient_force")}
-    return (*_ticks(diagram, simulator, readings, h), trial)
-
-
-def field_ticks(config, fields, duration: float):
-    """Chapter 5's field assistance driven by a reaching trial's recording: (tick times in µs,
-    the actuation it commanded, the recording)."""
-    from lfd_drake.experiments.ch5_fields import run as ch5
-    from lfd_drake.station.field_assistance import add_field_assistance
-    from lfd_drake.systems.safety.limits import ForceLimit
-
-    trial = config.trials[0]
-    found = recorded(
-        lambda probe: ch5.simulate_assistance(
-            config, trial, fields, np.random.default_rng(0), duration=duration, probe=probe
-        )
-    )
-    h = config.simulation.time_step
-    tank = ch5.trial_tank(config.tank, trial)
-    potential = ch5.bounded_field(fields.potential, config.safety)
-    builder = DiagramBuilder()
-    rig = ReplayRig(builder, config.robot, h)
-    assistance = add_field_assistance(
-        builder,
-        rig,
-        potential,
-        fields.velocity,
-        tank,
-        None,
-        ForceLimit(),
-        config.safety,
-        monitor=False,
-    )
-    diagram = builder.Build()
-    simulator = configured_simulator(diagram, h, config.simulation.simulator_config)
-    root = simulator.get_mutable_context()
-    own = {
-        s: s.GetMyMutableContextFromRoot(root) for s in (assistance.potential, assistance.velocity)
-    }
-    assistance.potential.set_field(own[assistance.potential], potential)
-    assistance.velocity.set_field(own[assistance.velocity], fields.velocity)
-    assistance.velocity.set_parameters(own[assistance.velocity], tank)
-    assistance.velocity.set_initial_level(own[assistance.velocity], tank.initial_level)
-    return (*_ticks(diagram, simulator, {"plant_state": found["plant_state"]}, h), found)
 
 
 def percentiles(ticks: np.ndarray) -> dict[str, float]:

@@ -1,4 +1,4 @@
-"""What generic code (the CLI, ``check``, ``report``, ``sweep``) asks of an experiment.
+"""What generic code (the CLI, ``check``, ``report``, ``sweep``, ``bench``) asks of an experiment.
 
 An experiment is a folder under ``lfd_drake/experiments/`` (or a package of the user's own)
 whose ``EXPERIMENT`` satisfies :class:`Experiment`, named in the registry
@@ -54,6 +54,10 @@ class Experiment(Protocol):
     def trial_outcome(self, metrics: dict) -> str:
         """A trial's outcome in a few words, for the line ``lfd-drake run`` prints."""
 
+    def bench_loops(self, config) -> list:
+        """For ``lfd-drake bench``: the file ``config``'s closed loops to time
+        (:class:`~lfd_drake.analysis.bench_loop.BenchLoop`), none when it offers none."""
+
 
 class ExperimentBase:
     """Defaults for the optional parts of :class:`Experiment`."""
@@ -79,6 +83,9 @@ class ExperimentBase:
     def trial_outcome(self, metrics: dict) -> str:
         return ""
 
+    def bench_loops(self, config) -> list:
+        return []
+
 
 def path_deviations(metrics: dict) -> str:
     """A trial's largest normal and tangential deviations from the learned path, in mm."""
@@ -101,8 +108,8 @@ class ExperimentFolder(ExperimentBase):
     """An experiment laid out as a folder (the shipped ones): ``run`` (``Config``, ``run``,
     ``run_and_write``) and ``check`` (``stability_loops``), and where present ``model_task``
     (``file_task``, ``fit_to_task``), ``findings`` (``FINDINGS``, ``OVER_SEEDS``,
-    ``CRITERIA_WORDS``) and ``report`` (``report_sections``); each imported when first asked
-    for, so that naming an experiment costs nothing."""
+    ``CRITERIA_WORDS``), ``report`` (``report_sections``) and ``bench`` (``bench_loops``); each
+    imported when first asked for, so that naming an experiment costs nothing."""
 
     def __init__(
         self,
@@ -167,3 +174,7 @@ class ExperimentFolder(ExperimentBase):
 
     def trial_outcome(self, metrics: dict) -> str:
         return self._trial_outcome(metrics) if self._trial_outcome else ""
+
+    def bench_loops(self, config) -> list:
+        part = self._part("bench")
+        return part.bench_loops(config) if part else []

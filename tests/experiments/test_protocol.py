@@ -1,5 +1,6 @@
-"""A new experiment is its own package plus one registration: `run`, `check`, `report` and
-`sweep` work on a toy experiment written here, in a temporary package, touching no other file."""
+"""A new experiment is its own package plus one registration: `run`, `check`, `report`, `sweep`
+and `bench` work on a toy experiment written here, in a temporary package, touching no other
+file."""
 
 import csv
 import json
@@ -63,6 +64,33 @@ class Toy(ExperimentBase):
     def trial_outcome(self, metrics):
         return f"end={metrics['end_m']:.2e} m"
 
+    def bench_loops(self, config):
+        from pydrake.systems.analysis import Simulator
+        from pydrake.systems.primitives import LinearSystem
+
+        from lfd_drake.analysis.bench_loop import BenchLoop
+
+        built = {}
+
+        def prepare():  # what bench must call before it times the trial
+            built["system"] = LinearSystem([[config.pole]], [[0.0]], [[1.0]], [[0.0]], 1e-3)
+
+        def trial():
+            system = built["system"]
+            simulator = Simulator(system)
+            context = simulator.get_mutable_context()
+            system.get_input_port().FixValue(context, [0.0])
+            context.SetDiscreteState([1.0])
+            simulator.AdvanceTo(0.2)
+
+        def tick(duration):
+            return np.linspace(1.0, 2.0, int(duration / 1e-3))
+
+        return [
+            BenchLoop("toy loop", "explicit_euler", prepare, 0.2, trial=trial,
+                      real_time_target=1.0, tick_name="toy tick", tick=tick)
+        ]
+
 
 EXPERIMENT = Toy()
 '''
@@ -119,6 +147,22 @@ def test_run_check_report_and_sweep_on_a_toy_experiment(toy, tmp_path, capsys):
     rows = list(csv.DictReader((sweep_out / "sweep.csv").open()))
     assert len(rows) == 4 and all(row["error"] == "" for row in rows)
     assert {row["pole"]: row["passed"] for row in rows} == {"0.5": "True", "0.999": "False"}
+
+
+def test_bench_times_the_loops_a_toy_experiment_offers(toy, capsys):
+    code = main(
+        ["bench", "--only", "closed_loop", "tick", "--repeats", "1", "--experiment", str(toy)]
+        + ["--json"]
+    )
+    figures = json.loads(capsys.readouterr().out)
+    assert code == 0
+    real_time = figures["toy loop: real-time factor"]
+    assert real_time["target"] == ">= 1" and real_time["value"] > 1.0 and real_time["met"]
+    assert figures["toy loop: wall time / bare plant"]["target"] == "reported"
+    assert figures["toy loop: calls from Drake into Python per 1 ms step"]["value"] == 0.0
+    assert figures["toy tick, maximum"]["value"] == 2.0
+    assert figures["toy tick, median"]["value"] == pytest.approx(1.5, abs=1e-3)
+    assert not any(name.startswith(("TNVIC", "chapter")) for name in figures)  # only the toy's
 
 
 def test_an_unknown_experiment_names_the_known_ones(tmp_path, capsys):
