@@ -121,3 +121,4 @@ sessions:
 adaptation_criteria:
   max_assistance_ratio: 0.5   # the learner's last five repetitions: at most half the first five's
   min_success_rate: 0.95
+  min_rise_share: 0.5         # the tiring patient: assistance up by more than half its impairment

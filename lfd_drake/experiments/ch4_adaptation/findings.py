@@ -52,9 +52,12 @@ OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
         ),
         "learner_succeeds": ("holds in 6 of 6 seeds: 20 of 20 repetitions in each", _RUNS),
         "tiring_assistance_rises_again": (
-            "holds in 6 of 6 seeds: the last five at 1.20–1.22 × the least five; it then "
-            "fails repetitions (success 25–100 %, median 68 %): the law never goes above the "
-            "learned stiffness",
+            "holds in 8 of 8 seeds (the first 8 of a 20-seed sweep; the issue asks 20): the "
+            "last five at 1.19 × the least five or more (1.20–1.22 in the first 6), against "
+            "1.09 × asked (half the impairment's 1.19 × rise; 1.13 × at most, whichever five "
+            "are least); it then fails repetitions (success 25–100 %, median 68 % over the "
+            "first 6) where the law has relaxed segments: at the learned stiffness it "
+            "succeeded in every repetition (2 seeds)",
             _RUNS,
         ),
         "slacking_only_under_the_slower_law": (
@@ -71,8 +74,9 @@ CRITERIA_WORDS: dict[str, str] = {
     "learner_succeeds": "at least adaptation_criteria.min_success_rate of the learner's "
     "repetitions succeed",
     "tiring_assistance_rises_again": "the tiring patient's assistance over the last five "
-    "repetitions is at least adaptation_criteria.min_assistance_rise × its least over any five "
-    "running repetitions",
+    "repetitions is above its least over any five running repetitions × (1 + "
+    "adaptation_criteria.min_rise_share × the rise of its mean impairment between the same "
+    "two windows)",
     "slacking_only_under_the_slower_law": "the slacker's effort over the last five "
     "repetitions is higher under the faster-relaxing law, by at least "
     "adaptation_criteria.min_slacking_difference",

@@ -70,22 +70,25 @@ class SessionConfig:
 class AdaptationCriteriaConfig:
     """Per adapted learner session: the assistance of the last five repetitions at most
     ``max_assistance_ratio`` of the first five's, and at least ``min_success_rate`` of its
-    repetitions succeed. Per adapted tiring session: the last five's assistance at least
-    ``min_assistance_rise`` × the least of any five running repetitions. Between two adapted
+    repetitions succeed. Per adapted tiring session: the last five's assistance A above
+    ``1 + min_rise_share (m̄_last / m̄_least − 1)`` × the least A of any five running
+    repetitions, m̄ the impairment's mean over the same five: the assistance rises by more
+    than that share of what the impairment rose (at the learned stiffness A ∝ m, the whole of
+    it; a law that lets the assistance fade with the fatigue, none). Between two adapted
     slacker sessions: the slacker's effort over the last five under the law that relaxes
     faster (smaller forgetting factor) at least ``min_slacking_difference`` above its effort
     under the slower one."""
 
     max_assistance_ratio: float = 0.5
     min_success_rate: float = 0.95
-    min_assistance_rise: float = 1.2
+    min_rise_share: float = 0.5
     min_slacking_difference: float = 0.15
 
     def __post_init__(self) -> None:
         for name, low, high in (
             ("max_assistance_ratio", 0.0, 1.0),
             ("min_success_rate", 0.0, 1.0),
-            ("min_assistance_rise", 1.0, 100.0),
+            ("min_rise_share", 0.0, 1.0),
             ("min_slacking_difference", 0.0, 1.0),
         ):
             value = getattr(self, name)
@@ -231,17 +234,23 @@ def first_and_last(rows: list[dict], key: str, count: int = 5) -> tuple[float, f
 
 def session_summary(rows: list[dict]) -> dict:
     """What a session gave: assistance and error of its first and last five repetitions,
-    its success rate, the patient's effort and the least scale reached."""
+    its success rate, the patient's effort, the least scale reached, and the five running
+    repetitions of least assistance (their mean assistance and impairment, beside the last
+    five's impairment)."""
     summary = {"success_rate": float(np.mean([row["success"] for row in rows]))}
     for key in ("assistance_impulse_Ns", "assistance_energy_J", "rms_normal_error_m", "effort"):
         first, last = first_and_last(rows, key)
         summary[f"first_five_{key}"], summary[f"last_five_{key}"] = first, last
     summary["least_scale"] = min(row["least_scale"] for row in rows)
-    assistance = [row["assistance_impulse_Ns"] for row in rows]
-    window = min(5, len(assistance))
-    summary["least_five_assistance_impulse_Ns"] = float(
-        np.min(np.convolve(assistance, np.ones(window) / window, mode="valid"))
+    window = min(5, len(rows))
+    running = np.convolve(
+        [row["assistance_impulse_Ns"] for row in rows], np.ones(window) / window, mode="valid"
     )
+    least = int(np.argmin(running))  # the five running repetitions of least assistance
+    summary["least_five_assistance_impulse_Ns"] = float(running[least])
+    impairment = [row["impairment"] for row in rows]
+    summary["least_five_impairment"] = float(np.mean(impairment[least : least + window]))
+    summary["last_five_impairment"] = float(np.mean(impairment[-window:]))
     return summary
 
 
@@ -302,9 +311,10 @@ def session_criteria(config, sessions: dict[str, dict]) -> dict[str, bool]:
             )
             criteria[f"{session.name}_succeeds"] = s["success_rate"] >= c.min_success_rate
         if session.patient.kind == "tiring":
-            criteria[f"{session.name}_assistance_rises_again"] = (
+            impairment_rise = s["last_five_impairment"] / s["least_five_impairment"] - 1.0
+            criteria[f"{session.name}_assistance_rises_again"] = bool(
                 s["last_five_assistance_impulse_Ns"]
-                >= c.min_assistance_rise * s["least_five_assistance_impulse_Ns"]
+                > (1.0 + c.min_rise_share * impairment_rise) * s["least_five_assistance_impulse_Ns"]
             )
     slackers = [s for s in adapted if s.patient.kind == "slacker"]
     if len(slackers) == 2:

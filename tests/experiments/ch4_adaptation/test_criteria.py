@@ -11,7 +11,7 @@ from lfd_drake.experiments.ch4_adaptation.run import session_criteria, session_s
 FILE = Path(__file__).resolve().parents[3] / "diagrams" / "ch4_adaptation.yaml"
 
 
-def _rows(assistance, success=True, effort=1.0):
+def _rows(assistance, success=True, effort=1.0, impairment=1.0):
     return [
         {
             "success": success if isinstance(success, bool) else success[i],
@@ -19,6 +19,7 @@ def _rows(assistance, success=True, effort=1.0):
             "assistance_energy_J": 0.1,
             "rms_normal_error_m": 0.003,
             "effort": effort if isinstance(effort, float) else effort[i],
+            "impairment": impairment if isinstance(impairment, float) else impairment[i],
             "least_scale": 0.5,
         }
         for i, a in enumerate(assistance)
@@ -73,3 +74,17 @@ def test_which_slacker_law_is_the_slower_comes_from_its_forgetting_factor(config
     # The same summaries under swapped names: the slower law is still the one with f = 0.99.
     sessions = _sessions(slow=_rows([7.5] * 20, effort=0.69), fast=_rows([14.0] * 20, effort=0.42))
     assert session_criteria(swapped, sessions)["slacking_only_under_the_slower_law"] is False
+
+
+@pytest.mark.parametrize("rise, holds", [(1.15, False), (1.25, True)])
+def test_the_tiring_patients_rise_is_judged_against_its_impairments(config, rise, holds):
+    """The impairment rises from 1.0 (the five of least assistance) to 1.4 (the last five): at
+    min_rise_share 0.5 the assistance must rise by at least 1 + 0.5 × 0.4 = 1.2 ×. A rise of
+    1.15 × holds against a fixed 1.0 but not against the impairment's."""
+    assert config.adaptation_criteria.min_rise_share == 0.5
+    assistance = [40.0] * 15 + [40.0 * rise] * 5
+    impairment = [1.0] * 15 + [1.4] * 5
+    summary = session_summary(_rows(assistance, impairment=impairment))
+    assert summary["least_five_impairment"] == 1.0 and summary["last_five_impairment"] == 1.4
+    sessions = {**_sessions(), "tiring": summary}
+    assert session_criteria(config, sessions)["tiring_assistance_rises_again"] is holds
