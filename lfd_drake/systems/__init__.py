@@ -52,7 +52,6 @@ from lfd_drake.systems.environment.walls import (
     StiffWall,
     StiffWall_,
     ViscousEnvironment,
-    ViscousEnvironment_,
 )
 from lfd_drake.systems.environment.wire_loop import WireLoopMonitor, WireLoopMonitor_
 from lfd_drake.systems.humans import (
@@ -174,7 +173,6 @@ __all__ = [
     "VelocityFieldController_",
     "VelocityFieldControllerLaw",
     "ViscousEnvironment",
-    "ViscousEnvironment_",
     "WireLoopMonitor",
     "WireLoopMonitor_",
     "WorkspaceBox",

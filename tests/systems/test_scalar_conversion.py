@@ -212,8 +212,10 @@ def test_stiff_wall(state):
     assert np.all(drake == 0.0) == (state[3] < 0)
 
 
-def test_viscous_environment():
-    check_derivatives(ViscousEnvironment(8.0), {"end_effector_state": STATE})
+@pytest.mark.parametrize("section_2", [None, (0.01, 30.0), (0.03, 30.0)])  # x₁ = 0.02
+def test_viscous_environment(section_2):
+    environment = ViscousEnvironment(8.0, 2, section_2)
+    check_derivatives(environment, {"end_effector_state": STATE}, state=[0.0])  # its constant
 
 
 def test_pick_and_place_monitor_is_logic():

@@ -7,12 +7,14 @@ import sys
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.systems.framework import LeafSystem_
+from pydrake.symbolic import MakeVectorVariable, if_then_else
+from pydrake.systems.framework import Diagram, DiagramBuilder, LeafSystem_
+from pydrake.systems.primitives import ConstantVectorSource, Multiplexer
 from pydrake.systems.scalar_conversion import TemplateSystem
 
 from lfd_drake.scalar import SCALARS, value
-from lfd_drake.systems.context_parameters import ContextParameters, TunedSystem
 from lfd_drake.systems.ports import declare_state_to_force
+from lfd_drake.systems.task_space import expression_system
 from lfd_drake.systems.templates import float_system
 
 
@@ -77,48 +79,62 @@ class EnvironmentDamping:
             )
 
 
-@TemplateSystem.define("ViscousEnvironment_", T_list=SCALARS, scope=sys.modules[__name__])
-def ViscousEnvironment_(T):
-    class Impl(TunedSystem, LeafSystem_[T]):
-        """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1);
-        with ``section_2 = (split, b₂)``, b = b₂ where x₁ ≥ split (experiment 3's section 2).
-        b and section 2 are an :class:`EnvironmentDamping` parameter in the Context.
+class ViscousEnvironment(Diagram):
+    """Environment damping on the end-effector: F_ext = −b ẋ (thesis §5.4, experiment 1);
+    with ``section_2 = (split, b₂)``, b = b₂ where x₁ ≥ split (experiment 3's section 2).
 
-        Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n).
-        """
+    Input ``end_effector_state`` [x; ẋ] (2n); output ``force`` (n). In Drake's C++: the law as
+    Drake expressions of the input and of [b, split, b₂], a ``ConstantVectorSource`` whose
+    value is a parameter of the Context (:meth:`set_parameters` sets it from an
+    :class:`EnvironmentDamping`, in that Context only; without a section 2 the split is +∞),
+    evaluated by a ``SymbolicVectorSystem`` each step (no Python call; float and AutoDiffXd)."""
 
-        def _construct(
-            self, damping: float, dimension: int = 2, section_2=None, converter=None
-        ) -> None:
-            LeafSystem_[T].__init__(self, converter)
-            self._n = dimension
-            self._tuned = ContextParameters(
-                self,
-                EnvironmentDamping(
-                    damping, None if section_2 is None else tuple(map(float, section_2))
-                ),
-            )
-            declare_state_to_force(
-                self,
-                lambda context, output: output.SetFromVector(
-                    self._force(
-                        self.end_effector_state_port.Eval(context), self._tuned.get(context)
-                    )
-                ),
-                dimension,
-            )
+    def __init__(self, damping: float, dimension: int = 2, section_2=None) -> None:
+        super().__init__()
+        self._n = dimension
+        self._default = EnvironmentDamping(
+            damping, None if section_2 is None else tuple(map(float, section_2))
+        )
+        state = MakeVectorVariable(2 * dimension, "x")
+        b, split, b_2 = MakeVectorVariable(3, "damping")
+        chosen = if_then_else(state[0] >= split, b_2, b)
+        builder = DiagramBuilder()
+        self._damping = builder.AddNamedSystem(
+            "damping", ConstantVectorSource(self._values(self._default))
+        )
+        inputs = builder.AddNamedSystem("state_and_damping", Multiplexer([2 * dimension, 3]))
+        law = builder.AddNamedSystem(
+            "law",
+            expression_system([*state, b, split, b_2], [-chosen * v for v in state[dimension:]]),
+        )
+        builder.Connect(self._damping.get_output_port(), inputs.get_input_port(1))
+        builder.Connect(inputs.get_output_port(), law.get_input_port())
+        builder.ExportInput(inputs.get_input_port(0), "end_effector_state")
+        builder.ExportOutput(law.get_output_port(), "force")
+        builder.BuildInto(self)
+        self.end_effector_state_port, self.force_port = (
+            self.get_input_port(),
+            self.get_output_port(),
+        )
 
-        def _force(self, state, p: EnvironmentDamping):
-            damping = p.damping
-            if p.section_2 is not None and value(state[0]) >= p.section_2[0]:
-                damping = p.section_2[1]
-            return -damping * state[self._n :]
+    @staticmethod
+    def _values(parameters: EnvironmentDamping) -> list[float]:
+        split, b_2 = parameters.section_2 or (np.inf, parameters.damping)
+        return [parameters.damping, split, b_2]
 
-        def _construct_copy(self, other, converter=None):
-            p = other.parameters
-            Impl._construct(self, p.damping, other._n, p.section_2, converter)
+    @property
+    def parameters(self) -> EnvironmentDamping:
+        """The default damping (each Context holds its own: :meth:`get_parameters`)."""
+        return self._default
 
-    return Impl
+    def get_parameters(self, context) -> EnvironmentDamping:
+        b, split, b_2 = self._source_value(context).value()
+        return EnvironmentDamping(float(b), None if split == np.inf else (float(split), float(b_2)))
 
+    def set_parameters(self, context, parameters: EnvironmentDamping) -> None:
+        """Use ``parameters`` in ``context`` (this Diagram's) from the next evaluation on."""
+        self._source_value(context).SetFromVector(self._values(parameters))
 
-ViscousEnvironment = float_system(ViscousEnvironment_)
+    def _source_value(self, context):
+        own = self.GetMutableSubsystemContext(self._damping, context)
+        return self._damping.get_mutable_source_value(own)
