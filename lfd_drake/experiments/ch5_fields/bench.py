@@ -23,18 +23,19 @@ TRIAL_DURATION = 10.0  # s
 
 
 def _learned(config):
-    """(fields, bounded potential, first trial) of ``config``, learned once when first asked."""
+    """``learned()``: (fields, bounded potential) of ``config``, learned once when first
+    asked."""
 
     @functools.cache
     def learned():
         fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
         return fields, ch5.bounded_field(fields.potential, config.safety)  # once, as a run does
 
-    return learned, config.trials[0]
+    return learned
 
 
 def _reaching(config) -> list[BenchLoop]:
-    learned, first = _learned(config)
+    learned, first = _learned(config), config.trials[0]
 
     def trial():
         fields, potential = learned()
@@ -56,13 +57,13 @@ def _reaching(config) -> list[BenchLoop]:
             trial=trial,
             real_time_target=15.0,
             tick_name="chapter 5 field controller tick",
-            tick=lambda duration: field_ticks(config, learned()[0], duration)[0],
+            tick=lambda duration: field_ticks(config, *learned(), duration)[0],
         )
     ]
 
 
 def _assisted_memory(config) -> list[BenchLoop]:
-    learned, first = _learned(config)
+    learned, first = _learned(config), config.trials[0]
 
     def trial(seed: int, duration: float):
         fields, potential = learned()
@@ -94,20 +95,25 @@ def bench_loops(config) -> list[BenchLoop]:
     return offered(config) if offered else []
 
 
-def field_ticks(config, fields, duration: float):
+def field_ticks(config, fields, potential, duration: float):
     """Chapter 5's field assistance (plausibility guard, potential field, velocity field with
-    its tank, Jᵀ F) driven by a reaching trial's recording
-    (:mod:`~lfd_drake.analysis.controller_tick`): (tick times in µs, the actuation it
-    commanded, the recording)."""
+    its tank, Jᵀ F; ``potential`` the bounded form of ``fields``' potential, built once) driven
+    by a reaching trial's recording (:mod:`~lfd_drake.analysis.controller_tick`): (tick times
+    in µs, the actuation it commanded, the recording)."""
     trial = config.trials[0]
     found = recorded(
         lambda probe: ch5.simulate_assistance(
-            config, trial, fields, np.random.default_rng(0), duration=duration, probe=probe
+            config,
+            trial,
+            fields,
+            np.random.default_rng(0),
+            duration=duration,
+            potential=potential,
+            probe=probe,
         )
     )
     h = config.simulation.time_step
     tank = ch5.trial_tank(config.tank, trial)
-    potential = ch5.bounded_field(fields.potential, config.safety)
     builder = DiagramBuilder()
     rig = ReplayRig(builder, config.robot, h)
     assistance = add_field_assistance(

@@ -91,7 +91,6 @@ class ViscousEnvironment(Diagram):
 
     def __init__(self, damping: float, dimension: int = 2, section_2=None) -> None:
         super().__init__()
-        self._n = dimension
         self._default = EnvironmentDamping(
             damping, None if section_2 is None else tuple(map(float, section_2))
         )

@@ -13,7 +13,8 @@ from lfd_drake.experiments.ch5_fields.bench import field_ticks
 def test_the_field_tick_commands_what_the_closed_loop_commanded():
     config, _ = load_experiment(DIAGRAMS / "ch5_exp1_reaching.yaml")
     fields = ch5.learn_fields(ch5.demonstrate(config, np.random.default_rng(0)), config)
-    assert_replays(*field_ticks(config, fields, DURATION))
+    potential = ch5.bounded_field(fields.potential, config.safety)
+    assert_replays(*field_ticks(config, fields, potential, DURATION))
 
 
 def test_chapter_5_offers_the_reach_to_time_and_experiment_3_for_memory():
