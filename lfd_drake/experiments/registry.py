@@ -16,6 +16,7 @@ EXPERIMENTS: dict[str, str] = {
     "ch5_exp1_reaching": "lfd_drake.experiments.ch5_fields",
     "ch5_exp2_wire_loop": "lfd_drake.experiments.ch5_fields",
     "ch5_exp3_tens": "lfd_drake.experiments.ch5_fields",
+    "ch5_adaptation": "lfd_drake.experiments.ch5_adaptation",
 }
 
 

@@ -21,8 +21,6 @@ import bisect
 import numpy as np
 from numpy.typing import NDArray
 
-from lfd_drake.learning.potential_field import PotentialField
-
 
 def _grid(lower, upper, spacing: float, most: int) -> NDArray[np.float64]:
     """A grid of ``spacing`` (m) on the box, made coarser if it would exceed ``most`` points."""
@@ -34,9 +32,12 @@ def _grid(lower, upper, spacing: float, most: int) -> NDArray[np.float64]:
     return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(axes))
 
 
-class BoundedPotential:
-    """``U_b = ψ(U)`` and ``F_b = ψ'(U) F_pot`` of a learned ``field``, with |F_b| ≤
-    ``force_bound`` (N) over the box [``lower``, ``upper``]; the interface of
+class ReshapedPotential:
+    """``U_r = ψ(U)`` and ``F_r = −∇U_r = ψ'(U) F_pot`` of a ``field`` (anything with
+    ``potential_and_force``, ``dimension``, ``target`` and ``samples``), with ψ' piecewise
+    linear in the level: ``slopes`` (≥ 0) at increasing ``levels``, ``below`` under the first
+    level and the last slope above the last; ψ(u) = u at the first level. ψ is the exact
+    integral of ψ', so U_r is the exact storage of F_r. The interface of
     :class:`PotentialField` (``potential_and_force``, ``potential``, ``force``)."""
 
     def __deepcopy__(self, memo):
@@ -44,56 +45,39 @@ class BoundedPotential:
         # field is set by replacing it, never by changing this one).
         return self
 
-    def __init__(
-        self,
-        field: PotentialField,
-        force_bound: float,
-        lower,
-        upper,
-        spacing: float = 0.005,
-        levels: int = 256,
-    ) -> None:
-        if not (np.isfinite(force_bound) and force_bound > 0.0):
-            raise ValueError(f"force_bound must be a finite number > 0 N, got {force_bound}")
-        lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
-        if lower.shape != (field.dimension,) or not np.all(lower < upper):
-            raise ValueError(f"lower < upper must be {field.dimension} numbers each")
-        self.field, self.force_bound = field, float(force_bound)
-        self.lower, self.upper = lower, upper
+    def __init__(self, field, levels, slopes, below: float = 1.0) -> None:
+        levels, slopes = np.asarray(levels, dtype=float), np.asarray(slopes, dtype=float)
+        if levels.ndim != 1 or len(levels) < 2 or levels.shape != slopes.shape:
+            raise ValueError("give at least two levels and one slope per level")
+        if not (np.all(np.diff(levels) > 0.0) and np.all(slopes >= 0.0) and below >= 0.0):
+            raise ValueError("levels must increase and slopes be ≥ 0")
+        self.field = field
         self.dimension, self.target, self.samples = field.dimension, field.target, field.samples
         self.residual_force = field.residual_force
         self.equilibrium_shift = field.equilibrium_shift
-        potential, force = field.potential_and_force(_grid(lower, upper, spacing, 100_000))
-        order = np.argsort(potential)
-        envelope = np.maximum.accumulate(np.linalg.norm(force, axis=1)[order])  # G(u)
-        levels_u = np.linspace(potential[order[0]], potential[order[-1]], levels)
-        upper_g = np.interp(levels_u[1:], potential[order], envelope)
-        slopes = np.minimum(1.0, self.force_bound / np.maximum(upper_g, 1e-300))
-        slopes = np.concatenate([slopes, slopes[-1:]])  # ψ' at each level, non-increasing
-        # ψ is the integral of the piecewise-linear ψ', with ψ(u) = u below the first level.
-        widths = np.diff(levels_u)
-        values = levels_u[0] + np.concatenate(
+        # ψ is the integral of the piecewise-linear ψ', with ψ(u) = u at the first level.
+        widths = np.diff(levels)
+        values = levels[0] + np.concatenate(
             [[0.0], np.cumsum(0.5 * (slopes[:-1] + slopes[1:]) * widths)]
         )
-        self._levels, self._slopes, self._values = levels_u, slopes, values
-        self._levels_list, self._slopes_list = levels_u.tolist(), slopes.tolist()
+        self._below = float(below)
+        self._levels, self._slopes, self._values = levels, slopes, values
+        self._levels_list, self._slopes_list = levels.tolist(), slopes.tolist()
         self._values_list = values.tolist()
-        self.path_scaling = float(min(self.slope(field.potential(field.samples))))
-
-    def reshaped(self, field: PotentialField) -> BoundedPotential:
-        """Another learned ``field`` bounded as this one is (same bound and box)."""
-        return BoundedPotential(field, self.force_bound, self.lower, self.upper)
 
     def slope(self, u):
         """ψ'(u) for a level or an array of levels."""
-        return np.interp(u, self._levels, self._slopes, left=1.0, right=self._slopes[-1])
+        return np.interp(u, self._levels, self._slopes, left=self._below, right=self._slopes[-1])
 
     def _shaped(self, u: float) -> tuple[float, float]:
         """(ψ(u), ψ'(u)) at one level, in scalar arithmetic (a controller's query; u may be
         an AutoDiffXd)."""
         levels = self._levels_list
         if u <= levels[0]:
-            return u, 1.0
+            below = self._below
+            if below == 1.0:
+                return u, 1.0  # ψ(u) = u exactly
+            return levels[0] + below * (u - levels[0]), below
         j = min(bisect.bisect_right(levels, u) - 1, len(levels) - 2)
         if u >= levels[-1]:
             last = self._slopes_list[-1]
@@ -104,7 +88,7 @@ class BoundedPotential:
         return self._values_list[j] + 0.5 * (s0 + slope) * offset, slope
 
     def potential_and_force(self, x):
-        """U_b(x) and F_b(x) for ``x (n,)`` or ``(N, n)``."""
+        """U_r(x) and F_r(x) for ``x (n,)`` or ``(N, n)``."""
         potential, force = self.field.potential_and_force(x)
         if hasattr(potential, "value"):  # AutoDiffXd: ψ and ψ' are piecewise smooth in u
             shaped, slope = self._shaped(potential)
@@ -120,6 +104,42 @@ class BoundedPotential:
 
     def force(self, x):
         return self.potential_and_force(x)[1]
+
+
+class BoundedPotential(ReshapedPotential):
+    """``U_b = ψ(U)`` and ``F_b = ψ'(U) F_pot`` of a learned ``field``, with |F_b| ≤
+    ``force_bound`` (N) over the box [``lower``, ``upper``] (ψ' from the module's envelope;
+    1 below the field's lowest level on the box)."""
+
+    def __init__(
+        self,
+        field,
+        force_bound: float,
+        lower,
+        upper,
+        spacing: float = 0.005,
+        levels: int = 256,
+    ) -> None:
+        if not (np.isfinite(force_bound) and force_bound > 0.0):
+            raise ValueError(f"force_bound must be a finite number > 0 N, got {force_bound}")
+        lower, upper = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
+        if lower.shape != (field.dimension,) or not np.all(lower < upper):
+            raise ValueError(f"lower < upper must be {field.dimension} numbers each")
+        self.force_bound = float(force_bound)
+        self.lower, self.upper = lower, upper
+        potential, force = field.potential_and_force(_grid(lower, upper, spacing, 100_000))
+        order = np.argsort(potential)
+        envelope = np.maximum.accumulate(np.linalg.norm(force, axis=1)[order])  # G(u)
+        levels_u = np.linspace(potential[order[0]], potential[order[-1]], levels)
+        upper_g = np.interp(levels_u[1:], potential[order], envelope)
+        slopes = np.minimum(1.0, self.force_bound / np.maximum(upper_g, 1e-300))
+        slopes = np.concatenate([slopes, slopes[-1:]])  # ψ' at each level, non-increasing
+        super().__init__(field, levels_u, slopes)
+        self.path_scaling = float(min(self.slope(field.potential(field.samples))))
+
+    def reshaped(self, field) -> BoundedPotential:
+        """Another learned ``field`` bounded as this one is (same bound and box)."""
+        return BoundedPotential(field, self.force_bound, self.lower, self.upper)
 
     def largest_force(self, spacing: float = 0.002) -> tuple[float, NDArray[np.float64]]:
         """max |F_b| over a grid of ``spacing`` (m) on the box, and where: the check after

@@ -1,8 +1,9 @@
 """The learned fields at one point, compiled (numba): what a 1 kHz controller asks for.
 
 U(x) and F_pot(x) = −∇U(x) of the potential field (5.9, 5.16) and the desired velocity ẋ_d(x)
-(5.18–5.19), in one pass over the samples each, in float64, at one point or at each row of
-a batch (a grid for the bounded potential or a figure). The same formulas as the
+(5.18–5.19) with the scale of c_T there (docs/adaptation.md), in one pass over the samples
+each, in float64, at one point or at each row of a batch (a grid for the bounded potential or
+a figure). The same formulas as the
 vectorised numpy paths in :mod:`~lfd_drake.learning.potential_field` and
 :mod:`~lfd_drake.learning.velocity_field` (which also serve AutoDiffXd); the tests hold the
 two within 1e-12 of each other.
@@ -82,12 +83,15 @@ def _potential_and_force(x, samples, stiffness, u0, sigma, n, squared, result):
         result[1 + a] = -(springs[a] - moment / (sigma * sigma)) / total
 
 
-def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result):
-    """``result`` = ẋ_d(x) = Π(dis(x)) · taper · Σ w̃ᵢ ẋᵢ (5.18, 5.19 with a = 0, b = Lim) at
-    one ``x (n,)``, with the smoothstep taper that brings it to zero at the target (docs §6.2)."""
+def _desired_velocity(
+    x, samples, velocities, damping_scale, sigma, lim, target, n, squared, result
+):
+    """``result`` = [ẋ_d(x)..., s_c(x)] (n + 1,) at one ``x (n,)``: ẋ_d = Π(dis(x)) · taper ·
+    Σ w̃ᵢ ẋᵢ (5.18, 5.19 with a = 0, b = Lim), with the smoothstep taper that brings it to zero
+    at the target (docs §6.2), and the scale of c_T, s_c = Σ w̃ᵢ sᵢ (docs/adaptation.md)."""
     nearest = _squared_distances(x, samples, squared, n)
     scale = 0.5 / (sigma * sigma)
-    total = 0.0
+    total, blended_scale = 0.0, 0.0
     for a in range(n):
         result[a] = 0.0
     for i in range(samples.shape[0]):
@@ -96,6 +100,7 @@ def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, re
             continue
         w = math.exp(-exponent)
         total += w
+        blended_scale += w * damping_scale[i]
         for a in range(n):
             result[a] += w * velocities[i, a]
     to_target = 0.0
@@ -106,6 +111,7 @@ def _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, re
     transition = 0.5 - 0.5 * math.tanh(6.0 * (math.sqrt(nearest) - 0.5 * lim) / lim)
     for a in range(n):
         result[a] *= transition * taper / total
+    result[n] = blended_scale / total
 
 
 class Kernels(NamedTuple):
@@ -113,8 +119,8 @@ class Kernels(NamedTuple):
 
     potential_and_force: object  # (x, samples, stiffness, u0, σ) → [U, F...] (n + 1,)
     potential_and_force_rows: object  # (points, …) → (N, n + 1)
-    desired_velocity: object  # (x, samples, velocities, σ, Lim, target) → ẋ_d (n,)
-    desired_velocity_rows: object  # (points, …) → (N, n)
+    desired_velocity: object  # (x, samples, velocities, s, σ, Lim, target) → [ẋ_d, s_c] (n + 1,)
+    desired_velocity_rows: object  # (points, …) → (N, n + 1)
 
 
 @functools.cache
@@ -133,8 +139,8 @@ def _numba():
     signatures = Kernels(
         (point, table, stiffness, vector, f8),
         (points, table, stiffness, vector, f8),
-        (point, table, table, f8, f8, vector),
-        (points, table, table, f8, f8, vector),
+        (point, table, table, vector, f8, f8, vector),
+        (points, table, table, vector, f8, f8, vector),
     )
     return njit, signatures
 
@@ -155,20 +161,22 @@ def _potential_and_force_rows(points, samples, stiffness, u0, sigma):
     return result
 
 
-def _desired_velocity_at(x, samples, velocities, sigma, lim, target):
+def _desired_velocity_at(x, samples, velocities, damping_scale, sigma, lim, target):
     n = samples.shape[1]
-    result = np.empty(n)
+    result = np.empty(n + 1)
     squared = np.empty(samples.shape[0])
-    _desired_velocity(x, samples, velocities, sigma, lim, target, n, squared, result)
+    _desired_velocity(x, samples, velocities, damping_scale, sigma, lim, target, n, squared, result)
     return result
 
 
-def _desired_velocity_rows(points, samples, velocities, sigma, lim, target):
+def _desired_velocity_rows(points, samples, velocities, damping_scale, sigma, lim, target):
     n = samples.shape[1]
-    result = np.empty((points.shape[0], n))
+    result = np.empty((points.shape[0], n + 1))
     squared = np.empty(samples.shape[0])
     for j in range(points.shape[0]):
-        _desired_velocity(points[j], samples, velocities, sigma, lim, target, n, squared, result[j])
+        _desired_velocity(
+            points[j], samples, velocities, damping_scale, sigma, lim, target, n, squared, result[j]
+        )
     return result
 
 

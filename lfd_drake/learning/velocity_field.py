@@ -13,9 +13,15 @@ from lfd_drake.learning.kernel import weights_any_scalar
 
 class VelocityField:
     """ẋ_d(x) = Π(dis(x)) Σ w̃_i(x) ẋ^i (5.18), brought smoothly to zero within ``lim`` of the
-    target so that it does not shift the potential field's equilibrium (docs §6.2)."""
+    target so that it does not shift the potential field's equilibrium (docs §6.2).
 
-    def __init__(self, samples, velocities, sigma: float, lim: float, target) -> None:
+    ``damping_scale`` (M,) in [0, 1], one per sample (1 unless given): the scale of c_T an
+    adaptation law gives each sample's segment of the path; at x the controller uses
+    c_T s_c(x), s_c = Σ w̃_i(x) s_i (docs/adaptation.md)."""
+
+    def __init__(
+        self, samples, velocities, sigma: float, lim: float, target, damping_scale=None
+    ) -> None:
         if not sigma > 0.0:
             raise ValueError(f"sigma must be > 0, got {sigma}")
         if not lim > 0.0:
@@ -25,6 +31,22 @@ class VelocityField:
         self.sigma, self.lim = float(sigma), float(lim)
         self.target = np.ascontiguousarray(target, dtype=float)
         self.dimension = self.samples.shape[1]
+        if damping_scale is None:
+            damping_scale = np.ones(len(self.samples))
+        self.damping_scale = np.ascontiguousarray(damping_scale, dtype=float)
+        if self.damping_scale.shape != (len(self.samples),):
+            raise ValueError(
+                f"damping_scale must have one entry per sample ({len(self.samples)}), "
+                f"got shape {self.damping_scale.shape}"
+            )
+        if not np.all((self.damping_scale >= 0.0) & (self.damping_scale <= 1.0)):
+            raise ValueError("damping_scale: every scale of c_T must be in [0, 1]")
+
+    def with_damping_scale(self, damping_scale) -> VelocityField:
+        """The same field with another scale of c_T per sample."""
+        return VelocityField(
+            self.samples, self.velocities, self.sigma, self.lim, self.target, damping_scale
+        )
 
     @classmethod
     def from_demonstrations(cls, resampled: list[Demonstration], sigma: float, lim: float):
@@ -36,32 +58,43 @@ class VelocityField:
 
     def desired_velocity(self, x) -> NDArray[np.float64]:
         """ẋ_d for ``x (n,)`` or ``(N, n)``; one ``x`` may hold AutoDiffXd entries."""
-        if type(x) is np.ndarray and x.ndim == 1 and x.dtype == float:
-            return self._at_one_point(x)  # a controller's query, as fast as it goes
-        if np.ndim(x) == 1 and np.asarray(x).dtype == object:
-            return self._at_one_point_any_scalar(np.asarray(x))
+        n = self.dimension
         if np.ndim(x) == 1:
-            return self._at_one_point(np.asarray(x, dtype=float))
+            return self.desired_velocity_and_damping_scale(x)[:n]
         points = np.ascontiguousarray(np.atleast_2d(np.asarray(x, dtype=float)))
-        if points.shape[1] != self.dimension:
-            raise ValueError(f"x must have {self.dimension} columns, got shape {points.shape}")
-        velocity = field_kernels.kernels().desired_velocity_rows(
-            points, self.samples, self.velocities, self.sigma, self.lim, self.target
-        )
-        return velocity[0] if np.asarray(x).ndim == 1 else velocity
+        if points.shape[1] != n:
+            raise ValueError(f"x must have {n} columns, got shape {points.shape}")
+        return field_kernels.kernels().desired_velocity_rows(
+            points,
+            self.samples,
+            self.velocities,
+            self.damping_scale,
+            self.sigma,
+            self.lim,
+            self.target,
+        )[:, :n]
 
-    def _at_one_point(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The same at one float ``x``, compiled (:mod:`~lfd_drake.learning.field_kernels`)."""
-        return field_kernels.kernels().desired_velocity(
-            x, self.samples, self.velocities, self.sigma, self.lim, self.target
-        )
-
-    def _at_one_point_any_scalar(self, x):
-        """The same in any scalar (AutoDiffXd for a scalar-converted controller)."""
-        return self._blended(x, *weights_any_scalar(x, self.samples, self.sigma))
+    def desired_velocity_and_damping_scale(self, x) -> NDArray:
+        """[ẋ_d(x)..., s_c(x)] (n + 1,) at one ``x (n,)``, whose entries may be AutoDiffXd: the
+        desired velocity and the scale of c_T there, in one pass over the samples."""
+        if type(x) is np.ndarray and x.dtype == float:
+            return field_kernels.kernels().desired_velocity(  # a controller's query, compiled
+                x,
+                self.samples,
+                self.velocities,
+                self.damping_scale,
+                self.sigma,
+                self.lim,
+                self.target,
+            )
+        x = np.asarray(x)
+        if x.dtype == object:
+            return self._blended(x, *weights_any_scalar(x, self.samples, self.sigma))
+        return self.desired_velocity_and_damping_scale(x.astype(float))
 
     def _blended(self, x, weights, total, squared):
-        """Π(dis) · taper · Σ w̃ ẋ^i from the unnormalised weights, in scalar arithmetic."""
+        """[Π(dis) · taper · Σ w̃ ẋ^i, Σ w̃ s^i] from the unnormalised weights, in scalar
+        arithmetic."""
         offset = x - self.target
         to_target = min(scalar.sqrt(offset @ offset) / self.lim, 1.0)
         taper = to_target * to_target * (3.0 - 2.0 * to_target)
@@ -69,4 +102,5 @@ class VelocityField:
         transition_value = 0.5 - 0.5 * scalar.tanh(
             6.0 * (scalar.sqrt(squared) - 0.5 * self.lim) / self.lim
         )
-        return (transition_value * taper / total) * (weights @ self.velocities)
+        velocity = (transition_value * taper / total) * (weights @ self.velocities)
+        return np.append(velocity, (weights @ self.damping_scale) / total)

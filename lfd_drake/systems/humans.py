@@ -322,6 +322,36 @@ class Spring:
     rest_length: float = 0.0
 
 
+def spring_array_force(springs, arm_damping: float, position, velocity):
+    """Σ k_i (‖a_i − x‖ − l_i) (a_i − x)/‖a_i − x‖ − b ẋ (thesis §3.4): ``springs`` as
+    ((a_x, a_y), k, l) tuples; in scalar arithmetic for floats, in numpy for AutoDiffXd."""
+    if np.asarray(position).dtype == object:
+        total = -arm_damping * np.asarray(velocity)
+        for (ax, ay), k, rest in springs:
+            d = np.array([ax, ay]) - np.asarray(position)
+            length = np.sqrt(d[0] * d[0] + d[1] * d[1])
+            if scalar.value(length) > 0.0:
+                total = total + (k * (length - rest) / length) * d
+        return total
+    x, y = float(position[0]), float(position[1])
+    fx = -arm_damping * float(velocity[0])
+    fy = -arm_damping * float(velocity[1])
+    for (ax, ay), k, rest in springs:
+        dx, dy = ax - x, ay - y
+        length = math.hypot(dx, dy)
+        if length > 0.0:
+            pull = k * (length - rest) / length
+            fx, fy = fx + pull * dx, fy + pull * dy
+    return np.array([fx, fy])
+
+
+def _spring_tuples(springs) -> list[tuple[tuple[float, float], float, float]]:
+    return [
+        ((float(s.anchor[0]), float(s.anchor[1])), float(s.stiffness), float(s.rest_length))
+        for s in springs
+    ]
+
+
 @TemplateSystem.define("SpringArrayPatient_", T_list=scalar.SCALARS, scope=sys.modules[__name__])
 def SpringArrayPatient_(T):
     class Impl(LeafSystem_[T]):
@@ -340,12 +370,7 @@ def SpringArrayPatient_(T):
             self.stiffness = np.array([s.stiffness for s in springs], dtype=float)
             self.rest_length = np.array([s.rest_length for s in springs], dtype=float)
             self.arm_damping = arm_damping
-            self._springs = [
-                (tuple(a), float(k), float(r))
-                for a, k, r in zip(
-                    self.anchors.tolist(), self.stiffness, self.rest_length, strict=True
-                )
-            ]
+            self._springs = _spring_tuples(self.springs)
             declare_state_to_force(self, self._calc_force)
 
         def _construct_copy(self, other, converter=None):
@@ -356,29 +381,7 @@ def SpringArrayPatient_(T):
             output.SetFromVector(self.force(None, state[:2], state[2:]))
 
         def force(self, t, position, velocity):
-            if T is not float:
-                return self._force_any_scalar(position, velocity)
-            # Σ k_i (‖a_i − x‖ − l_i) (a_i − x)/‖a_i − x‖ − b ẋ, in scalar arithmetic.
-            x, y = float(position[0]), float(position[1])
-            fx = -self.arm_damping * float(velocity[0])
-            fy = -self.arm_damping * float(velocity[1])
-            for (ax, ay), k, rest in self._springs:
-                dx, dy = ax - x, ay - y
-                length = math.hypot(dx, dy)
-                if length > 0.0:
-                    pull = k * (length - rest) / length
-                    fx, fy = fx + pull * dx, fy + pull * dy
-            return np.array([fx, fy])
-
-        def _force_any_scalar(self, position, velocity):
-            """The same law in T (AutoDiffXd)."""
-            total = -self.arm_damping * np.asarray(velocity)
-            for (ax, ay), k, rest in self._springs:
-                d = np.array([ax, ay]) - np.asarray(position)
-                length = np.sqrt(d[0] * d[0] + d[1] * d[1])
-                if scalar.value(length) > 0.0:
-                    total = total + (k * (length - rest) / length) * d
-            return total
+            return spring_array_force(self._springs, self.arm_damping, position, velocity)
 
         def equilibrium(self) -> NDArray[np.float64]:
             """Where the springs balance (solved from the weighted mean of the anchors)."""
@@ -391,6 +394,52 @@ def SpringArrayPatient_(T):
 
 
 SpringArrayPatient = float_system(SpringArrayPatient_)
+
+
+class _PracticingSpringPatientLaw:
+    """A spring-array patient (§3.4) who practises a position-indexed task across repetitions
+    (docs/adaptation.md): its ``springs`` (their stiffness scaled by the caller to its
+    impairment) and arm damping, and its own voluntary effort towards the movement it was
+    shown, the learned velocity field ``intent`` (ẋ_d(x), 5.18): ``intent_damping`` (ẋ_d(x) − ẋ)
+    and, within the field's Lim of its target x* (where ẋ_d fades), ``hold_stiffness`` h (x* −
+    x) with h = (1 − ‖x − x*‖/Lim)², the sum limited to ``effort_force``; the total limited to
+    ``max_force`` (F_P,max). Scalar-convertible."""
+
+    def __init__(
+        self,
+        springs: tuple[Spring, ...],
+        arm_damping: float = 5.0,
+        intent=None,
+        effort_force: float = 0.0,
+        intent_damping: float = 60.0,
+        hold_stiffness: float = 300.0,
+        max_force: float = 10.0,
+    ) -> None:
+        if not springs:
+            raise ValueError("a spring array needs at least one spring")
+        if not (math.isfinite(max_force) and max_force > 0.0):
+            raise ValueError(f"max_force must be a finite force > 0 N, got {max_force}")
+        if effort_force > 0.0 and intent is None:
+            raise ValueError("a patient with effort needs the movement it intends (ẋ_d(x))")
+        self._springs, self.arm_damping = _spring_tuples(springs), arm_damping
+        self.intent, self.effort_force, self.intent_damping = intent, effort_force, intent_damping
+        self.hold_stiffness, self.max_force = hold_stiffness, max_force
+
+    def force(self, t, position, velocity):
+        total = spring_array_force(self._springs, self.arm_damping, position, velocity)
+        if self.effort_force > 0.0:
+            x = np.asarray(position)
+            effort = self.intent_damping * (self.intent.desired_velocity(x) - np.asarray(velocity))
+            to_target = self.intent.target - x
+            near = 1.0 - scalar.sqrt(to_target @ to_target) / self.intent.lim
+            if scalar.value(near) > 0.0:
+                effort = effort + (self.hold_stiffness * near * near) * to_target
+            total = total + _saturate(effort, self.effort_force)
+        return _saturate(total, self.max_force)
+
+
+PracticingSpringPatient_ = _human("PracticingSpringPatient", _PracticingSpringPatientLaw)
+PracticingSpringPatient = float_system(PracticingSpringPatient_)
 
 
 def recorded_patient(times, forces) -> TrajectorySource:

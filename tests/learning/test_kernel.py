@@ -76,7 +76,7 @@ def test_far_from_every_sample_the_nearest_still_has_weight_one():
     weights, _ = normalised_weights(far[None], samples, 0.02)
     np.testing.assert_array_equal(weights, [[0.0, 1.0]])
     out = field_kernels.kernels().desired_velocity(
-        far, samples, velocities, 0.02, 0.03, velocity.target
+        far, samples, velocities, velocity.damping_scale, 0.02, 0.03, velocity.target
     )
     assert np.all(np.isfinite(out)) and out[0] == 0.0 and out[1] == pytest.approx(0.0, abs=1e-300)
 

@@ -142,3 +142,44 @@ def test_the_worst_case_force_is_computed_once_per_frame_reading_not_per_time():
     patient.set_force(context, [3.0, 4.0])
     assert patient.force_port.cache_entry().is_out_of_date(context)
     assert patient.force_port.Eval(context).tolist() == [3.0, 4.0]
+
+
+def test_a_practising_spring_patient_adds_its_own_effort_along_the_learned_movement(reach):
+    from lfd_drake.learning.arc_length import resample_by_arc_length
+    from lfd_drake.learning.velocity_field import VelocityField
+    from lfd_drake.scalar import value
+    from lfd_drake.systems.humans import PracticingSpringPatient, Spring, SpringArrayPatient
+
+    springs = (Spring((-0.2, 0.0), 8.0), Spring((0.0, -0.1), 4.0, 0.02))
+    intent = VelocityField.from_demonstrations([resample_by_arc_length(reach(), 80)], 0.02, 0.03)
+    alone = SpringArrayPatient(springs, 2.0)
+    patient = PracticingSpringPatient(springs, 2.0)
+    x, v = intent.samples[30], np.array([0.01, 0.0])
+    state = [*x, *v]
+    # Without effort it is the spring array, to the last bit.
+    np.testing.assert_array_equal(force_of(patient, state), force_of(alone, state))
+    context = patient.CreateDefaultContext()
+    patient.end_effector_state_port.FixValue(context, state)
+    patient.set_human(context, springs, 2.0, intent, 1.5, 60.0, 300.0, 10.0)
+    effort = patient.force_port.Eval(context) - force_of(alone, state)
+    wanted = 60.0 * (intent.desired_velocity(x) - v)
+    np.testing.assert_allclose(effort, wanted * min(1.0, 1.5 / np.linalg.norm(wanted)))
+    assert np.linalg.norm(effort) <= 1.5 + 1e-12  # its effort's limit
+    # Near the target, where ẋ_d fades, it holds on towards it; the total within F_P,max.
+    near = intent.target + np.array([0.005, -0.003])
+    patient.end_effector_state_port.FixValue(context, [*near, 0.0, 0.0])
+    hold = patient.force_port.Eval(context) - force_of(alone, [*near, 0.0, 0.0])
+    assert hold @ (intent.target - near) > 0.0
+    patient.set_human(context, springs, 2.0, intent, 50.0, 60.0, 300.0, 3.0)
+    patient.end_effector_state_port.FixValue(context, [0.3, 0.3, 0.5, 0.5])
+    assert np.linalg.norm(patient.force_port.Eval(context)) == pytest.approx(3.0)
+    # AutoDiffXd agrees with float (a loop through it is linearised by `check`).
+    float_patient = PracticingSpringPatient(springs, 2.0, intent, 1.5, 60.0, 300.0, 10.0)
+    ad = float_patient.ToAutoDiffXd()
+    ad_context = ad.CreateDefaultContext()
+    ad.end_effector_state_port.FixValue(ad_context, state)
+    np.testing.assert_allclose(
+        [value(f) for f in ad.force_port.Eval(ad_context)], force_of(float_patient, state)
+    )
+    with pytest.raises(ValueError, match="needs the movement it intends"):
+        PracticingSpringPatient(springs, 2.0, None, 1.0)

@@ -10,6 +10,7 @@ import numpy as np
 from lfd_drake.learning import rotation, tnvic_schedule
 from lfd_drake.learning.adaptation import ScaleSchedule
 from lfd_drake.reporting.plotting import figure, save
+from lfd_drake.reporting.sessions import repetitions_figure
 from lfd_drake.systems.controllers.gmr_trajectory_source import held_tangent_angles
 
 
@@ -17,21 +18,7 @@ def write_figures(result, config, out_dir: Path) -> list[str]:
     """Write adaptation_repetitions.png and adaptation_stiffness.png; return their names."""
     rows = result.summary["trials"]
     sessions = [s.name for s in config.sessions]
-    fig, axes = figure(3)
-    (a, b, c) = axes[0]
-    for name in sessions:
-        mine = [row for row in rows if row["session"] == name]
-        r = [row["repetition"] for row in mine]
-        a.plot(r, [row["assistance_impulse_Ns"] for row in mine], marker=".", label=name)
-        b.plot(r, [1000 * row["rms_normal_error_m"] for row in mine], marker=".", label=name)
-        c.plot(r, [row["effort"] for row in mine], ls="-", label=f"{name}: effort")
-        c.plot(r, [row["impairment"] for row in mine], ls=":", label=f"{name}: impairment")
-    a.set(title="(a) assistance ∫|F_c| dt", xlabel="repetition", ylabel="N s")
-    b.set(title="(b) RMS normal error", xlabel="repetition", ylabel="mm")
-    c.set(title="(c) the patient", xlabel="repetition", ylabel="factor")
-    for ax in (a, b, c):
-        ax.legend(fontsize=6)
-    names = [save(fig, out_dir / "adaptation_repetitions.png")]
+    names = [repetitions_figure(rows, sessions, out_dir)]
 
     model = result.model
     times = np.linspace(*model.time_range, 500)

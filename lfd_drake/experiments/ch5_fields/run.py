@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -143,10 +144,11 @@ class Ch5Config:
     friction: FrictionParameters | None = None  # the robot's joint friction (assumed values)
     compare_without_friction: tuple[str, ...] = ()  # these trials again, friction off
     robot: RobotDescription | None = None  # the Quanser robot when absent
+    NAMES: ClassVar[tuple[str, ...]] = EXPERIMENTS  # the experiments this configuration runs
 
     def __post_init__(self) -> None:
-        if self.experiment not in EXPERIMENTS:
-            raise ValueError(f"experiment must be one of {EXPERIMENTS}, got {self.experiment!r}")
+        if self.experiment not in self.NAMES:
+            raise ValueError(f"experiment must be one of {self.NAMES}, got {self.experiment!r}")
         if not self.trials:
             raise ValueError("trials: give at least one trial")
         names = [t.name for t in self.trials]
@@ -183,13 +185,24 @@ def _patient(config: Ch5Config, builder, rig, rng):
     return patient_ports(config, builder, rig, draw_tremor(config, rng))[0]
 
 
-def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> TrialLog:
-    """The therapist drags the passive robot, with the patient on it, from A to B once
-    (``probe(diagram, simulator)`` first, when given: see ``lfd_drake.analysis.check``)."""
-    sim, t = config.simulation, config.therapist
+def demonstrated_movement(config: Ch5Config) -> SampledReference:
+    """The path from A to B walked at the therapist's cruise speed."""
     path = SmoothPath.through(config.path_waypoints)
-    times, s = walk(path.length, lambda _: t.cruise_speed, sim.time_step)
-    reference = SampledReference(times, path.at(s, np.zeros_like(s)))
+    times, s = walk(
+        path.length, lambda _: config.therapist.cruise_speed, config.simulation.time_step
+    )
+    return SampledReference(times, path.at(s, np.zeros_like(s)))
+
+
+def demonstrate(
+    config: Ch5Config, rng: np.random.Generator, probe=None, reference=None
+) -> TrialLog:
+    """The therapist drags the passive robot, with the patient on it, from A to B once along
+    ``reference`` (:func:`demonstrated_movement` when not given; ``probe(diagram,
+    simulator)`` first, when given: see ``lfd_drake.analysis.check``)."""
+    sim, t = config.simulation, config.therapist
+    reference = demonstrated_movement(config) if reference is None else reference
+    times = reference.times
     builder = DiagramBuilder()
     rig = QuanserRig.add_to(
         builder,
@@ -227,12 +240,11 @@ def demonstrate(config: Ch5Config, rng: np.random.Generator, probe=None) -> Tria
     )
 
 
-def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0) -> FieldModel:
-    """The potential field (5.14–5.17) and velocity field (5.18) of one demonstration."""
+def learn_fields(demo, config: Ch5Config, stiffness_scale: float = 1.0) -> FieldModel:
+    """The potential field (5.14–5.17) and velocity field (5.18) of one demonstration (a
+    :class:`TrialLog`) or of several (a list of them)."""
     f = config.learning
-    demonstration = Demonstration.checked(
-        demo.position, demo.velocity, demo.series["therapist_force"]
-    )
+    demos = demo if isinstance(demo, list) else [demo]
     parameters = PotentialFieldParameters(
         min_stiffness=stiffness_scale * f.min_stiffness,
         max_stiffness=stiffness_scale * f.max_stiffness,
@@ -240,10 +252,16 @@ def learn_fields(demo: TrialLog, config: Ch5Config, stiffness_scale: float = 1.0
         samples=f.samples,
     )
     return learn_field_model(
-        [TimedDemonstration(demo.times, demonstration)],
+        [
+            TimedDemonstration(
+                d.times,
+                Demonstration.checked(d.position, d.velocity, d.series["therapist_force"]),
+            )
+            for d in demos
+        ],
         parameters,
         f.lim,
-        ["simulated demonstration"],
+        ["simulated demonstration"] * len(demos),
     )
 
 
@@ -291,25 +309,31 @@ def simulate_assistance(
     patient_forces: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None,
     potential=None,
     probe=None,
+    velocity=None,
+    practising: dict | None = None,
 ) -> TrialLog:
     """One assisted trial: F_c = F_pot + F_vel on the robot, the patient and environment on it
     (the patient's force replaced by a recorded profile when ``patient_forces`` is given);
-    ``potential`` is the field's bounded form when already computed; ``probe(diagram,
-    simulator)`` runs first when given (see ``lfd_drake.analysis.check``). The Diagram is built once
-    per trial kind and kept (:mod:`~lfd_drake.experiments.ch5_fields.trial_diagram`); with a
-    ``visualizer`` or recorded ``patient_forces`` it is built for this trial alone."""
+    ``potential`` is the field's bounded form when already computed (or a scaled one) and
+    ``velocity`` a velocity field instead of the learned one (a scaled c_T); ``practising``
+    the arguments of a practising patient (a repetition of ``ch5_adaptation``) instead of the
+    file's spring array; ``probe(diagram, simulator)`` runs first when given (see
+    ``lfd_drake.analysis.check``). The Diagram is built once per trial kind and kept
+    (:mod:`~lfd_drake.experiments.ch5_fields.trial_diagram`); with a ``visualizer`` or
+    recorded ``patient_forces`` it is built for this trial alone."""
     sim = config.simulation
     tank = trial_tank(tank or config.tank, trial)
     if potential is None:
         potential = bounded_field(fields.potential, config.safety)
+    kind = practising is not None
     if visualizer is None and patient_forces is None:
-        built = assistance_diagram(config, trial, fields, potential, tank)
+        built = assistance_diagram(config, trial, fields, potential, tank, kind)
     else:
         built = AssistanceDiagram.build(
-            config, trial, fields, potential, tank, visualizer, patient_forces
+            config, trial, fields, potential, tank, visualizer, patient_forces, kind
         )
     assistance, wire = built.assistance, built.wire
-    simulator = built.simulator(config, trial, fields, potential, tank, rng)
+    simulator = built.simulator(config, trial, fields, potential, tank, rng, velocity, practising)
     context = simulator.get_context()
     tuning = None
     if visualizer is not None:

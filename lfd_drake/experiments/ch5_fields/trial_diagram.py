@@ -22,20 +22,31 @@ from lfd_drake.station.field_assistance import FieldAssistance, add_field_assist
 from lfd_drake.station.quanser_rig import QuanserRig
 from lfd_drake.systems.environment.walls import EnvironmentDamping, ViscousEnvironment
 from lfd_drake.systems.environment.wire_loop import WireLoopMonitor
-from lfd_drake.systems.humans import SpringArrayPatient, Tremor, TremorForce, recorded_patient
+from lfd_drake.systems.humans import (
+    PracticingSpringPatient,
+    SpringArrayPatient,
+    Tremor,
+    TremorForce,
+    recorded_patient,
+)
 from lfd_drake.systems.safety.limits import ForceLimit
 
 KEPT = KeptDiagrams()  # per process
 
 
 def patient_ports(
-    config, builder, rig, drawn: Tremor | None = None
+    config, builder, rig, drawn: Tremor | None = None, practising: bool = False
 ) -> tuple[list, TremorForce | None]:
-    """The spring array and, with an amplitude, the tremor (by default the ``drawn`` one, the
-    configured one at phase 0 without it; a Context parameter each trial sets); returns their
-    force ports and the tremor system."""
+    """The spring array (``practising``: a patient with its own effort across repetitions, a
+    Context parameter each repetition sets) and, with an amplitude, the tremor (by default the
+    ``drawn`` one, the configured one at phase 0 without it; a Context parameter each trial
+    sets); returns their force ports and the tremor system."""
     p = config.patient
-    springs = builder.AddNamedSystem("patient", SpringArrayPatient(p.springs, p.arm_damping))
+    if practising:
+        patient = PracticingSpringPatient(p.springs, p.arm_damping)
+    else:
+        patient = SpringArrayPatient(p.springs, p.arm_damping)
+    springs = builder.AddNamedSystem("patient", patient)
     builder.Connect(rig.state_port, springs.end_effector_state_port)
     ports, tremor_system = [springs.force_port], None
     if p.tremor.amplitude > 0.0:
@@ -98,10 +109,22 @@ class AssistanceDiagram:
     tremor: TremorForce | None
     wire: WireLoopMonitor | None
     loggers: dict
+    patient: object | None = None  # the practising patient, whose law each repetition sets
 
     @classmethod
-    def build(cls, config, trial, fields, potential, tank, visualizer=None, patient_forces=None):
-        """Build the Diagram (its defaults from this trial; every trial sets its own)."""
+    def build(
+        cls,
+        config,
+        trial,
+        fields,
+        potential,
+        tank,
+        visualizer=None,
+        patient_forces=None,
+        practising=False,
+    ):
+        """Build the Diagram (its defaults from this trial; every trial sets its own); with
+        ``practising``, the patient is a :class:`PracticingSpringPatient`."""
         sim = config.simulation
         builder = DiagramBuilder()
         rig = QuanserRig.add_to(
@@ -114,9 +137,11 @@ class AssistanceDiagram:
             visualizer=visualizer,
             speed_limit=config.safety.speed_limit,
         )
-        tremor_system = None
+        tremor_system, patient = None, None
         if patient_forces is None:
-            ports, tremor_system = patient_ports(config, builder, rig)
+            ports, tremor_system = patient_ports(config, builder, rig, practising=practising)
+            if practising:
+                patient = ports[0].get_system()
         else:
             recorded = builder.AddNamedSystem("recorded_patient", recorded_patient(*patient_forces))
             ports = [recorded.get_output_port()]
@@ -163,12 +188,24 @@ class AssistanceDiagram:
                 WireLoopMonitor(fields.resampled.positions, config.wire_loop_radius, sim.time_step),
             )
             builder.Connect(rig.state_port, wire.end_effector_state_port)
-        return cls(builder.Build(), rig, assistance, environment, tremor_system, wire, loggers)
+        diagram = builder.Build()
+        return cls(diagram, rig, assistance, environment, tremor_system, wire, loggers, patient)
 
-    def simulator(self, config, trial, fields, potential, tank, rng: np.random.Generator):
+    def simulator(
+        self,
+        config,
+        trial,
+        fields,
+        potential,
+        tank,
+        rng: np.random.Generator,
+        velocity=None,
+        patient: dict | None = None,
+    ):
         """A Simulator on a fresh Context of this Diagram, at rest at the trial's start, with
-        the trial's fields, wire, tank, environment damping and tremor (its phase from
-        ``rng``) written into the Context."""
+        the trial's fields (the velocity field ``velocity`` instead of the learned one when
+        given), wire, tank, environment damping, tremor (its phase from ``rng``) and the
+        practising patient's arguments ``patient`` written into the Context."""
         simulator = self.rig.simulator(
             self.diagram, trial.start, config.simulation.simulator_config
         )
@@ -179,7 +216,7 @@ class AssistanceDiagram:
 
         a = self.assistance
         a.potential.set_field(own(a.potential), potential)
-        a.velocity.set_field(own(a.velocity), fields.velocity)
+        a.velocity.set_field(own(a.velocity), velocity or fields.velocity)
         a.velocity.set_parameters(own(a.velocity), tank)
         a.velocity.set_initial_level(own(a.velocity), tank.initial_level)
         self.environment.set_parameters(own(self.environment), environment_damping(config, trial))
@@ -188,10 +225,14 @@ class AssistanceDiagram:
             self.tremor.set_parameters(own(self.tremor), drawn)
         if self.wire is not None:
             self.wire.set_wire(own(self.wire), fields.resampled.positions)
+        if (patient is None) != (self.patient is None):
+            raise ValueError("a practising patient's arguments go with a practising Diagram")
+        if patient is not None:
+            self.patient.set_human(own(self.patient), **patient)
         return simulator
 
 
-def kind_of(config, trial) -> str:
+def kind_of(config, trial, practising: bool = False) -> str:
     """What shapes an assisted trial's Diagram (everything else is in its Context)."""
     return kind_key(
         config,
@@ -203,12 +244,17 @@ def kind_of(config, trial) -> str:
         config.safety,
         config.faults,
         trial.section_2_environment_damping is not None,
+        practising,
     )
 
 
-def assistance_diagram(config, trial, fields, potential, tank) -> AssistanceDiagram:
+def assistance_diagram(
+    config, trial, fields, potential, tank, practising: bool = False
+) -> AssistanceDiagram:
     """The assisted-trial Diagram of this trial's kind, built on first use and kept."""
     return KEPT.get(
-        kind_of(config, trial),
-        lambda: AssistanceDiagram.build(config, trial, fields, potential, tank),
+        kind_of(config, trial, practising),
+        lambda: AssistanceDiagram.build(
+            config, trial, fields, potential, tank, practising=practising
+        ),
     )

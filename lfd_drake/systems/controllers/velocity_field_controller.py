@@ -1,7 +1,9 @@
 """Velocity-field controller with a variable dissipative field and an energy tank
 (thesis 5.20–5.27; docs §6.3–6.4).
 
-``F_vel = −D(x) ẋ + γ c_T ẋ_d(x)``, ``D = Q C Qᵀ`` with Q's first column ẋ_d/‖ẋ_d‖ (5.20–5.23).
+``F_vel = −D(x) ẋ + γ c_T ẋ_d(x)``, ``D = Q C Qᵀ`` with Q's first column ẋ_d/‖ẋ_d‖ (5.20–5.23);
+c_T is scaled by the velocity field's s_c(x) ∈ [0, 1] where an adaptation law has relaxed it
+(1 as learned; docs/adaptation.md).
 The tank S is continuous state: ``Ṡ = α ẋᵀDẋ − β c_T Z``, ``Z = ẋᵀẋ_d`` (5.24–5.26).
 docs §6.4 fixes the sign error of (5.27): γ = β when Z ≥ 0 and γ = 1 ≥ β when Z < 0, so
 that (γ − β) c_T Z ≤ 0 always. ``gamma_law="thesis"`` reproduces the printed law (γ = β for
@@ -212,11 +214,13 @@ def VelocityFieldController_(T):
             """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
             # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
             n = self._n
-            desired = field.desired_velocity(state[:n])
-            velocity, wanted = state[n:].tolist(), desired.tolist()
+            *wanted, damping_scale = field.desired_velocity_and_damping_scale(state[:n]).tolist()
+            velocity, desired = state[n:].tolist(), np.array(wanted)
             speed = scalar.sqrt(sum(d * d for d in wanted))
-            # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0.
-            extra = _step(speed, 0.0, p.speed_band) * (p.tangential_damping - p.normal_damping)
+            # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0;
+            # c_T scaled by the field's s_c(x) (1 unless adapted: docs/adaptation.md).
+            tangential = p.tangential_damping * damping_scale
+            extra = _step(speed, 0.0, p.speed_band) * (tangential - p.normal_damping)
             tangent = [d / speed for d in wanted] if speed > 0.0 else [0.0] * n
             along = sum(map(operator.mul, tangent, velocity))
             damped = [

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 
 from lfd_drake.experiments import load_experiment
-from lfd_drake.experiments.ch4_adaptation.run import session_criteria, session_summary
+from lfd_drake.experiments.therapy_sessions import session_criteria, session_summary
 
 FILE = Path(__file__).resolve().parents[3] / "diagrams" / "ch4_adaptation.yaml"
 

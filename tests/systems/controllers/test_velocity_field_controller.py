@@ -95,6 +95,21 @@ def test_force_is_the_dissipative_field_plus_the_tank_limited_push(controller):
     assert stored - spent == pytest.approx(system.tank_rate(context))
 
 
+def test_a_scaled_c_t_scales_the_tangential_damping_and_the_push(controller):
+    """c_T s_c(x) where the velocity field carries a damping scale (docs/adaptation.md)."""
+    field, system = controller
+    x, velocity = field.samples[40], np.array([0.03, -0.02])
+    scaled = field.with_damping_scale(np.full(len(field.samples), 0.25))
+    context = fixed_context(system, np.concatenate([x, velocity]))
+    system.set_field(context, scaled)
+    desired = field.desired_velocity(x)
+    q = tangent_normal_bases(desired[None])[0]
+    damping = q @ np.diag([0.25 * 30.0, 10.0]) @ q.T  # c_T scaled, c_N as it is
+    _, _, gamma = tank_gains(10.0, velocity @ desired, system.parameters)
+    expected = -damping @ velocity + gamma * 0.25 * 30.0 * desired
+    np.testing.assert_allclose(system.force_port.Eval(context), expected, atol=1e-12)
+
+
 def test_the_limit_is_shared_with_the_potential_force(controller):
     field, system = controller
     x = field.samples[40]
