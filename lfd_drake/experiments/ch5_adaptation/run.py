@@ -146,7 +146,8 @@ def repetition_errors(log: TrialLog, model, law: AdaptationLaw, goal_radius: flo
     demonstration's), the RMS distance to the path and the RMS velocity error |ẋ − ẋ_d(x)|
     where |ẋ_d| is above :data:`MOVING_SHARE` of its largest (not the start from rest nor the
     taper at the target, where no patient follows ẋ_d), until the robot first reaches the
-    goal."""
+    goal. A reach that never gets there stopped short in the segment where it ended: that
+    segment's first error is at least the distance still to the goal."""
     path = model.resampled.positions
     reached = np.linalg.norm(log.position - model.potential.target, axis=1) <= goal_radius
     end = int(np.argmax(reached)) + 1 if reached.any() else len(log.position)
@@ -158,6 +159,10 @@ def repetition_errors(log: TrialLog, model, law: AdaptationLaw, goal_radius: flo
     normal = segment_means(
         distance_to_polyline(position, path)[:, None], segment, law.segments, rms=True
     )
+    if not reached.any():  # it stopped short: the distance still to go is an error there too
+        stalled = segment[-1]
+        left = float(np.linalg.norm(position[-1] - model.potential.target))
+        normal[stalled, 0] = max(normal[stalled, 0], left)
     wanted = np.linalg.norm(desired, axis=1)
     moving = wanted > MOVING_SHARE * wanted.max(initial=0.0)
     speed = segment_means(

@@ -113,3 +113,34 @@ def test_the_report_page_shows_each_session_first_and_last_five(session):
     assert "<h2>Sessions</h2>" in page
     first, last = s["first_five_assistance_impulse_Ns"], s["last_five_assistance_impulse_Ns"]
     assert f"{first:.1f} → {last:.1f}" in page
+
+
+def test_a_reach_that_stops_short_is_an_error_where_it_stopped(session):
+    config, result, _, _ = session
+    log, model = result.logs["learner_01"], result.model
+    path = model.resampled.positions
+    progress = np.argmin(np.linalg.norm(log.position[:, None, :] - path[None], axis=2), axis=1)
+    stop = int(np.argmax(progress >= int(0.7 * len(path))))  # 70 % along, then it stays
+    frozen = {
+        key: np.vstack([v[:stop], np.repeat(v[stop - 1 : stop], 2000, 0)])
+        for key, v in {"position": log.position, "velocity": log.velocity}.items()
+    }
+    desired = np.vstack(
+        [log.series["desired_velocity"][:stop]]
+        + [log.series["desired_velocity"][stop - 1 : stop]] * 1
+        + [np.zeros((1999, 2))]
+    )
+    short = replace(
+        log,
+        times=np.arange(len(frozen["position"])) * 1e-3,
+        position=frozen["position"],
+        velocity=frozen["velocity"],
+        series={**log.series, "desired_velocity": desired},
+    )
+    errors = adaptation.repetition_errors(short, model, LAW, config.goal_radius)
+    whole = adaptation.repetition_errors(log, model, LAW, config.goal_radius)
+    left = np.linalg.norm(short.position[-1] - model.potential.target)
+    stalled = int(0.7 * LAW.segments)  # 70 % along the path: the segment it stopped in
+    assert errors[stalled, 0] == pytest.approx(left) and left > 0.05
+    assert np.all(np.isnan(errors[stalled + 1 :, 0]))  # never reached: what was learned
+    np.testing.assert_allclose(errors[:stalled, 0], whole[:stalled, 0], rtol=0.2)
