@@ -75,8 +75,8 @@ criteria:
 repetitions: 20          # per session
 
 # The patient's own effort at full strength: towards the movement it was shown, the learned
-# velocity field: damping x (xd(x) - xdot) and, within Lim of the target where xd fades,
-# hold_stiffness towards it; limited to max_force.
+# velocity field: damping x (xd(x) - xdot) and, near the target where xd fades,
+# hold_stiffness towards it (fully within Lim/2, fading out by Lim); limited to max_force.
 voluntary: {damping: 60.0, hold_stiffness: 300.0, max_force: 4.0}
 
 law:                     # s+ = clip(f s + g max(e/delta - 1, 0), floor, 1), delta = 2 sigma

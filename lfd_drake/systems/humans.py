@@ -401,9 +401,10 @@ class _PracticingSpringPatientLaw:
     (docs/adaptation.md): its ``springs`` (their stiffness scaled by the caller to its
     impairment) and arm damping, and its own voluntary effort towards the movement it was
     shown, the learned velocity field ``intent`` (ẋ_d(x), 5.18): ``intent_damping`` (ẋ_d(x) − ẋ)
-    and, within the field's Lim of its target x* (where ẋ_d fades), ``hold_stiffness`` h (x* −
-    x) with h = (1 − ‖x − x*‖/Lim)², the sum limited to ``effort_force``; the total limited to
-    ``max_force`` (F_P,max). Scalar-convertible."""
+    and, near the field's target x* (where ẋ_d fades), ``hold_stiffness`` w (x* − x), w = 1
+    within Lim/2 of x* and falling smoothly to 0 at Lim (so the hold's force rises with the
+    distance wherever the patient can rest short of x*), the sum limited to ``effort_force``;
+    the total limited to ``max_force`` (F_P,max). Scalar-convertible."""
 
     def __init__(
         self,
@@ -431,9 +432,11 @@ class _PracticingSpringPatientLaw:
             x = np.asarray(position)
             effort = self.intent_damping * (self.intent.desired_velocity(x) - np.asarray(velocity))
             to_target = self.intent.target - x
-            near = 1.0 - scalar.sqrt(to_target @ to_target) / self.intent.lim
-            if scalar.value(near) > 0.0:
-                effort = effort + (self.hold_stiffness * near * near) * to_target
+            fade = 2.0 * scalar.sqrt(to_target @ to_target) / self.intent.lim - 1.0  # 0 at Lim/2
+            if scalar.value(fade) < 1.0:
+                u = fade if scalar.value(fade) > 0.0 else 0.0
+                weight = 1.0 - u * u * (3.0 - 2.0 * u)
+                effort = effort + (self.hold_stiffness * weight) * to_target
             total = total + _saturate(effort, self.effort_force)
         return _saturate(total, self.max_force)
 

@@ -170,6 +170,18 @@ def test_a_practising_spring_patient_adds_its_own_effort_along_the_learned_movem
     patient.end_effector_state_port.FixValue(context, [*near, 0.0, 0.0])
     hold = patient.force_port.Eval(context) - force_of(alone, [*near, 0.0, 0.0])
     assert hold @ (intent.target - near) > 0.0
+    # The hold's pull grows with the distance out to Lim/2, so that wherever the patient can
+    # rest short of the target its own effort is a spring, not a falling force.
+    pulls = []
+    patient.set_human(context, springs, 2.0, intent, 50.0, 60.0, 300.0, 100.0)  # no limit
+    direction = intent.target - intent.samples[-10]
+    direction = direction / np.linalg.norm(direction)
+    for r in (0.002, 0.006, 0.010, 0.014):
+        at = intent.target - r * direction
+        patient.end_effector_state_port.FixValue(context, [*at, 0.0, 0.0])
+        pull = patient.force_port.Eval(context) - force_of(alone, [*at, 0.0, 0.0])
+        pulls.append(pull @ direction - 60.0 * intent.desired_velocity(at) @ direction)
+    assert np.all(np.diff(pulls) > 0.0), pulls
     patient.set_human(context, springs, 2.0, intent, 50.0, 60.0, 300.0, 3.0)
     patient.end_effector_state_port.FixValue(context, [0.3, 0.3, 0.5, 0.5])
     assert np.linalg.norm(patient.force_port.Eval(context)) == pytest.approx(3.0)

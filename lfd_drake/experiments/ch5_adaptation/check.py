@@ -1,8 +1,9 @@
 """``lfd-drake check`` for the adapted chapter 5 fields: the repetition's closed loop (fields,
 tank, the practising patient at full effort) linearised along a reach at the two extremes of
-the scale, the learned fields (1) and the least floor of the file's laws everywhere
-(docs/adaptation.md); and the fields' storage with the tank from seeded starts at both and
-with the scale alternating between them from segment to segment."""
+the scale, the learned fields (1) and the least floor of the file's laws everywhere (at the
+floor with the patient at full impairment and at 0.3; docs/adaptation.md); and the fields'
+storage with the tank from seeded starts at both and with the scale alternating between
+them from segment to segment."""
 
 from __future__ import annotations
 
@@ -29,36 +30,48 @@ def stability_loops(config, model, storages) -> list[LoopModes]:
     laws = [config.law, *(s.law for s in config.sessions if s.law)]
     floor = min(law.floor for law in laws)
     segments = config.law.segments
-    patient = adaptation.practising_patient(config, model, 1.0, 1.0)
-    for label, scale in (("learned", 1.0), ("floor", floor)):
+    # (label, scale, the patient's impairment, the points judged). At the floor the patient at
+    # full impairment stops short of the goal and rests on the friction's smoothing with the
+    # field's 5 % bowls alone (a slow creep, docs/adaptation.md); its reach is judged along
+    # the way, its rest shown. The rest is judged for a patient the floor is for (m = 0.3).
+    loops = (
+        ("learned", 1.0, 1.0, (REST,)),
+        ("floor", floor, 1.0, POINTS),
+        ("floor", floor, 0.3, (REST,)),
+    )
+    for label, scale, impairment, judged in loops:
         scales = np.full((segments, 2), scale)
         potential, velocity = scaled_fields(model, scales)
         bounded = bounded_field(potential, config.safety)
-        storages += lyapunov.field_runs(
-            bounded,
-            velocity,
-            config.tank,
-            lyapunov_rng(config),
-            f"fields and tank at the {label} scale ({scale:g})",
-            robot=config.robot,
-            friction=config.friction,
-        )
+        if impairment == 1.0:
+            storages += lyapunov.field_runs(
+                bounded,
+                velocity,
+                config.tank,
+                lyapunov_rng(config),
+                f"fields and tank at the {label} scale ({scale:g})",
+                robot=config.robot,
+                friction=config.friction,
+            )
+        patient = adaptation.practising_patient(config, model, impairment, 1.0)
         linearise_trial(
             found,
-            f"repetition at the {label} scale ({scale:g}; fields, tank, practising patient)",
+            f"repetition at the {label} scale ({scale:g}; fields, tank, practising patient at "
+            f"impairment {impairment:g})",
             sim.trial_duration,
             sim,
             {
                 "tank": asdict(config.tank),
                 "field": asdict(config.learning),
                 "field_scale": scale,
+                "impairment": impairment,
                 "time_step_s": sim.time_step,
             },
-            lambda probe, scales=scales: adaptation.repetition(
+            lambda probe, scales=scales, patient=patient: adaptation.repetition(
                 config, model, scales, patient, np.random.default_rng(config.seed), probe=probe
             ),
             points=(*POINTS, REST),
-            judged=(REST,),
+            judged=judged,
         )
     # The fastest change of scale a law can make: its floor and 1, segment by segment.
     alternating = np.where(np.arange(segments) % 2 == 0, 1.0, floor)
