@@ -70,6 +70,14 @@ class AdaptationCriteriaConfig:
                 raise ValueError(f"{name} must be in [{low:g}, {high:g}], got {value}")
 
 
+def check_sessions(config) -> None:
+    """An adaptation configuration's ``repetitions`` (1 … 500) and ``sessions`` (≥ 1)."""
+    if not 1 <= config.repetitions <= 500:
+        raise ValueError(f"repetitions must be in [1, 500], got {config.repetitions}")
+    if not config.sessions:
+        raise ValueError("sessions: give at least one session")
+
+
 def assistance_metrics(log, time_step: float) -> dict:
     """The robot's help in a repetition: the positive work of its commanded force F_c on the
     hand (J), its impulse ∫|F_c| dt (N s) and its peak (N)."""
@@ -98,19 +106,20 @@ Repeat = Callable[..., tuple]
 
 
 def run_session(
+    config,
     session: SessionConfig,
-    law: AdaptationLaw,
-    repetitions: int,
     seeds,
     deadband: np.ndarray,
     repeat: Repeat,
     names: SessionAxes,
-    time_step: float,
     say=lambda message: None,
 ) -> tuple[list[dict], dict]:
-    """One session's repetitions: their rows and the logs of the first and last. Between
-    repetitions the law updates the scale from each segment's error against ``deadband``
-    (unless the session does not adapt) and the patient's state from the repetition."""
+    """One session's ``config.repetitions``: their rows and the logs of the first and last.
+    Between repetitions the session's law (the file's when it has none) updates the scale
+    from each segment's error against ``deadband`` (unless the session does not adapt) and
+    the patient's state from the repetition."""
+    law, repetitions = session.law or config.law, config.repetitions
+    time_step = config.simulation.time_step
     progress, state = session.patient, session.patient.initial()
     scale = law.initial()
     rows, logs, first_assistance = [], {}, None

@@ -60,10 +60,7 @@ class Ch4AdaptationConfig(Ch4Config):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not 1 <= self.repetitions <= 500:
-            raise ValueError(f"repetitions must be in [1, 500], got {self.repetitions}")
-        if not self.sessions:
-            raise ValueError("sessions: give at least one session")
+        therapy_sessions.check_sessions(self)
 
 
 Config = Ch4AdaptationConfig
@@ -133,17 +130,7 @@ def run_session(
         own = trial_summary(log, model.gmr, model.time_range, config.game.goal)
         return log, own, repetition_errors(log, model, law)
 
-    return therapy_sessions.run_session(
-        session,
-        law,
-        config.repetitions,
-        seeds,
-        deadband,
-        repeat,
-        NAMES,
-        config.simulation.time_step,
-        say,
-    )
+    return therapy_sessions.run_session(config, session, seeds, deadband, repeat, NAMES, say)
 
 
 def learned_model(config, children, say=lambda message: None):

@@ -30,13 +30,26 @@ def stability_loops(config, model, storages) -> list[LoopModes]:
     laws = [config.law, *(s.law for s in config.sessions if s.law)]
     floor = min(law.floor for law in laws)
     segments = config.law.segments
-    # (label, scale, the patient's impairment, the points judged). At the floor the patient at
-    # full impairment stops short of the goal and rests on the friction's smoothing with the
-    # field's 5 % bowls alone (a slow creep, docs/adaptation.md); its reach is judged along
-    # the way, its rest shown. The rest is judged for a patient the floor is for (m = 0.3).
+
+    def storage(potential, velocity, label):
+        return lyapunov.field_runs(
+            potential,
+            velocity,
+            config.tank,
+            lyapunov_rng(config),
+            f"fields and tank {label}",
+            robot=config.robot,
+            friction=config.friction,
+        )
+
+    # (label, scale, the patient's impairment, the points judged as an equilibrium). At the
+    # floor the patient at full impairment stops short of the goal, where the field's 5 %
+    # bowls and the friction's smoothing leave a creep of τ ≈ 45 s (docs/adaptation.md): its
+    # reach is checked as a flow (no mode growing faster than 10 /s), none of it as an
+    # equilibrium. The rest is judged for a patient who reaches the goal there (m = 0.3).
     loops = (
         ("learned", 1.0, 1.0, (REST,)),
-        ("floor", floor, 1.0, POINTS),
+        ("floor", floor, 1.0, ()),
         ("floor", floor, 0.3, (REST,)),
     )
     for label, scale, impairment, judged in loops:
@@ -44,20 +57,12 @@ def stability_loops(config, model, storages) -> list[LoopModes]:
         potential, velocity = scaled_fields(model, scales)
         bounded = bounded_field(potential, config.safety)
         if impairment == 1.0:
-            storages += lyapunov.field_runs(
-                bounded,
-                velocity,
-                config.tank,
-                lyapunov_rng(config),
-                f"fields and tank at the {label} scale ({scale:g})",
-                robot=config.robot,
-                friction=config.friction,
-            )
+            storages += storage(bounded, velocity, f"at the {label} scale ({scale:g})")
         patient = adaptation.practising_patient(config, model, impairment, 1.0)
         linearise_trial(
             found,
             f"repetition at the {label} scale ({scale:g}; fields, tank, practising patient at "
-            f"impairment {impairment:g})",
+            f"impairment {impairment:g}{'' if judged else '; a flow, not judged at rest'})",
             sim.trial_duration,
             sim,
             {
@@ -76,13 +81,9 @@ def stability_loops(config, model, storages) -> list[LoopModes]:
     # The fastest change of scale a law can make: its floor and 1, segment by segment.
     alternating = np.where(np.arange(segments) % 2 == 0, 1.0, floor)
     potential, velocity = scaled_fields(model, np.stack([alternating] * 2, axis=1))
-    storages += lyapunov.field_runs(
+    storages += storage(
         bounded_field(potential, config.safety),
         velocity,
-        config.tank,
-        lyapunov_rng(config),
-        f"fields and tank, scale alternating 1 and {floor:g} over {segments} segments",
-        robot=config.robot,
-        friction=config.friction,
+        f"with the scale alternating 1 and {floor:g} over {segments} segments",
     )
     return found

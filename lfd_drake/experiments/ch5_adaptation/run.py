@@ -89,10 +89,7 @@ class Ch5AdaptationConfig(Ch5Config):
                 f"demonstrations must be in [2, 50] (σ, the deadband, is their spread), "
                 f"got {self.demonstrations}"
             )
-        if not 1 <= self.repetitions <= 500:
-            raise ValueError(f"repetitions must be in [1, 500], got {self.repetitions}")
-        if not self.sessions:
-            raise ValueError("sessions: give at least one session")
+        therapy_sessions.check_sessions(self)
         if not self.max_patient_force > 0.0:
             raise ValueError(f"max_patient_force must be > 0 N, got {self.max_patient_force}")
 
@@ -137,8 +134,11 @@ def segment_sigma(model, law: AdaptationLaw) -> np.ndarray:
     moving = mean_speed > MOVING_SHARE * mean_speed.max()  # where the error is measured
     speed = segment_means(
         np.std(speeds, axis=0, ddof=1)[moving, None], segment[moving], law.segments
-    )
-    return np.column_stack([segment_means(normal[:, None], segment, law.segments), speed])
+    )[:, 0]
+    # A segment where the demonstrations do not move has no speed spread: it takes the mean
+    # of the others' (its error is not counted either, so it keeps what was learned).
+    speed = np.where(np.isnan(speed), np.nanmean(speed), speed)
+    return np.column_stack([segment_means(normal[:, None], segment, law.segments)[:, 0], speed])
 
 
 def repetition_errors(log: TrialLog, model, law: AdaptationLaw, goal_radius: float):
@@ -218,17 +218,7 @@ def run_session(config, session: SessionConfig, model, demo, seeds, say, visuali
         own = trial_summary(log, config, model, demo)
         return log, own, repetition_errors(log, model, law, config.goal_radius)
 
-    return therapy_sessions.run_session(
-        session,
-        law,
-        config.repetitions,
-        seeds,
-        deadband,
-        repeat,
-        NAMES,
-        config.simulation.time_step,
-        say,
-    )
+    return therapy_sessions.run_session(config, session, seeds, deadband, repeat, NAMES, say)
 
 
 def learned_model(config, children, say=lambda message: None):

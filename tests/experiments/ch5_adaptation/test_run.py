@@ -144,3 +144,11 @@ def test_a_reach_that_stops_short_is_an_error_where_it_stopped(session):
     assert errors[stalled, 0] == pytest.approx(left) and left > 0.05
     assert np.all(np.isnan(errors[stalled + 1 :, 0]))  # never reached: what was learned
     np.testing.assert_allclose(errors[:stalled, 0], whole[:stalled, 0], rtol=0.2)
+
+
+def test_every_segment_has_a_deadband_even_where_the_demonstrations_start_from_rest(session):
+    _, result, _, _ = session
+    fine = AdaptationLaw(segments=40)  # the first segments hold only the start from rest
+    sigma = adaptation.segment_sigma(result.model, fine)
+    assert sigma.shape == (40, 2) and np.all(np.isfinite(sigma)) and np.all(sigma > 0.0)
+    fine.update(fine.initial(), np.full((40, 2), 0.001), fine.deadband(sigma))  # accepted
