@@ -113,11 +113,13 @@ def run_session(
     repeat: Repeat,
     names: SessionAxes,
     say=lambda message: None,
+    law_errors=None,
 ) -> tuple[list[dict], dict]:
     """One session's ``config.repetitions``: their rows and the logs of the first and last.
     Between repetitions the session's law (the file's when it has none) updates the scale
     from each segment's error against ``deadband`` (unless the session does not adapt) and
-    the patient's state from the repetition."""
+    the patient's state from the repetition; ``law_errors(errors, deadband)``, when given, is
+    what the law is given instead of the errors measured (the rows keep those)."""
     law, repetitions = session.law or config.law, config.repetitions
     time_step = config.simulation.time_step
     progress, state = session.patient, session.patient.initial()
@@ -156,7 +158,8 @@ def run_session(
         if first_assistance is None:
             first_assistance = assistance["assistance_impulse_Ns"]
         if session.adapt:
-            scale = law.update(scale, errors, deadband)
+            given = errors if law_errors is None else law_errors(errors, deadband)
+            scale = law.update(scale, given, deadband)
         state = progress.after(
             state, r, error_in_deadbands, assistance["assistance_impulse_Ns"], first_assistance
         )

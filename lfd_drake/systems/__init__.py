@@ -57,6 +57,8 @@ from lfd_drake.systems.environment.wire_loop import WireLoopMonitor, WireLoopMon
 from lfd_drake.systems.humans import (
     PracticingPatient,
     PracticingPatient_,
+    PracticingSpringPatient,
+    PracticingSpringPatient_,
     Spring,
     SpringArrayPatient,
     SpringArrayPatient_,
@@ -156,6 +158,8 @@ __all__ = [
     "TaskSpacePositionController",
     "PracticingPatient",
     "PracticingPatient_",
+    "PracticingSpringPatient",
+    "PracticingSpringPatient_",
     "TensPatient",
     "TensPatient_",
     "Therapist",

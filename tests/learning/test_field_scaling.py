@@ -98,7 +98,8 @@ def test_each_segment_gets_its_own_share_and_never_more_than_learned(two_demonst
                 field.force(points), axis=1
             )
             assert ratio.max() <= 1.0 + 1e-12 and ratio.min() >= min(scales) - 1e-12
-            cross = np.cross(scaled.force(points), field.force(points))
+            a, b = scaled.force(points), field.force(points)
+            cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
             assert np.max(np.abs(cross)) <= 1e-9
 
 

@@ -174,6 +174,17 @@ def repetition_errors(log: TrialLog, model, law: AdaptationLaw, goal_radius: flo
     return np.column_stack([normal[:, 0], speed[:, 0]])
 
 
+def potential_answers_lag(errors, deadband):
+    """What the law is given: the force's error is the larger of the two in deadbands (× its
+    own deadband), c_T's its own. The potential's tangential force is what moves the patient
+    along the path (5.14–5.17), so a patient who falls behind ẋ_d needs it as much as c_T;
+    the distance to the path alone would let it fade while a tiring patient lags."""
+    ratio = np.asarray(errors) / deadband
+    lag = np.where(np.isnan(ratio[:, 1]), ratio[:, 0], ratio[:, 1])
+    potential = deadband[:, 0] * np.fmax(ratio[:, 0], lag)
+    return np.column_stack([potential, errors[:, 1]])
+
+
 def practising_patient(config, model, impairment: float, effort: float) -> dict:
     """The practising patient's arguments: the file's springs, their stiffness × the
     ``impairment``, and its own effort towards the learned movement ẋ_d(x) at ``effort``."""
@@ -218,7 +229,9 @@ def run_session(config, session: SessionConfig, model, demo, seeds, say, visuali
         own = trial_summary(log, config, model, demo)
         return log, own, repetition_errors(log, model, law, config.goal_radius)
 
-    return therapy_sessions.run_session(config, session, seeds, deadband, repeat, NAMES, say)
+    return therapy_sessions.run_session(
+        config, session, seeds, deadband, repeat, NAMES, say, potential_answers_lag
+    )
 
 
 def learned_model(config, children, say=lambda message: None):
