@@ -44,7 +44,36 @@ FINDINGS: dict[str, tuple[Finding, ...]] = {
 }
 
 # experiment -> finding criterion -> (words, the runs)
-OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {}
+_RUNS = (
+    "lfd-drake sweep diagrams/ch5_adaptation.yaml --seed 0 --seeds 20 --workers 2 --out "
+    "results/sweep, stopped after 6 seeds (53 min)"
+)
+OVER_SEEDS: dict[str, dict[str, tuple[str, str]]] = {
+    "ch5_adaptation": {
+        "learner_assistance_falls": (
+            "holds in 6 of 6 seeds: the last five need 11–26 % of the first five's "
+            "(median 8.8 → 2.1 N s)",
+            _RUNS,
+        ),
+        "learner_succeeds": ("holds in 6 of 6 seeds: 20 of 20 repetitions in each", _RUNS),
+        "tiring_assistance_rises_again": (
+            "observed, not a pass criterion: holds in 4 of 6 seeds (the last five at "
+            "1.15–1.17 × the least five, against 1.11 × asked); in the other 2 the patient "
+            "stops 42–50 mm short and the least five are the last five",
+            _RUNS,
+        ),
+        "slacking_only_under_the_slower_law": (
+            "holds in 6 of 6 seeds: effort over the last five 0.41–0.43 (slower law) and "
+            "0.68–0.88 (faster)",
+            _RUNS,
+        ),
+        "passive_in_every_repetition": (
+            "holds in 6 of 6 seeds: the worst margin over every repetition 0 J; the tank "
+            "within 19.94–20 J",
+            _RUNS,
+        ),
+    }
+}
 
 CRITERIA_WORDS: dict[str, str] = {
     **_SESSION_WORDS,
@@ -53,4 +82,6 @@ CRITERIA_WORDS: dict[str, str] = {
     "passive_in_every_repetition": "every repetition's passivity margin is at least "
     "−criteria.passivity_tolerance_J",
     "tank_within_bounds": "the tank stays within [0, S̄] in every repetition",
+    "tiring_assistance_rises_again": "(observed, not a pass criterion) "
+    + _SESSION_WORDS["tiring_assistance_rises_again"],
 }

@@ -64,11 +64,14 @@ def test_the_next_scale_is_the_law_applied_to_the_errors_measured(session):
     rows, model = summary["trials"], result.model
     errors = adaptation.repetition_errors(result.logs["learner_01"], model, LAW, config.goal_radius)
     deadband = LAW.deadband(adaptation.segment_sigma(model, LAW))
-    expected = LAW.update(LAW.initial(), errors, deadband)
+    given = adaptation.potential_answers_lag(errors, deadband)
+    expected = LAW.update(LAW.initial(), given, deadband)
     second = np.column_stack([rows[1]["scale_potential"], rows[1]["scale_damping"]])
     np.testing.assert_allclose(second, expected, rtol=1e-12)
-    within = errors < deadband
+    within = given < deadband
     assert within.any() and np.allclose(second[within], LAW.forgetting)
+    # The row keeps the errors measured, not what the law was given.
+    assert rows[0]["rms_normal_error_m"] == pytest.approx(np.sqrt(np.nanmean(errors[:, 0] ** 2)))
 
 
 def test_the_last_repetition_ran_with_its_scaled_potential(session):
