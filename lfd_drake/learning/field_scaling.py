@@ -49,16 +49,27 @@ def sample_scales(scales: ArrayLike, chain_length: int, chains: int) -> NDArray[
     scale at its middle sample, geometric in between (ln s linear in the sample index, as the
     TNVIC's :class:`~lfd_drake.learning.adaptation.ScaleSchedule` is in time), held before
     the first middle and after the last."""
+    scales = _checked(scales)
+    if chain_length < 1 or chains < 1:
+        raise ValueError("chain_length and chains must be ≥ 1")
+    middles = _middles(len(scales), chain_length)
+    own = np.exp(np.interp(np.arange(chain_length), middles, np.log(scales)))
+    return np.tile(own, chains)
+
+
+def _checked(scales: ArrayLike) -> NDArray[np.float64]:
+    """``scales`` as one scale in (0, 1] per segment."""
     scales = np.asarray(scales, dtype=float)
     if scales.ndim != 1 or not len(scales):
         raise ValueError(f"give one scale per segment, got shape {scales.shape}")
     if not np.all((scales > 0.0) & (scales <= 1.0)):
         raise ValueError(f"every scale must be in (0, 1], got {scales.tolist()}")
-    if chain_length < 1 or chains < 1:
-        raise ValueError("chain_length and chains must be ≥ 1")
-    middles = (np.arange(len(scales)) + 0.5) * chain_length / len(scales) - 0.5
-    own = np.exp(np.interp(np.arange(chain_length), middles, np.log(scales)))
-    return np.tile(own, chains)
+    return scales
+
+
+def _middles(count: int, chain_length: int) -> NDArray[np.float64]:
+    """The (fractional) sample index of each of ``count`` equal segments' middles."""
+    return (np.arange(count) + 0.5) * chain_length / count - 0.5
 
 
 def _chains(field, chain_length: int) -> int:
@@ -73,15 +84,12 @@ def _chains(field, chain_length: int) -> int:
 def scaled_potential(field, scales: ArrayLike, chain_length: int):
     """``field`` with segment j's force scaled by ``scales[j]`` (see the module); its samples
     are demonstrations of ``chain_length`` each. Every scale 1: ``field`` itself."""
-    chains = _chains(field, chain_length)
-    sample_scales(scales, chain_length, chains)  # checks them
-    scales = np.asarray(scales, dtype=float)
+    chains, scales = _chains(field, chain_length), _checked(scales)
     if np.all(scales == 1.0):
         return field
     count = len(scales)
     along = np.mean(field.potential(field.samples).reshape(chains, chain_length), axis=0)
-    middles = (np.arange(count) + 0.5) * chain_length / count - 0.5
-    levels = np.interp(middles, np.arange(chain_length), along)
+    levels = np.interp(_middles(count, chain_length), np.arange(chain_length), along)
     if count == 1:  # one scale everywhere: F_s = s F_pot
         return ReshapedPotential(field, [levels[0], levels[0] + 1.0], [scales[0]] * 2, scales[0])
     if not np.all(np.diff(levels) < 0.0):

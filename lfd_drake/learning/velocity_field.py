@@ -41,6 +41,15 @@ class VelocityField:
             )
         if not np.all((self.damping_scale >= 0.0) & (self.damping_scale <= 1.0)):
             raise ValueError("damping_scale: every scale of c_T must be in [0, 1]")
+        # What the compiled kernels take after the point(s), in their order.
+        self._tables = (
+            self.samples,
+            self.velocities,
+            self.damping_scale,
+            self.sigma,
+            self.lim,
+            self.target,
+        )
 
     def with_damping_scale(self, damping_scale) -> VelocityField:
         """The same field with another scale of c_T per sample."""
@@ -64,29 +73,14 @@ class VelocityField:
         points = np.ascontiguousarray(np.atleast_2d(np.asarray(x, dtype=float)))
         if points.shape[1] != n:
             raise ValueError(f"x must have {n} columns, got shape {points.shape}")
-        return field_kernels.kernels().desired_velocity_rows(
-            points,
-            self.samples,
-            self.velocities,
-            self.damping_scale,
-            self.sigma,
-            self.lim,
-            self.target,
-        )[:, :n]
+        return field_kernels.kernels().desired_velocity_rows(points, *self._tables)[:, :n]
 
     def desired_velocity_and_damping_scale(self, x) -> NDArray:
         """[ẋ_d(x)..., s_c(x)] (n + 1,) at one ``x (n,)``, whose entries may be AutoDiffXd: the
         desired velocity and the scale of c_T there, in one pass over the samples."""
         if type(x) is np.ndarray and x.dtype == float:
-            return field_kernels.kernels().desired_velocity(  # a controller's query, compiled
-                x,
-                self.samples,
-                self.velocities,
-                self.damping_scale,
-                self.sigma,
-                self.lim,
-                self.target,
-            )
+            # A controller's query, compiled.
+            return field_kernels.kernels().desired_velocity(x, *self._tables)
         x = np.asarray(x)
         if x.dtype == object:
             return self._blended(x, *weights_any_scalar(x, self.samples, self.sigma))

@@ -214,8 +214,10 @@ def VelocityFieldController_(T):
             """−Dẋ, γ c_T ẋ_d and ẋ_d before the limit (5.20–5.23, 5.27)."""
             # Scalar arithmetic: at 1 kHz, numpy's per-call cost on n-vectors is most of the work.
             n = self._n
-            *wanted, damping_scale = field.desired_velocity_and_damping_scale(state[:n]).tolist()
-            velocity, desired = state[n:].tolist(), np.array(wanted)
+            values = field.desired_velocity_and_damping_scale(state[:n])
+            desired = values[:n]  # a view: no copy per step
+            *wanted, damping_scale = values.tolist()
+            velocity = state[n:].tolist()
             speed = scalar.sqrt(sum(d * d for d in wanted))
             # D = c_N I + (c_T − c_N) t̂t̂ᵀ = Q C Qᵀ (5.20–5.22), blended to c_N I where ẋ_d ≈ 0;
             # c_T scaled by the field's s_c(x) (1 unless adapted: docs/adaptation.md).
